@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.22)
+project(ddpnav VERSION 0.1.0 LANGUAGES CXX)
+
+# ddpnav: Decremental Dynamics Planning for robot navigation.
+# One static library per module under src/ (see docs/ARCHITECTURE.md); module sources are globbed so
+# that adding a file never needs an edit here, and each module's tests are one GoogleTest binary.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Where the default YAML configuration lives; the CLI's --config-dir overrides it.
+set(DDPNAV_CONFIG_DIR "${CMAKE_SOURCE_DIR}/config")
+# Where the BARN text worlds live for tests and benchmarks (never copied into the repository).
+set(DDPNAV_BARN_DIR "${CMAKE_SOURCE_DIR}/../shared/barn" CACHE PATH "BARN plain-text worlds")
+
+# ddpnav_module(NAME DEPS...): a static library ddpnav_NAME from src/NAME/*.cpp.
+function(ddpnav_module name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  if(sources)
+    add_library(ddpnav_${name} STATIC ${sources})
+    target_include_directories(ddpnav_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+    target_link_libraries(ddpnav_${name} PUBLIC ${ARGN})
+  else()
+    add_library(ddpnav_${name} INTERFACE)
+    target_include_directories(ddpnav_${name} INTERFACE ${CMAKE_SOURCE_DIR}/src)
+    target_link_libraries(ddpnav_${name} INTERFACE ${ARGN})
+  endif()
+endfunction()
+
+ddpnav_module(geometry Eigen3::Eigen)
+ddpnav_module(msgs ddpnav_geometry)
+ddpnav_module(config yaml-cpp)
+ddpnav_module(model ddpnav_geometry ddpnav_config)
+ddpnav_module(perception ddpnav_geometry ddpnav_msgs ddpnav_config)
+ddpnav_module(planning ddpnav_model ddpnav_perception)
+ddpnav_module(navigation ddpnav_planning)
+ddpnav_module(sim ddpnav_geometry ddpnav_msgs ddpnav_model ddpnav_config tinyxml2::tinyxml2)
+ddpnav_module(render ddpnav_geometry PkgConfig::CAIRO)
+ddpnav_module(bench ddpnav_sim ddpnav_navigation ddpnav_render nlohmann_json::nlohmann_json Threads::Threads)
+
+target_compile_definitions(ddpnav_config PUBLIC DDPNAV_CONFIG_DIR="${DDPNAV_CONFIG_DIR}")
+
+file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)
+add_executable(ddpnav ${app_sources})
+target_link_libraries(ddpnav PRIVATE ddpnav_bench CLI11::CLI11)
+target_compile_definitions(ddpnav PRIVATE DDPNAV_VERSION="${PROJECT_VERSION}")
+
+# Benchmarks: one Google Benchmark program over all benchmarks/*.cpp.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/benchmarks/*.cpp)
+if(bench_sources)
+  add_executable(ddpnav_benchmarks ${bench_sources})
+  target_link_libraries(ddpnav_benchmarks PRIVATE ddpnav_bench benchmark::benchmark)
+  target_compile_definitions(ddpnav_benchmarks PRIVATE DDPNAV_BARN_DIR="${DDPNAV_BARN_DIR}")
+endif()
+
+# Tests: tests/MODULE/*.cpp become test_MODULE, registered with CTest per test case.
+enable_testing()
+include(GoogleTest)
+foreach(module geometry msgs config model perception planning navigation sim render bench apps)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*.cpp)
+  if(test_sources)
+    add_executable(test_${module} ${test_sources})
+    target_link_libraries(test_${module} PRIVATE ddpnav_bench GTest::gtest GTest::gtest_main GTest::gmock)
+    target_compile_definitions(test_${module} PRIVATE
+      DDPNAV_BARN_DIR="${DDPNAV_BARN_DIR}" DDPNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      DDPNAV_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endforeach()

@@ -1,0 +1,232 @@
+#include "config/config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+namespace ddpnav {
+namespace {
+
+std::string range_text(double min, double max) {
+  std::ostringstream s;
+  s << "[" << min << ", " << max << "]";
+  return s.str();
+}
+
+void collect_scalar_paths(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      collect_scalar_paths(kv.second, prefix.empty() ? key : prefix + "." + key, out);
+    }
+  } else {
+    out.push_back(prefix);
+  }
+}
+
+}  // namespace
+
+ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+
+ConfigNode ConfigNode::load_file(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw ConfigError(path + ": configuration file not found");
+  try {
+    YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsMap()) throw ConfigError(path + ": expected a mapping of keys at the top level");
+    return ConfigNode(root, path);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": invalid YAML: " + e.what());
+  }
+}
+
+ConfigNode ConfigNode::load_string(const std::string& yaml, const std::string& origin) {
+  try {
+    YAML::Node root = YAML::Load(yaml);
+    if (!root.IsMap()) throw ConfigError(origin + ": expected a mapping of keys at the top level");
+    return ConfigNode(root, origin);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ": invalid YAML: " + e.what());
+  }
+}
+
+void ConfigNode::fail(const std::string& key, const std::string& problem) const {
+  throw ConfigError(file_ + ": key '" + qualified(key) + "': " + problem);
+}
+
+bool ConfigNode::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
+
+YAML::Node ConfigNode::value(const std::string& key) const {
+  if (!node_.IsMap()) fail(key, "parent is not a mapping");
+  YAML::Node v = node_[key];
+  if (!v.IsDefined()) fail(key, "missing");
+  read_keys_->insert(qualified(key));
+  return v;
+}
+
+ConfigNode ConfigNode::child(const std::string& key) const {
+  YAML::Node v = value(key);
+  if (!v.IsMap()) fail(key, "expected a mapping");
+  ConfigNode c(v, file_, qualified(key));
+  c.read_keys_ = read_keys_;
+  return c;
+}
+
+double ConfigNode::get_double(const std::string& key, double min, double max) const {
+  YAML::Node v = value(key);
+  double d;
+  try {
+    if (!v.IsScalar()) fail(key, "expected a number");
+    d = v.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected a number, got '" + v.Scalar() + "'");
+  }
+  if (!std::isfinite(d) || d < min || d > max)
+    fail(key, "value " + v.Scalar() + " outside the allowed range " + range_text(min, max));
+  return d;
+}
+
+int ConfigNode::get_int(const std::string& key, int min, int max) const {
+  YAML::Node v = value(key);
+  long long i;
+  try {
+    if (!v.IsScalar()) fail(key, "expected an integer");
+    i = v.as<long long>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected an integer, got '" + v.Scalar() + "'");
+  }
+  if (i < min || i > max) fail(key, "value " + v.Scalar() + " outside the allowed range " + range_text(min, max));
+  return static_cast<int>(i);
+}
+
+bool ConfigNode::get_bool(const std::string& key) const {
+  YAML::Node v = value(key);
+  try {
+    return v.as<bool>();
+  } catch (const YAML::Exception&) {
+    fail(key, "expected true or false, got '" + (v.IsScalar() ? v.Scalar() : std::string("a non-scalar")) + "'");
+  }
+}
+
+std::string ConfigNode::get_string(const std::string& key, const std::vector<std::string>& allowed) const {
+  YAML::Node v = value(key);
+  if (!v.IsScalar()) fail(key, "expected a string");
+  std::string s = v.Scalar();
+  if (!allowed.empty()) {
+    bool ok = false;
+    std::string list;
+    for (const auto& a : allowed) {
+      ok = ok || a == s;
+      list += (list.empty() ? "" : ", ") + a;
+    }
+    if (!ok) fail(key, "value '" + s + "' not one of {" + list + "}");
+  }
+  return s;
+}
+
+std::vector<double> ConfigNode::get_double_list(const std::string& key, double min, double max) const {
+  YAML::Node v = value(key);
+  if (!v.IsSequence()) fail(key, "expected a list of numbers");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    double d;
+    try {
+      d = v[i].as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "element " + std::to_string(i) + " is not a number");
+    }
+    if (!std::isfinite(d) || d < min || d > max)
+      fail(key, "element " + std::to_string(i) + " = " + v[i].Scalar() + " outside the allowed range " +
+                    range_text(min, max));
+    out.push_back(d);
+  }
+  return out;
+}
+
+double ConfigNode::get_double_or(const std::string& key, double fallback, double min, double max) const {
+  return has(key) ? get_double(key, min, max) : fallback;
+}
+int ConfigNode::get_int_or(const std::string& key, int fallback, int min, int max) const {
+  return has(key) ? get_int(key, min, max) : fallback;
+}
+bool ConfigNode::get_bool_or(const std::string& key, bool fallback) const { return has(key) ? get_bool(key) : fallback; }
+
+void ConfigNode::override_value(const std::string& dotted_key, const std::string& text) {
+  YAML::Node current;
+  current.reset(node_);
+  std::string remaining = dotted_key;
+  while (true) {
+    const auto dot = remaining.find('.');
+    const std::string part = remaining.substr(0, dot);
+    if (!current.IsMap() || !current[part].IsDefined())
+      throw ConfigError(file_ + ": cannot override '" + dotted_key + "': no key '" + part + "' in this file");
+    if (dot == std::string::npos) {
+      if (current[part].IsMap()) throw ConfigError(file_ + ": cannot override '" + dotted_key + "': it is a section");
+      current[part] = YAML::Load(text);
+      return;
+    }
+    current.reset(current[part]);  // reset(), not operator=, which would overwrite the parent's value
+    remaining = remaining.substr(dot + 1);
+  }
+}
+
+std::vector<std::string> ConfigNode::unused_keys() const {
+  std::vector<std::string> all, unused;
+  collect_scalar_paths(node_, path_, all);
+  for (const auto& k : all)
+    if (!read_keys_->count(k)) unused.push_back(k);
+  return unused;
+}
+
+std::string ConfigNode::dump() const {
+  YAML::Emitter e;
+  e << node_;
+  return e.c_str();
+}
+
+ConfigStore::ConfigStore(std::string directory) : directory_(std::move(directory)) {
+  if (!std::filesystem::is_directory(directory_))
+    throw ConfigError(directory_ + ": configuration directory not found");
+}
+
+std::string ConfigStore::default_directory() {
+#ifdef DDPNAV_CONFIG_DIR
+  return DDPNAV_CONFIG_DIR;
+#else
+  return "config";
+#endif
+}
+
+bool ConfigStore::exists(const std::string& stem) const {
+  return std::filesystem::exists(directory_ + "/" + stem + ".yaml");
+}
+
+void ConfigStore::add_override(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const auto dot = assignment.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+    throw ConfigError("--set '" + assignment + "': expected FILE.KEY=VALUE, e.g. ddp.schedule.exponent=1.4");
+  const std::string stem = assignment.substr(0, dot);
+  if (!exists(stem)) throw ConfigError("--set '" + assignment + "': no configuration file " + stem + ".yaml in " + directory_);
+  // Validate now so a typo fails before any work starts.
+  ConfigNode probe = ConfigNode::load_file(directory_ + "/" + stem + ".yaml");
+  probe.override_value(assignment.substr(dot + 1, eq - dot - 1), assignment.substr(eq + 1));
+  overrides_.push_back(assignment);
+  cache_.erase(stem);
+}
+
+ConfigNode ConfigStore::get(const std::string& stem) const {
+  auto it = cache_.find(stem);
+  if (it != cache_.end()) return it->second;
+  ConfigNode node = ConfigNode::load_file(directory_ + "/" + stem + ".yaml");
+  for (const auto& o : overrides_) {
+    const auto dot = o.find('.');
+    const auto eq = o.find('=');
+    if (o.substr(0, dot) == stem) node.override_value(o.substr(dot + 1, eq - dot - 1), o.substr(eq + 1));
+  }
+  cache_.emplace(stem, node);
+  return node;
+}
+
+}  // namespace ddpnav

@@ -1,0 +1,71 @@
+// The one interface every local planner implements (DWA, MPPI, Log-MPPI, the DDP system, each under
+// any fidelity schedule), and the registry that builds them by name for the command line.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "config/config.hpp"
+#include "model/robot_spec.hpp"
+#include "msgs/messages.hpp"
+#include "perception/costmap.hpp"
+#include "perception/distance_field.hpp"
+
+namespace ddpnav {
+
+/// Everything a planner may look at in one cycle: sensor-derived data only, all in the odometry frame.
+struct PlanningRequest {
+  const Odometry* odometry = nullptr;
+  const DistanceField* distance_field = nullptr;  // from the current scan
+  const RollingCostmap* costmap = nullptr;        // from the current scan (Log-MPPI)
+  const std::vector<Vec2>* obstacle_points = nullptr;  // the current scan's points
+  Vec2 local_goal;                                // on the global path, ~2 v_max + 1 m ahead
+  Vec2 global_goal;
+  const std::vector<Vec2>* global_path = nullptr; // odom frame, from the robot to the goal
+  double time_step = 0.05;                        // s, control period
+};
+
+/// A rolled-out candidate, kept for tracing and drawing.
+struct TrajectorySample {
+  std::vector<Pose2> poses;
+  double cost = 0.0;
+  bool valid = true;
+};
+
+/// What a cycle produced, beyond the command: enough to explain a decision.
+struct PlanDiagnostics {
+  std::string mode;                 // planner mode ("normal", "low_speed", "brake", "recovery", ...)
+  int samples_evaluated = 0;
+  int samples_valid = 0;
+  double best_cost = 0.0;
+  std::vector<std::pair<std::string, double>> best_cost_terms;  // per cost term of the chosen sample
+  bool fallback = false;            // true when no valid sample existed and a safe fallback was sent
+  std::vector<TrajectorySample>* rollouts = nullptr;  // when non-null, filled with (a subset of) rollouts
+  std::vector<Pose2> chosen;        // predicted trajectory of the command
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual const std::string& name() const = 0;
+  /// Clears warm starts and modes before a new episode.
+  virtual void reset() = 0;
+  /// One control cycle. The returned command is always finite and within the robot's limits.
+  virtual VelocityCommand plan(const PlanningRequest& request, PlanDiagnostics& diagnostics) = 0;
+};
+
+struct PlannerOptions {
+  double max_speed = 1.0;      // m/s: the speed setting (1.0 / 1.5 / 2.0 in the paper)
+  std::uint64_t seed = 1;      // sampling seed: same seed, same decisions
+  RobotSpec robot;
+};
+
+/// Names accepted by make_planner, in a stable order.
+const std::vector<std::string>& planner_names();
+/// Builds a planner by name from the configuration store (one YAML per planner family).
+/// Throws ConfigError for a bad configuration and std::invalid_argument for an unknown name.
+std::unique_ptr<Planner> make_planner(const std::string& name, const ConfigStore& config, const PlannerOptions& options);
+
+}  // namespace ddpnav

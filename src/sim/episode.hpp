@@ -1,0 +1,36 @@
+// One navigation episode under the BARN harness's rules: the plant and laser run at their own
+// rates, the controller is called at 20 Hz, and the outcome is scored exactly as run.py does.
+// Simulated time never depends on how long the controller takes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "msgs/messages.hpp"
+#include "sim/world.hpp"
+
+namespace ddpnav {
+
+enum class EpisodeStatus { success, collision, timeout };
+std::string to_string(EpisodeStatus status);
+
+struct EpisodeResult {
+  EpisodeStatus status = EpisodeStatus::timeout;
+  double time = 0.0;          // AT: from 0.1 m of motion to the end (s)
+  double sim_time = 0.0;      // total simulated time (s)
+  double optimal_time = 0.0;  // OT (s)
+  double score = 0.0;         // success * OT / clip(AT, 2 OT, 8 OT)
+  int cycles = 0;             // controller calls
+  double plan_ms_median = 0.0;  // wall-clock per controller call (informational only)
+  double plan_ms_max = 0.0;
+  double distance_travelled = 0.0;  // m
+  Pose2 final_pose;
+  std::vector<Pose2> trajectory;           // base pose at every control cycle
+  std::vector<VelocityCommand> commands;   // command issued at every control cycle
+};
+
+/// Harness score of one episode.
+double harness_score(bool success, double time, double optimal_time);
+
+}  // namespace ddpnav
