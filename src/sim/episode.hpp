@@ -34,3 +34,22 @@ struct EpisodeResult {
 double harness_score(bool success, double time, double optimal_time);
 
 }  // namespace ddpnav
+
+#include <functional>
+
+#include "config/config.hpp"
+
+namespace ddpnav {
+
+/// Simulation rates, harness rules, plant and laser parameters (plant.yaml, lidar.yaml); the sim
+/// module defines PlantConfig and LidarConfig in its own headers and owns their defaults.
+struct SimulationConfig;
+
+/// Called after every control cycle (for traces); may be empty.
+using CycleObserver = std::function<void(int cycle, double sim_time, const Odometry& odom, const VelocityCommand& command)>;
+
+/// Runs one episode. Same world, controller behaviour, config and seed: the same result, bit for bit.
+EpisodeResult run_episode(const World& world, Controller& controller, const SimulationConfig& config,
+                          std::uint64_t seed, const CycleObserver& observer = {});
+
+}  // namespace ddpnav
