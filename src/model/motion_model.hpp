@@ -62,6 +62,7 @@ class BicycleModel final : public MotionModel {
   explicit BicycleModel(const BicycleLimits& limits) : limits_(limits) {}
   void step(MotionState& s, const MotionControl& u, double dt, bool full_dynamics) const override;
   MotionControl clamp(const MotionControl& u) const override;
+  const BicycleLimits& limits() const { return limits_; }
 
  private:
   BicycleLimits limits_;

@@ -19,8 +19,12 @@ struct RobotSpec {
   RectangleFootprint footprint{0.508, 0.430};  // planner footprint (m)
   VelocityLimits limits;
   Pose2 laser_mount{0.055, 0.0, 0.0};          // base_link -> laser
+  /// Boundary points the planners may check (ordered_footprint_points); 16 = 4 corners + 12 edge
+  /// points, which leaves a coverage gap of 0.064 m on the 0.508 x 0.430 m footprint.
+  int footprint_points = 16;
 
-  /// Reads robot.yaml (keys footprint.length, footprint.width, limits.*, laser_mount.x/y/yaw).
+  /// Reads robot.yaml (keys footprint.length, footprint.width, footprint.points (optional),
+  /// limits.*, laser_mount.x/y/yaw). Throws ConfigError naming the key and its range..
   static RobotSpec from_config(const ConfigNode& robot_yaml);
 };
 
