@@ -17,7 +17,7 @@ std::string to_string(EpisodeStatus status);
 
 struct EpisodeResult {
   EpisodeStatus status = EpisodeStatus::timeout;
-  double time = 0.0;          // AT: from 0.1 m of motion to the end (s)
+  double time = 0.0;          // AT: from 0.1 m of motion to the end (s); the whole run if it never moved
   double sim_time = 0.0;      // total simulated time (s)
   double optimal_time = 0.0;  // OT (s)
   double score = 0.0;         // success * OT / clip(AT, 2 OT, 8 OT)
@@ -27,7 +27,12 @@ struct EpisodeResult {
   double distance_travelled = 0.0;  // m
   Pose2 final_pose;
   std::vector<Pose2> trajectory;           // base pose at every control cycle
-  std::vector<VelocityCommand> commands;   // command issued at every control cycle
+  std::vector<VelocityCommand> commands;   // command issued at every control cycle (after the
+                                           // non-finite rule below)
+  double clock_start = -1.0;   // sim time at which the robot had moved motion_threshold (s); -1 never
+  int collision_cylinder = -1; // index into World::cylinders of the cylinder hit
+  int invalid_commands = 0;    // controller outputs with a NaN or inf, replaced by a stop
+  int scans = 0;               // laser scans taken
 };
 
 /// Harness score of one episode.
@@ -38,6 +43,7 @@ double harness_score(bool success, double time, double optimal_time);
 #include <functional>
 
 #include "config/config.hpp"
+#include "sim/simulation_config.hpp"
 
 namespace ddpnav {
 
@@ -49,6 +55,18 @@ struct SimulationConfig;
 using CycleObserver = std::function<void(int cycle, double sim_time, const Odometry& odom, const VelocityCommand& command)>;
 
 /// Runs one episode. Same world, controller behaviour, config and seed: the same result, bit for bit.
+///
+/// The loop, per physics step (1 / physics_rate): a laser scan when one is due (lidar.rate), a
+/// controller call when one is due (control_rate) with the latest scan and odometry (odom frame =
+/// world frame; pose and velocities with the plant config's noise), then one plant step and a
+/// collision check of the body rectangle. A command acts after plant.command_latency_cycles
+/// control periods. A command with a NaN or inf component is replaced by a stop (counted in
+/// invalid_commands); the episode goes on. Calls controller.reset(world.goal) first.
+/// Ends: collision at once; success or timeout when run.py would see them: at polls every
+/// poll_period from the clock start (success: centre within goal_tolerance; timeout: clock >=
+/// timeout, which wins over success at the same poll as in run.py). A robot that never moves
+/// times out after `timeout` of simulated time (run.py would wait forever).
+/// Throws WorldError if the body collides at the start, std::invalid_argument for a bad config.
 EpisodeResult run_episode(const World& world, Controller& controller, const SimulationConfig& config,
                           std::uint64_t seed, const CycleObserver& observer = {});
 
