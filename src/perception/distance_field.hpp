@@ -2,9 +2,13 @@
 // constant-time clearance queries: the shared obstacle-distance input of every planner.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
+#include "config/config.hpp"
 #include "geometry/geometry.hpp"
 
 namespace ddpnav {
@@ -13,6 +17,9 @@ struct DistanceFieldConfig {
   double resolution = 0.05;   // m per cell
   double half_extent = 6.0;   // m: the field covers center +- half_extent in x and y
   double max_distance = 3.0;  // m: clearances are capped here (and outside the field)
+  int point_capacity = 4096;  // points reserved at construction (more are accepted, with one allocation)
+  /// Reads a `distance_field` section (resolution, half_extent, max_distance, point_capacity).
+  static DistanceFieldConfig from_config(const ConfigNode& section);
 };
 
 class DistanceField {
@@ -25,13 +32,35 @@ class DistanceField {
 
   /// Distance (m) from p to the nearest obstacle point, capped at max_distance. Exact to the
   /// nearest point recorded for p's cell (the cell's feature point), not just cell-quantised.
-  double clearance(Vec2 p) const;
+  /// It is the distance to a real obstacle point, so it never falls below the true clearance; it
+  /// can exceed it by at most max_overestimate() (a cell diagonal), far less in practice.
+  double clearance(Vec2 p) const {
+    const int ix = static_cast<int>(std::floor((p.x - origin_.x) * inv_resolution_));
+    const int iy = static_cast<int>(std::floor((p.y - origin_.y) * inv_resolution_));
+    if (ix < 0 || iy < 0 || ix >= size_ || iy >= size_) return config_.max_distance;
+    const std::int32_t f = nearest_index_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
+    if (f < 0) return config_.max_distance;
+    const double dx = p.x - points_[static_cast<std::size_t>(f)].x, dy = p.y - points_[static_cast<std::size_t>(f)].y;
+    return std::min(std::sqrt(dx * dx + dy * dy), config_.max_distance);
+  }
+  /// Like clearance(), but takes the nearest of the features of the four cells whose centres
+  /// surround p: about four times the memory traffic, and the overestimate drops several-fold.
+  double clearance_refined(Vec2 p) const;
   /// The nearest obstacle point to p's cell; false if none within max_distance.
   bool nearest_obstacle(Vec2 p, Vec2& nearest) const;
 
   const DistanceFieldConfig& config() const { return config_; }
   Vec2 center() const { return center_; }
   bool empty() const { return point_count_ == 0; }
+  /// Worst-case excess of clearance() over the true distance: one cell diagonal. A strictly
+  /// conservative check subtracts it (or folds it into its margin).
+  double max_overestimate() const { return config_.resolution * std::numbers::sqrt2; }
+  int cells_per_side() const { return size_; }
+  /// World position of the grid corner (snapped to the resolution, so the field does not alias
+  /// differently from cycle to cycle as the robot moves).
+  Vec2 origin() const { return origin_; }
+  /// The points the last build kept (those inside the field or within max_distance of it).
+  const std::vector<Vec2>& points() const { return points_; }
 
  private:
   DistanceFieldConfig config_;
@@ -39,9 +68,11 @@ class DistanceField {
   Vec2 origin_;   // world position of cell (0, 0)'s lower-left corner
   Vec2 center_;
   std::size_t point_count_ = 0;
+  double inv_resolution_ = 20.0;
   std::vector<std::int32_t> nearest_index_;  // per cell: index into points_, -1 none
   std::vector<Vec2> points_;
-  std::vector<std::int32_t> scratch_;
+  std::vector<std::int32_t> scratch_;  // unused; kept for layout compatibility of the declared header
+  std::vector<float> dist2_;           // per cell: squared distance from its centre to its feature
 };
 
 }  // namespace ddpnav

@@ -1,0 +1,91 @@
+#include "perception/distance_field.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "perception/feature_transform.hpp"
+
+namespace ddpnav {
+namespace {
+// Cells around each point that it competes for (see seed_feature_block): with 2, the nearest point
+// is found for all but ~7 % of cell centres near cylinder faces, and those are off by < 3 mm.
+constexpr int kSeedRadius = 2;
+}  // namespace
+
+DistanceFieldConfig DistanceFieldConfig::from_config(const ConfigNode& section) {
+  DistanceFieldConfig c;
+  c.resolution = section.get_double("resolution", 0.005, 1.0);
+  c.half_extent = section.get_double("half_extent", 0.5, 50.0);
+  c.max_distance = section.get_double("max_distance", 0.05, 50.0);
+  c.point_capacity = section.get_int_or("point_capacity", c.point_capacity, 16, 1 << 20);
+  return c;
+}
+
+DistanceField::DistanceField(const DistanceFieldConfig& config) : config_(config) {
+  if (!(config.resolution > 0.0) || !std::isfinite(config.resolution) || !(config.half_extent >= config.resolution) ||
+      !std::isfinite(config.half_extent) || !(config.max_distance > 0.0) || !std::isfinite(config.max_distance))
+    throw std::invalid_argument("DistanceField: need finite resolution > 0, half_extent >= resolution, max_distance > 0");
+  size_ = static_cast<int>(std::ceil(2.0 * config.half_extent / config.resolution - 1e-9));
+  if (size_ > 8192) throw std::invalid_argument("DistanceField: grid too large (" + std::to_string(size_) + " cells per side)");
+  inv_resolution_ = 1.0 / config.resolution;
+  const std::size_t cells = static_cast<std::size_t>(size_) * static_cast<std::size_t>(size_);
+  nearest_index_.assign(cells, -1);
+  dist2_.assign(cells, 0.0f);
+  points_.reserve(static_cast<std::size_t>(std::max(config.point_capacity, 16)));
+  origin_ = {-config.half_extent, -config.half_extent};
+}
+
+void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
+  center_ = center;
+  const double h = config_.resolution;
+  const double half = 0.5 * size_ * h;
+  origin_ = {std::floor((center.x - half) / h) * h, std::floor((center.y - half) / h) * h};
+  const detail::GridFrame g{size_, size_, h, origin_};
+  detail::clear_features(g, nearest_index_, dist2_);
+  points_.clear();
+  const double reach = config_.max_distance;
+  const double x0 = origin_.x - reach, x1 = origin_.x + size_ * h + reach;
+  const double y0 = origin_.y - reach, y1 = origin_.y + size_ * h + reach;
+  for (const Vec2& p : points) {
+    // Points outside the field but within max_distance still shape the clearances near its border.
+    if (!(p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1)) continue;  // also drops NaN
+    int ix, iy;
+    g.cell_of(p, ix, iy);
+    points_.push_back(p);
+    detail::seed_feature_block(g, ix, iy, p, static_cast<std::int32_t>(points_.size() - 1), kSeedRadius, nearest_index_, dist2_);
+  }
+  point_count_ = points_.size();
+  if (point_count_ > 0) detail::propagate_features(g, points_.data(), nearest_index_, dist2_);
+}
+
+double DistanceField::clearance_refined(Vec2 p) const {
+  // Cells (ix, iy) .. (ix + 1, iy + 1) have the centres around p.
+  const int ix = static_cast<int>(std::floor((p.x - origin_.x) * inv_resolution_ - 0.5));
+  const int iy = static_cast<int>(std::floor((p.y - origin_.y) * inv_resolution_ - 0.5));
+  double best2 = config_.max_distance * config_.max_distance;
+  for (int dy = 0; dy <= 1; ++dy) {
+    for (int dx = 0; dx <= 1; ++dx) {
+      const int x = ix + dx, y = iy + dy;
+      if (x < 0 || y < 0 || x >= size_ || y >= size_) continue;
+      const std::int32_t f = nearest_index_[static_cast<std::size_t>(y) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(x)];
+      if (f < 0) continue;
+      best2 = std::min(best2, (p - points_[static_cast<std::size_t>(f)]).squared_norm());
+    }
+  }
+  return std::sqrt(best2);
+}
+
+bool DistanceField::nearest_obstacle(Vec2 p, Vec2& nearest) const {
+  const int ix = static_cast<int>(std::floor((p.x - origin_.x) * inv_resolution_));
+  const int iy = static_cast<int>(std::floor((p.y - origin_.y) * inv_resolution_));
+  if (ix < 0 || iy < 0 || ix >= size_ || iy >= size_) return false;
+  const std::int32_t f = nearest_index_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
+  if (f < 0) return false;
+  const Vec2 q = points_[static_cast<std::size_t>(f)];
+  if (distance(p, q) > config_.max_distance) return false;
+  nearest = q;
+  return true;
+}
+
+}  // namespace ddpnav

@@ -1,0 +1,56 @@
+// Nearest-feature propagation over a regular grid, shared by the distance field and the costmap:
+// every cell learns which obstacle point is nearest to its centre (a Euclidean feature transform).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "geometry/geometry.hpp"
+
+namespace ddpnav::detail {
+
+/// A square-celled grid of nx x ny cells whose cell (0, 0) has its lower-left corner at origin.
+struct GridFrame {
+  int nx = 0, ny = 0;
+  double resolution = 0.05;
+  Vec2 origin;
+
+  std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix); }
+  Vec2 cell_center(int ix, int iy) const { return {origin.x + (ix + 0.5) * resolution, origin.y + (iy + 0.5) * resolution}; }
+  /// Cell of p (floor); the result may lie outside the grid.
+  void cell_of(Vec2 p, int& ix, int& iy) const {
+    ix = static_cast<int>(std::floor((p.x - origin.x) / resolution));
+    iy = static_cast<int>(std::floor((p.y - origin.y) / resolution));
+  }
+  bool inside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < nx && iy < ny; }
+};
+
+/// Resets the feature arrays (no allocation once sized).
+inline void clear_features(const GridFrame& g, std::vector<std::int32_t>& nearest, std::vector<float>& dist2) {
+  nearest.assign(static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny), -1);
+  dist2.assign(nearest.size(), std::numeric_limits<float>::infinity());
+}
+
+/// Offers feature `index` at `p` to cell (ix, iy) (clamped into the grid, so points just outside
+/// still reach the border cells); the cell keeps the feature nearest to its centre.
+/// Returns true when the cell took it.
+bool seed_feature(const GridFrame& g, int ix, int iy, Vec2 p, std::int32_t index, std::vector<std::int32_t>& nearest,
+                  std::vector<float>& dist2);
+
+/// Offers the feature to every cell within `radius` cells of (ix, iy) (Chebyshev), clamped into the
+/// grid. Several points often share a cell (a cylinder's face is a dozen returns within 3 cells);
+/// seeding only their own cell would keep one of them and lose the others for good, so each point
+/// competes for the cells around it and survives wherever it is the nearest to a cell centre.
+void seed_feature_block(const GridFrame& g, int ix, int iy, Vec2 p, std::int32_t index, int radius,
+                        std::vector<std::int32_t>& nearest, std::vector<float>& dist2);
+
+/// Two raster passes (forward, then backward, each with a return sweep along the row: the 8SSEDT
+/// mask) that hand each cell its neighbours' features when they are nearer to its centre, with the
+/// real feature coordinates. Exact for isolated features; elsewhere the rare misses of 8SSEDT
+/// cost well under a cell. O(cells), allocation-free.
+void propagate_features(const GridFrame& g, const Vec2* features, std::vector<std::int32_t>& nearest,
+                        std::vector<float>& dist2);
+
+}  // namespace ddpnav::detail

@@ -1,0 +1,166 @@
+#include "perception/distance_field.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+namespace ddpnav {
+namespace {
+
+double brute_force(const std::vector<Vec2>& pts, Vec2 q, double cap) {
+  double best = cap;
+  for (const Vec2& p : pts) best = std::min(best, distance(p, q));
+  return best;
+}
+
+TEST(DistanceField, SinglePointIsExactEverywhere) {
+  DistanceField field;  // 0.05 m, +-6 m, cap 3 m
+  const Vec2 obstacle{0.337, -1.211};
+  field.build({obstacle}, {0.1, 0.2});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-5.5, 5.5);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec2 q{0.1 + u(rng), 0.2 + u(rng)};
+    EXPECT_NEAR(field.clearance(q), std::min(distance(q, obstacle), 3.0), 1e-12);
+  }
+  Vec2 n;
+  ASSERT_TRUE(field.nearest_obstacle({0.5, -1.0}, n));
+  EXPECT_EQ(n, obstacle);
+  EXPECT_FALSE(field.nearest_obstacle({5.0, 5.0}, n));  // farther than the 3 m cap
+}
+
+TEST(DistanceField, MatchesBruteForceOverRandomPoints) {
+  DistanceField field;
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  const Vec2 center{3.0, -2.0};
+  std::vector<Vec2> pts;
+  for (int i = 0; i < 300; ++i) pts.push_back({center.x + u(rng), center.y + u(rng)});
+  field.build(pts, center);
+  const double diag = 0.05 * std::sqrt(2.0);
+  EXPECT_DOUBLE_EQ(field.max_overestimate(), diag);
+  std::vector<double> errors;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 q{center.x + u(rng), center.y + u(rng)};
+    const double truth = brute_force(pts, q, 3.0);
+    const double got = field.clearance(q);
+    // A real point's distance: never below the truth, and at most a cell diagonal above it.
+    EXPECT_GE(got, truth - 1e-12);
+    EXPECT_LE(got, truth + diag);
+    errors.push_back(got - truth);
+  }
+  std::sort(errors.begin(), errors.end());
+  const double median = errors[errors.size() / 2];
+  const double p99 = errors[errors.size() * 99 / 100];
+  std::printf("random points: error median %.5f p99 %.5f max %.5f m (cell diagonal %.4f)\n", median, p99,
+              errors.back(), diag);
+  EXPECT_LT(median, 1e-9) << "most queries get their true nearest point";
+  EXPECT_LT(p99, 0.5 * diag);
+}
+
+TEST(DistanceField, WallOfScanPointsAndCap) {
+  DistanceField field;
+  std::vector<Vec2> wall;
+  for (int i = -100; i <= 100; ++i) wall.push_back({1.0, 0.01 * i});
+  field.build(wall, {0.0, 0.0});
+  // The cell's feature is the point nearest its centre (0.025, 0.025): (1.0, 0.02) or (1.0, 0.03).
+  EXPECT_NEAR(field.clearance({0.0, 0.0}), 1.0, 5e-4);
+  EXPECT_NEAR(field.clearance({0.5, 0.333}), 0.5, 0.01);
+  EXPECT_NEAR(field.clearance({-3.0, 0.0}), 3.0, 1e-12);   // 4 m away: capped
+  EXPECT_NEAR(field.clearance({40.0, 0.0}), 3.0, 1e-12);   // outside the field: capped
+}
+
+TEST(DistanceField, PointsJustOutsideTheFieldStillCount) {
+  DistanceField field;
+  const Vec2 outside{7.0, 0.0};  // 1 m beyond the +6 m edge
+  field.build({outside}, {0.0, 0.0});
+  EXPECT_NEAR(field.clearance({5.5, 0.0}), 1.5, 1e-12);
+  field.build({{20.0, 0.0}}, {0.0, 0.0});  // beyond the cap: ignored
+  EXPECT_TRUE(field.empty());
+  EXPECT_NEAR(field.clearance({5.5, 0.0}), 3.0, 1e-12);
+}
+
+TEST(DistanceField, EmptyAndNonFiniteInput) {
+  DistanceField field;
+  field.build({}, {0.0, 0.0});
+  EXPECT_TRUE(field.empty());
+  EXPECT_DOUBLE_EQ(field.clearance({0.0, 0.0}), 3.0);
+  field.build({{std::nan(""), 0.0}, {1.0, 1.0}}, {0.0, 0.0});
+  EXPECT_NEAR(field.clearance({0.0, 1.0}), 1.0, 1e-12);
+}
+
+TEST(DistanceField, RebuildFollowsTheRobot) {
+  DistanceField field;
+  field.build({{0.0, 0.0}}, {0.0, 0.0});
+  field.build({{10.0, 10.0}}, {10.0, 9.0});
+  EXPECT_NEAR(field.clearance({10.0, 9.0}), 1.0, 1e-12);
+  EXPECT_NEAR(field.clearance({0.0, 0.0}), 3.0, 1e-12);  // the old point is gone
+}
+
+TEST(DistanceField, FromConfigAndBadConfig) {
+  const auto c = DistanceFieldConfig::from_config(
+      ConfigNode::load_string("resolution: 0.1\nhalf_extent: 4\nmax_distance: 2\n", "navigation.yaml"));
+  DistanceField f(c);
+  EXPECT_EQ(f.cells_per_side(), 80);
+  EXPECT_THROW(DistanceFieldConfig::from_config(
+                   ConfigNode::load_string("resolution: 0\nhalf_extent: 4\nmax_distance: 2\n", "navigation.yaml")),
+               ConfigError);
+  DistanceFieldConfig bad;
+  bad.resolution = -1.0;
+  EXPECT_THROW(DistanceField{bad}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// Scan-like input: points on the surfaces of 0.075 m cylinders, the BARN obstacle, seen from the
+// origin. Near obstacles (clearance < 1 m, where collision checks decide) the error must be tiny.
+TEST(DistanceField, CylinderSurfacesNearObstaclesAreAccurate) {
+  std::vector<Vec2> pts;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  for (int c = 0; c < 40; ++c) {
+    const Vec2 centre{u(rng), u(rng)};
+    if (centre.norm() < 0.8) continue;
+    const double bearing = std::atan2(centre.y, centre.x);
+    for (int k = -8; k <= 8; ++k) {  // the visible half, every ~11 degrees
+      const double a = bearing + std::numbers::pi + k * (std::numbers::pi / 16.0) * 0.99;
+      pts.push_back({centre.x + 0.075 * std::cos(a), centre.y + 0.075 * std::sin(a)});
+    }
+  }
+  DistanceField field;
+  field.build(pts, {0.0, 0.0});
+  std::vector<double> near_errors, refined_errors;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec2 q{u(rng), u(rng)};
+    const double truth = brute_force(pts, q, 3.0);
+    const double got = field.clearance(q);
+    const double refined = field.clearance_refined(q);
+    EXPECT_GE(got, truth - 1e-12);
+    EXPECT_GE(refined, truth - 1e-12);
+    EXPECT_LE(refined, got + 1e-12);
+    if (truth < 1.0) {
+      near_errors.push_back(got - truth);
+      refined_errors.push_back(refined - truth);
+    }
+  }
+  std::sort(near_errors.begin(), near_errors.end());
+  std::sort(refined_errors.begin(), refined_errors.end());
+  const double p99 = near_errors[near_errors.size() * 99 / 100];
+  const double p99r = refined_errors[refined_errors.size() * 99 / 100];
+  std::printf("cylinder points, clearance < 1 m: error p99 %.5f max %.5f m; refined p99 %.5f max %.5f m\n", p99,
+              near_errors.back(), p99r, refined_errors.back());
+  EXPECT_LT(p99, 0.02);
+  EXPECT_LT(near_errors.back(), 0.05 * std::sqrt(2.0));
+  EXPECT_LT(p99r, 0.005);
+}
+
+}  // namespace
+}  // namespace ddpnav
