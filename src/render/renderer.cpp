@@ -133,7 +133,9 @@ double colour_scale_max(const std::vector<double>& speeds, const RenderOptions& 
   if (o.speed_scale_max > 0.0) return o.speed_scale_max;
   double top = 0.0;
   for (double v : speeds) top = std::max(top, v);
-  return std::max(0.5, std::ceil(top / 0.5 - 1e-9) * 0.5);
+  // 1 % slack: differentiated positions overshoot a speed limit slightly, and 2.01 m/s should not
+  // stretch the scale to 2.5.
+  return std::max(0.5, std::ceil(0.99 * top / 0.5) * 0.5);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -410,7 +412,7 @@ FullLayout make_layout(const World& world, const EpisodeResult* result, const Re
   full.legend_height = y + line_height + 2.0 * kLegendInner;
 
   L.map_left = full.axis_left + std::max(0.0, std::floor((canvas_width - block_width) / 2.0));
-  L.map_top = kPad;
+  L.map_top = o.draw_grid ? kPad + 10.0 : kPad;  // room for the vertical axis name
   L.legend_top = L.map_top + L.map_height + axis_bottom + 4.0;
   L.width = static_cast<int>(canvas_width);
   L.height = static_cast<int>(std::ceil(L.legend_top + full.legend_height + kPad));
@@ -520,7 +522,7 @@ void draw_grid(cairo_t* cr, const FullLayout& full) {
   cairo_text_extents(cr, h_name, &ext);
   cairo_move_to(cr, right - ext.x_advance, bottom + 24.0);
   cairo_show_text(cr, h_name);
-  cairo_move_to(cr, L.map_left - full.axis_left + 2.0, L.map_top - 1.0 > 9.0 ? L.map_top - 1.0 : 9.0);
+  cairo_move_to(cr, L.map_left - full.axis_left + 2.0, L.map_top - 4.0);
   cairo_show_text(cr, v_name);
   // Map frame.
   colour(cr, {0.70, 0.70, 0.72});
@@ -549,6 +551,7 @@ void draw_cylinders(cairo_t* cr, const RenderLayout& L, const World& world, cons
 void draw_goal(cairo_t* cr, const RenderLayout& L, const World& world, bool centre_only) {
   if (!finite(world.goal)) return;
   const Vec2 g = L.to_pixel(world.goal);
+  cairo_new_path(cr);
   if (!centre_only) {
     cairo_arc(cr, g.x, g.y, kSuccessRadius * L.pixels_per_metre, 0.0, 2.0 * std::numbers::pi);
     colour(cr, render_colours::goal, 0.08);
@@ -701,6 +704,7 @@ void draw_rollouts(cairo_t* cr, const RenderLayout& L, const RenderOptions& o) {
     const Vec2 goal = o.odom_in_world.transform(s.local_goal);
     if (finite(goal)) {
       const Vec2 q = L.to_pixel(goal);
+      cairo_new_path(cr);
       cairo_new_sub_path(cr);
       cairo_arc(cr, q.x, q.y, 6.0, 0.0, 2.0 * std::numbers::pi);
       draw_marker_cross(cr, q, 4.0);
@@ -717,11 +721,12 @@ void draw_end_body(cairo_t* cr, const RenderLayout& L, const World& world, const
   if (!finite_pose(end)) return;
   const bool hit = r.status == EpisodeStatus::collision;
   if (hit) {
-    // Ring the cylinders the body touches: the reason the episode ended.
+    // Ring the cylinders the body touches: the reason the episode ended. The tolerance covers a
+    // final pose logged a physics step before or after the contact (0.1 m is 50 ms at 2 m/s).
     cairo_set_line_width(cr, 2.0);
     colour(cr, render_colours::collision_body);
     for (const Circle& c : world.cylinders) {
-      if (!finite(c.center) || distance_to_rectangle(c.center, end, o.body) > c.radius + 0.03) continue;
+      if (!finite(c.center) || distance_to_rectangle(c.center, end, o.body) > c.radius + 0.1) continue;
       const Vec2 q = L.to_pixel(c.center);
       cairo_new_sub_path(cr);
       cairo_arc(cr, q.x, q.y, c.radius * L.pixels_per_metre + 3.5, 0.0, 2.0 * std::numbers::pi);
@@ -753,6 +758,7 @@ void draw_swatch(cairo_t* cr, Swatch s, double x, double y_mid) {
     cairo_set_dash(cr, nullptr, 0, 0.0);
   };
   const double xm = x + kSwatchWidth / 2.0;
+  cairo_new_path(cr);  // show_text leaves a current point; an arc would join it with a line
   switch (s) {
     case Swatch::obstacle:
     case Swatch::wall:
@@ -829,12 +835,21 @@ void draw_colour_bar(cairo_t* cr, double x, double y, double top_speed) {
   set_font(cr, 10.0, false);
   colour(cr, {0.25, 0.25, 0.28});
   cairo_set_line_width(cr, 1.0);
-  for (int i = 0; i <= 4; ++i) {
-    const double px = std::round(x + w * i / 4.0) + 0.5;
+  // Round tick values (0.1, 0.25, 0.5, 1, ... m/s apart), at most six of them.
+  static constexpr std::array<double, 8> steps{0.1, 0.25, 0.5, 1, 2, 5, 10, 20};
+  double step = steps.back();
+  for (double s : steps)
+    if (top_speed / s <= 5.0 + 1e-9) {
+      step = s;
+      break;
+    }
+  for (int i = 0; i * step <= top_speed + 1e-9; ++i) {
+    const double v = i * step;
+    const double px = std::round(x + w * v / top_speed) + 0.5;
     cairo_move_to(cr, px, y + 2.0 + h);
     cairo_line_to(cr, px, y + 5.0 + h);
     cairo_stroke(cr);
-    const std::string label = format("%g", top_speed * i / 4.0);
+    const std::string label = format("%g", v);
     cairo_text_extents_t ext;
     cairo_text_extents(cr, label.c_str(), &ext);
     cairo_move_to(cr, px - ext.x_advance / 2.0, y + h + 16.0);
@@ -944,6 +959,8 @@ void render(const World& world, const EpisodeResult* result, const RenderOptions
   }
   std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(cairo_svg_surface_create(path.c_str(), L.width, L.height));
   if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) fail("SVG", path, cairo_surface_status(surface.get()));
+  // Pixels, not cairo's default points, so the SVG opens at the PNG's size.
+  cairo_svg_surface_set_document_unit(surface.get(), CAIRO_SVG_UNIT_PX);
   {
     std::unique_ptr<cairo_t, ContextDeleter> cr(cairo_create(surface.get()));
     draw(cr.get(), full, world, result, options);

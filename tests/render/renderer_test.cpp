@@ -450,8 +450,38 @@ TEST_F(RenderTest, BarnWorldEpisode) {
   result.score = result.optimal_time / std::clamp(result.time, 2 * result.optimal_time, 8 * result.optimal_time);
   result.plan_ms_median = 1.2;
   result.plan_ms_max = 3.4;
+  result.distance_travelled = 0.075 * result.cycles;
   RenderOptions options;
   options.title = "synthetic run along the reference path, 1.5 m/s";
+  // Rollouts as a DWA would make them: constant (v, w) arcs over 2 s, from two cycles of the run, in
+  // the odometry frame (origin at the start, world-aligned axes).
+  options.odom_in_world = {world.start.x, world.start.y, 0.0};
+  for (int cycle : {60, 120}) {
+    RolloutSnapshot snap;
+    snap.cycle = cycle;
+    const Pose2 at = result.trajectory[cycle];
+    snap.pose = {at.x - world.start.x, at.y - world.start.y, at.yaw};
+    double best = 1e9;
+    for (int iv = 1; iv <= 4; ++iv)
+      for (int iw = -6; iw <= 6; ++iw) {
+        TrajectorySample sample;
+        Pose2 p = snap.pose;
+        for (int k = 0; k <= 20; ++k) {
+          sample.poses.push_back(p);
+          const Vec2 w{p.x + world.start.x, p.y + world.start.y};
+          for (const Circle& c : world.cylinders)
+            if (distance(w, c.center) < c.radius + 0.25) sample.valid = false;
+          p = {p.x + 0.1 * 0.5 * iv * std::cos(p.yaw), p.y + 0.1 * 0.5 * iv * std::sin(p.yaw), p.yaw + 0.1 * 0.5 * iw};
+        }
+        const Vec2 end{sample.poses.back().x + world.start.x, sample.poses.back().y + world.start.y};
+        const double cost = distance(end, world.goal);
+        if (sample.valid && cost < best) best = cost, snap.chosen = sample.poses;
+        snap.samples.push_back(std::move(sample));
+      }
+    const Pose2 ahead = result.trajectory[std::min<std::size_t>(cycle + 53, result.trajectory.size() - 1)];
+    snap.local_goal = {ahead.x - world.start.x, ahead.y - world.start.y};
+    options.rollouts.push_back(std::move(snap));
+  }
   const char* keep = std::getenv("DDPNAV_RENDER_OUT");  // set to a folder to look at the picture
   const std::string png = keep ? std::string(keep) + "/barn0.png" : file("barn0.png");
   const auto t0 = std::chrono::steady_clock::now();
