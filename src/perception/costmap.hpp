@@ -2,9 +2,11 @@
 // as in move_base's local costmap): lethal at obstacles, inscribed within the robot radius.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "config/config.hpp"
 #include "geometry/geometry.hpp"
 
 namespace ddpnav {
@@ -15,6 +17,10 @@ struct CostmapConfig {
   double inscribed_radius = 0.22;  // m: cells closer than this to an obstacle are INSCRIBED
   double inflation_radius = 0.5;   // m: cost decays to 0 at this distance
   double cost_scaling = 10.0;      // 1/m, exponential decay rate
+  int point_capacity = 4096;       // points reserved at construction
+  /// Reads a `costmap` section (resolution, half_extent, inscribed_radius, inflation_radius,
+  /// cost_scaling, point_capacity).
+  static CostmapConfig from_config(const ConfigNode& section);
 };
 
 class RollingCostmap {
@@ -24,10 +30,24 @@ class RollingCostmap {
   static constexpr std::uint8_t kLethal = 254;
 
   explicit RollingCostmap(const CostmapConfig& config = {});
-  /// Rebuilds the window centred at `center` from obstacle points. Allocation-free.
+  /// Rebuilds the window centred at `center` from obstacle points. Allocation-free. A cell holding
+  /// a point is LETHAL; cells whose centre is within inscribed_radius of a point are INSCRIBED;
+  /// beyond, (kInscribed - 1) exp(-cost_scaling (d - inscribed_radius)) up to inflation_radius,
+  /// as move_base's inflation layer computes it (d: cell centre to the nearest point).
   void update(const std::vector<Vec2>& points, Vec2 center);
   /// Cost of the cell holding p; outside the window: free.
-  std::uint8_t cost(Vec2 p) const;
+  std::uint8_t cost(Vec2 p) const {
+    const int ix = static_cast<int>(std::floor((p.x - origin_.x) * inv_resolution_));
+    const int iy = static_cast<int>(std::floor((p.y - origin_.y) * inv_resolution_));
+    if (ix < 0 || iy < 0 || ix >= size_ || iy >= size_) return kFree;
+    return cells_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
+  }
+  /// Cell access for drawing and tests: cells_per_side() x cells_per_side(), row-major from origin().
+  int cells_per_side() const { return size_; }
+  Vec2 origin() const { return origin_; }
+  std::uint8_t cell(int ix, int iy) const {
+    return cells_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
+  }
   /// Binary obstacle test used by Log-MPPI's centre-point check: cost >= kInscribed.
   bool in_collision(Vec2 p) const { return cost(p) >= kInscribed; }
   const CostmapConfig& config() const { return config_; }
@@ -36,8 +56,11 @@ class RollingCostmap {
   CostmapConfig config_;
   int size_ = 0;
   Vec2 origin_;
+  double inv_resolution_ = 20.0;
   std::vector<std::uint8_t> cells_;
-  std::vector<float> distance_scratch_;
+  std::vector<float> distance_scratch_;  // per cell: squared distance to its nearest point
+  std::vector<std::int32_t> nearest_;    // per cell: index into points_
+  std::vector<Vec2> points_;
 };
 
 }  // namespace ddpnav

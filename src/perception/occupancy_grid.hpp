@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "config/config.hpp"
 #include "geometry/geometry.hpp"
 #include "msgs/messages.hpp"
 
@@ -19,13 +20,23 @@ struct OccupancyGridConfig {
   double hit_log_odds = 0.85;
   double miss_log_odds = -0.4;
   double occupied_threshold = 0.0;  // log-odds above which a cell is an obstacle
+  double min_log_odds = -2.0;       // clamping keeps the map able to change its mind (OctoMap's 0.12)
+  double max_log_odds = 3.5;        // ... and 0.97
+  /// Reads an `occupancy_grid` section (every field but origin, which the navigator sets).
+  static OccupancyGridConfig from_config(const ConfigNode& section);
 };
 
 class OccupancyGrid {
  public:
   explicit OccupancyGrid(const OccupancyGridConfig& config = {});
   void clear();
-  /// Ray-casts every beam from the laser pose (base_pose composed with scan.mount).
+  /// Clears the grid and moves it so that its centre is at `center` (no allocation).
+  void recenter(Vec2 center);
+  /// Ray-casts every beam from the laser pose (base_pose composed with scan.mount). Cells a ray
+  /// crosses get one miss per scan, a beam's end cell one hit; a cell both hit and crossed in the same
+  /// scan counts as hit (so grazing rays do not erase thin obstacles). +inf / >= range_max beams
+  /// clear out to min(range_max, max_ray_range); NaN, negative and below-range_min beams are ignored.
+  /// Throws ScanError for unusable scan geometry (validate_scan_fields). Allocation-free.
   void integrate_scan(const LaserScan& scan, const Pose2& base_pose);
 
   int width_cells() const { return nx_; }
@@ -38,11 +49,28 @@ class OccupancyGrid {
   bool to_cell(Vec2 p, int& ix, int& iy) const;
   Vec2 cell_center(int ix, int iy) const;
   const OccupancyGridConfig& config() const { return config_; }
+  float log_odds(int ix, int iy) const { return log_odds_[index(ix, iy)]; }
+  /// Sets a cell's log-odds directly (tests, and maps loaded from elsewhere).
+  void set_log_odds(int ix, int iy, float value) { log_odds_[index(ix, iy)] = value; }
+  /// Incremented by every change of the cells, so that users can tell when to recompute.
+  std::uint64_t revision() const { return revision_; }
 
  private:
+  std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix); }
+  void trace_ray(int x0, int y0, int x1, int y1, bool skip_last);
+
   OccupancyGridConfig config_;
   int nx_ = 0, ny_ = 0;
   std::vector<float> log_odds_;
+  std::vector<std::uint32_t> hit_stamp_;   // scan id of the last hit on each cell (0 = applied)
+  std::vector<std::uint32_t> miss_stamp_;  // scan id of the last miss on each cell
+  struct BeamCell {
+    int x = 0, y = 0;
+    int kind = 0;
+  };
+  std::vector<BeamCell> beam_cells_;
+  std::uint32_t scan_id_ = 0;
+  std::uint64_t revision_ = 0;
 };
 
 }  // namespace ddpnav

@@ -1,0 +1,79 @@
+#include "perception/costmap.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "perception/feature_transform.hpp"
+
+namespace ddpnav {
+
+CostmapConfig CostmapConfig::from_config(const ConfigNode& section) {
+  CostmapConfig c;
+  c.resolution = section.get_double("resolution", 0.005, 1.0);
+  c.half_extent = section.get_double("half_extent", 0.5, 50.0);
+  c.inscribed_radius = section.get_double("inscribed_radius", 0.0, 5.0);
+  c.inflation_radius = section.get_double("inflation_radius", 0.0, 10.0);
+  c.cost_scaling = section.get_double("cost_scaling", 0.0, 1000.0);
+  c.point_capacity = section.get_int_or("point_capacity", c.point_capacity, 16, 1 << 20);
+  if (c.inflation_radius < c.inscribed_radius)
+    throw ConfigError(section.file() + ": key '" + section.qualified("inflation_radius") +
+                      "': must be >= inscribed_radius");
+  return c;
+}
+
+RollingCostmap::RollingCostmap(const CostmapConfig& config) : config_(config) {
+  if (!(config.resolution > 0.0) || !std::isfinite(config.resolution) || !(config.half_extent >= config.resolution) ||
+      !std::isfinite(config.half_extent) || !(config.inscribed_radius >= 0.0) ||
+      !(config.inflation_radius >= config.inscribed_radius) || !std::isfinite(config.inflation_radius) ||
+      !(config.cost_scaling >= 0.0))
+    throw std::invalid_argument(
+        "RollingCostmap: need resolution > 0, half_extent >= resolution, 0 <= inscribed_radius <= inflation_radius");
+  size_ = static_cast<int>(std::ceil(2.0 * config.half_extent / config.resolution - 1e-9));
+  if (size_ > 8192) throw std::invalid_argument("RollingCostmap: grid too large");
+  inv_resolution_ = 1.0 / config.resolution;
+  const std::size_t cells = static_cast<std::size_t>(size_) * static_cast<std::size_t>(size_);
+  cells_.assign(cells, kFree);
+  distance_scratch_.assign(cells, 0.0f);
+  nearest_.assign(cells, -1);
+  points_.reserve(static_cast<std::size_t>(std::max(config.point_capacity, 16)));
+  origin_ = {-config.half_extent, -config.half_extent};
+}
+
+void RollingCostmap::update(const std::vector<Vec2>& points, Vec2 center) {
+  const double h = config_.resolution;
+  const double half = 0.5 * size_ * h;
+  origin_ = {std::floor((center.x - half) / h) * h, std::floor((center.y - half) / h) * h};
+  const detail::GridFrame g{size_, size_, h, origin_};
+  detail::clear_features(g, nearest_, distance_scratch_);
+  std::fill(cells_.begin(), cells_.end(), kFree);
+  points_.clear();
+  const double reach = config_.inflation_radius;
+  const double x0 = origin_.x - reach, x1 = origin_.x + size_ * h + reach;
+  const double y0 = origin_.y - reach, y1 = origin_.y + size_ * h + reach;
+  for (const Vec2& p : points) {
+    if (!(p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1)) continue;  // also drops NaN
+    int ix, iy;
+    g.cell_of(p, ix, iy);
+    if (g.inside(ix, iy)) cells_[g.index(ix, iy)] = kLethal;
+    points_.push_back(p);
+    detail::seed_feature_block(g, ix, iy, p, static_cast<std::int32_t>(points_.size() - 1), 1, nearest_,
+                               distance_scratch_);
+  }
+  if (points_.empty()) return;
+  detail::propagate_features(g, points_.data(), nearest_, distance_scratch_);
+  const double inscribed2 = config_.inscribed_radius * config_.inscribed_radius;
+  const double inflation2 = config_.inflation_radius * config_.inflation_radius;
+  for (std::size_t c = 0; c < cells_.size(); ++c) {
+    if (cells_[c] == kLethal) continue;
+    const double d2 = distance_scratch_[c];
+    if (d2 <= inscribed2) {
+      cells_[c] = kInscribed;
+    } else if (d2 < inflation2) {
+      const double d = std::sqrt(d2);
+      cells_[c] = static_cast<std::uint8_t>((kInscribed - 1) * std::exp(-config_.cost_scaling * (d - config_.inscribed_radius)));
+    }
+  }
+}
+
+}  // namespace ddpnav

@@ -1,0 +1,170 @@
+#include "perception/occupancy_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "perception/scan_processing.hpp"
+
+namespace ddpnav {
+
+OccupancyGridConfig OccupancyGridConfig::from_config(const ConfigNode& section) {
+  OccupancyGridConfig c;
+  c.resolution = section.get_double("resolution", 0.01, 2.0);
+  c.width = section.get_double("width", 1.0, 500.0);
+  c.height = section.get_double("height", 1.0, 500.0);
+  c.max_ray_range = section.get_double("max_ray_range", 0.1, 100.0);
+  c.hit_log_odds = section.get_double("hit_log_odds", 0.01, 10.0);
+  c.miss_log_odds = section.get_double("miss_log_odds", -10.0, 0.0);
+  c.occupied_threshold = section.get_double("occupied_threshold", -10.0, 10.0);
+  c.min_log_odds = section.get_double("min_log_odds", -50.0, 0.0);
+  c.max_log_odds = section.get_double("max_log_odds", 0.0, 50.0);
+  if (c.occupied_threshold < c.min_log_odds || c.occupied_threshold >= c.max_log_odds)
+    throw ConfigError(section.file() + ": key '" + section.qualified("occupied_threshold") +
+                      "': must lie in [min_log_odds, max_log_odds)");
+  return c;
+}
+
+OccupancyGrid::OccupancyGrid(const OccupancyGridConfig& config) : config_(config) {
+  if (!(config.resolution > 0.0) || !std::isfinite(config.resolution) || !(config.width >= config.resolution) ||
+      !(config.height >= config.resolution) || !std::isfinite(config.width) || !std::isfinite(config.height) ||
+      !std::isfinite(config.origin.x) || !std::isfinite(config.origin.y) || !(config.max_ray_range > 0.0) ||
+      !(config.min_log_odds <= 0.0) || !(config.max_log_odds >= 0.0))
+    throw std::invalid_argument("OccupancyGrid: need finite resolution > 0, width/height >= resolution, max_ray_range > 0");
+  nx_ = static_cast<int>(std::ceil(config.width / config.resolution - 1e-9));
+  ny_ = static_cast<int>(std::ceil(config.height / config.resolution - 1e-9));
+  if (static_cast<double>(nx_) * ny_ > 64e6) throw std::invalid_argument("OccupancyGrid: grid too large");
+  const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  log_odds_.assign(cells, 0.0f);
+  hit_stamp_.assign(cells, 0);
+  miss_stamp_.assign(cells, 0);
+  beam_cells_.reserve(2048);
+}
+
+void OccupancyGrid::clear() {
+  std::fill(log_odds_.begin(), log_odds_.end(), 0.0f);
+  std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
+  std::fill(miss_stamp_.begin(), miss_stamp_.end(), 0u);
+  scan_id_ = 0;
+  ++revision_;
+}
+
+void OccupancyGrid::recenter(Vec2 center) {
+  config_.origin = {center.x - 0.5 * nx_ * config_.resolution, center.y - 0.5 * ny_ * config_.resolution};
+  clear();
+}
+
+bool OccupancyGrid::occupied(int ix, int iy) const {
+  return in_bounds(ix, iy) && log_odds_[index(ix, iy)] > config_.occupied_threshold;
+}
+
+bool OccupancyGrid::to_cell(Vec2 p, int& ix, int& iy) const {
+  const double fx = std::floor((p.x - config_.origin.x) / config_.resolution);
+  const double fy = std::floor((p.y - config_.origin.y) / config_.resolution);
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < nx_ && fy < ny_)) return false;  // also false for NaN
+  ix = static_cast<int>(fx);
+  iy = static_cast<int>(fy);
+  return true;
+}
+
+Vec2 OccupancyGrid::cell_center(int ix, int iy) const {
+  return {config_.origin.x + (ix + 0.5) * config_.resolution, config_.origin.y + (iy + 0.5) * config_.resolution};
+}
+
+void OccupancyGrid::trace_ray(int x0, int y0, int x1, int y1, bool skip_last) {
+  // Bresenham over cells; cells outside the grid are stepped over, not stopped at, so a laser
+  // that has left the grid still clears where its rays come back in.
+  const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
+  const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
+  int err = dx + dy;
+  int x = x0, y = y0;
+  const float miss = static_cast<float>(config_.miss_log_odds);
+  const float lo = static_cast<float>(config_.min_log_odds);
+  while (true) {
+    const bool last = x == x1 && y == y1;
+    if (last && skip_last) break;
+    if (in_bounds(x, y)) {
+      const std::size_t c = index(x, y);
+      if (hit_stamp_[c] != scan_id_ && miss_stamp_[c] != scan_id_) {
+        miss_stamp_[c] = scan_id_;
+        log_odds_[c] = std::max(lo, log_odds_[c] + miss);
+      }
+    }
+    if (last) break;
+    const int e2 = 2 * err;
+    if (e2 >= dy) {
+      err += dy;
+      x += sx;
+    }
+    if (e2 <= dx) {
+      err += dx;
+      y += sy;
+    }
+  }
+}
+
+void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose) {
+  validate_scan_fields(scan);
+  if (++scan_id_ == 0) {  // wrapped: stale stamps could collide with new ids
+    std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
+    std::fill(miss_stamp_.begin(), miss_stamp_.end(), 0u);
+    scan_id_ = 1;
+  }
+  ++revision_;
+  const Pose2 laser = base_pose.compose(scan.mount);
+  const double inv = 1.0 / config_.resolution;
+  auto cell_of = [&](double x, double y, int& ix, int& iy) {
+    ix = static_cast<int>(std::floor((x - config_.origin.x) * inv));
+    iy = static_cast<int>(std::floor((y - config_.origin.y) * inv));
+  };
+  int lx, ly;
+  cell_of(laser.x, laser.y, lx, ly);
+  const double clear_range = std::min(scan.range_max, config_.max_ray_range);
+  const std::size_t n = scan.ranges.size();
+  // The end of beam i and whether it is a hit; false return: the beam carries no information.
+  auto beam_end = [&](std::size_t i, int& ex, int& ey, bool& hit) {
+    const double r = scan.ranges[i];
+    if (std::isnan(r) || r < 0.0) return false;
+    double length;
+    if (r >= scan.range_max) {
+      length = clear_range;
+      hit = false;
+    } else if (r < scan.range_min) {
+      return false;
+    } else if (r > config_.max_ray_range) {
+      length = config_.max_ray_range;
+      hit = false;
+    } else {
+      length = r;
+      hit = true;
+    }
+    const double a = laser.yaw + scan.angle(i);
+    cell_of(laser.x + length * std::cos(a), laser.y + length * std::sin(a), ex, ey);
+    return true;
+  };
+  // Beam ends once per scan (the three passes below reuse them); kind 0 = ignored, 1 = clear only,
+  // 2 = hit. The scratch keeps its capacity, so this allocates only for a longer scan than before.
+  beam_cells_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    BeamCell& b = beam_cells_[i];
+    bool hit = false;
+    b.kind = beam_end(i, b.x, b.y, hit) ? (hit ? 2 : 1) : 0;
+  }
+  // Hits first, so that this scan's own rays cannot clear a cell it also saw as an obstacle.
+  for (const BeamCell& b : beam_cells_)
+    if (b.kind == 2 && in_bounds(b.x, b.y)) hit_stamp_[index(b.x, b.y)] = scan_id_;
+  for (const BeamCell& b : beam_cells_)
+    if (b.kind != 0) trace_ray(lx, ly, b.x, b.y, b.kind == 2);
+  const float hit_lo = static_cast<float>(config_.hit_log_odds);
+  const float hi = static_cast<float>(config_.max_log_odds);
+  for (const BeamCell& b : beam_cells_) {
+    if (b.kind != 2 || !in_bounds(b.x, b.y)) continue;
+    const std::size_t c = index(b.x, b.y);
+    if (hit_stamp_[c] != scan_id_) continue;  // already applied for this scan
+    hit_stamp_[c] = 0;
+    log_odds_[c] = std::min(hi, log_odds_[c] + hit_lo);
+  }
+}
+
+}  // namespace ddpnav
