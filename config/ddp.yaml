@@ -1,0 +1,150 @@
+# The standalone DDP navigation system (planner "ddp", src/planning/ddp_system_*.cpp).
+# Every value is range-checked when loaded (src/planning/ddp_system_config.cpp); the range of each
+# key is given in brackets. "paper code" = yuanjielu-64/barn_challenge_lu (notes/paper-code.md);
+# "ours" = chosen here and tuned on the BARN worlds (docs/DDP.md has the tuning log).
+# Speeds are fractions of the run's max speed (--max-speed), so one file serves 1.0, 1.5 and 2.0 m/s
+# (the paper's code edited C++ constants per speed instead).
+
+# Decremental schedule, paper code: T = 2.0 s, K = 20, p = 1.7 (intervals 0.0123 .. 0.167 s).
+# The number of footprint points checked per step, N_t = ceil(n (1 - (t/K)^p)), uses
+# robot.yaml footprint.points (n = 16).
+schedule:
+  type: decremental  # uniform | decremental | two_level
+  horizon: 2.0       # s, [0.01, 60]
+  steps: 20          # [1, 1000]
+  exponent: 1.7      # [0.1, 10]
+
+sampling:
+  # Per-step Gaussian jitter on the nominal (v, w), paper code (DDP.hpp linear/angular_stddev).
+  linear_stddev: 0.05   # m/s, [0, 2]
+  angular_stddev: 0.05  # rad/s, [0, 5]
+  # Dynamic window half-widths around the measured velocity, paper code (calc_dynamic_window).
+  window_linear: 1.0    # m/s, [0.01, 10]
+  window_angular: 1.25  # rad/s, [0.01, 20]
+  # Ours: sample 0 repeats the last command, sample 1 drives straight at the window's top speed
+  # (the paper's intended 5 % warm start never fired, notes §4.1).
+  warm_start: true
+
+selection:
+  best_count: 10       # N, paper code; [1, 1000]
+  temperature: 1.0     # lambda of exp(-(J - Jmin)/lambda) over normalised costs, paper code; [1e-6, 1e6]
+  rank_factor: true    # times ((N - k)/N)^2, paper code
+  # time_weighted_mean (paper code: sum_j u_j dt_j / T of each sequence) | first_step
+  command: time_weighted_mean
+
+costs:
+  # Obstacle term: sum over steps of 1/c - 1/influence for body clearance c < influence (ours; the
+  # paper's code used 4 - c + 1/c below 1 m and fixed penalties below 0.1 m).
+  obstacle_influence: 1.0  # m, [0.01, 5]
+  obstacle_floor: 0.02     # m: clearances below count as this, [0.001, 1]
+  # Min-max normalisation over the valid samples, as in the paper's code, but the range of each term
+  # is never taken below these (ours): in open space a 1 mm spread in the obstacle term must not
+  # weigh as much as a 1 m spread in goal distance.
+  normalization_floor:
+    goal: 0.2         # m, [0, 1e6]
+    obstacle: 2.0     # [0, 1e6]
+    path: 0.1         # m
+    progress: 0.2     # m
+    smoothness: 0.05  # squared fraction of the mode limits
+    heading: 0.05     # (1 - cos error)/2
+    angular: 0.2      # rad/s
+
+modes:
+  high_speed:
+    speed_fraction: 1.0            # of --max-speed, [0.05, 1]
+    # The paper's code adapts |w| <= 2 / 1.5 / 1.0 to the speed; a lateral acceleration bound
+    # |w| <= a/|v| does the same continuously (ours).
+    max_angular_velocity: 2.0      # rad/s, [0.1, 20]
+    max_lateral_acceleration: 3.0  # m/s^2, 0 = off, [0, 100]
+    samples: 600                   # paper code 800; [16, 20000]
+    margin: 0.05                   # m, paper code 0.15 (normal); [0, 0.5]
+    min_length: 0.3                # m, paper code 0.3; [0, 5]
+    lookahead: 0.0                 # m, 0 = the navigator's local goal (2 v_max + 1 m); [0, 20]
+    weights:                       # paper code (normal): goal 0.9, obs 0.3, ori 0.2; [0, 100]
+      goal: 0.9
+      obstacle: 0.3
+      path: 0.3
+      progress: 0.3
+      smoothness: 0.05
+      heading: 0.2
+      angular: 0.05
+  low_speed:
+    speed_fraction: 0.5            # paper code: LOW = v/2
+    max_angular_velocity: 2.5      # rad/s, paper code (low, adaptive 1.5 .. 2.5)
+    max_lateral_acceleration: 3.0
+    samples: 800                   # paper code 1080
+    margin: 0.03                   # m, paper code 0.03
+    min_length: 0.1                # m, paper code 0.1
+    lookahead: 1.75                # m, paper code LOW look-ahead 2 v + 0.25 at v = 0.75
+    weights:                       # paper code (low): goal 0.8, obs 0.2, ori 0.1
+      goal: 0.8
+      obstacle: 0.2
+      path: 0.3
+      progress: 0.3
+      smoothness: 0.05
+      heading: 0.1
+      angular: 0.05
+  recovery:
+    speed_fraction: 0.4            # paper code 0.8 m/s at v = 1.5 (fraction ~0.5)
+    min_linear_velocity: 0.0       # m/s, [-2, 0]; backing up is a separate, checked move
+    max_angular_velocity: 2.5
+    max_lateral_acceleration: 0.0
+    samples: 800
+    margin: 0.02                   # m, paper code 0.03
+    min_length: 0.1                # m, paper code 0.1
+    lookahead: 0.8                 # m, paper code 0.8 (recovery)
+    weights:
+      goal: 0.8
+      obstacle: 0.2
+      path: 0.3
+      progress: 0.3
+      smoothness: 0.0
+      heading: 0.1
+      angular: 0.0
+
+# Timed switches on the measured speed |v| (paper code, velocityCallback).
+transitions:
+  high_to_low_gain: 0.5      # high -> low when |v| < 0.5 v_max + 0.1 ...  [0, 1]
+  high_to_low_offset: 0.1    # m/s, [-1, 2]
+  high_to_low_time: 0.5      # ... for 0.5 s, [0, 10]
+  low_to_high_gain: 0.8      # low -> high when |v| >= 0.8 v_low + 0.1 (capped at 0.9 v_low) ...  [0, 1]
+  low_to_high_offset: 0.1    # m/s, [-1, 2]
+  low_to_high_time: 0.5      # ... for 0.5 s, [0, 10]
+  low_to_brake_speed: 0.15   # low -> brake when |v| < 0.15 m/s ...  [0, 2]
+  low_to_brake_time: 0.5     # ... for 0.5 s, [0, 10]
+  brake_stopped_speed: 0.05  # brake -> recovery once |v| < this (paper code 0.1), [0.001, 1]
+  brake_max_time: 1.0        # s, or after this long in any case (ours), [0.05, 10]
+
+recovery:
+  max_time: 6.0              # s: recovery always hands back to low speed after this (ours), [0.5, 60]
+  success_cycles: 5          # planned cycles that end recovery, paper code 5; [1, 1000]
+  path_lookahead: 1.0        # m along the path: the direction to turn toward, [0.1, 10]
+  aligned_heading: 0.3       # rad: beyond this heading error recovery turns in place (paper 0.2), [0.01, 3.14]
+  rotate_speed: 1.0          # rad/s, paper code |w| in [0.5, 1]; [0.05, 10]
+  rotate_flip_time: 2.5      # s of turning one way before trying the other (ours), [0.1, 30]
+  front_blocked_distance: 0.1  # m, paper code front_obs <= 0.1; [0, 1]
+  reverse_speed: 0.2         # m/s, paper code 0.1 .. 0.5; [0.01, 2]
+  reverse_time: 1.0          # s, [0.05, 10]
+  reverse_distance: 0.3      # m, [0.01, 5]
+  # The laser sees 270 degrees; points that fall behind it are remembered so that rotating and
+  # backing up are checked against them (ours).
+  memory_radius: 1.5         # m, [0.5, 5]
+  memory_fov_half_angle: 2.2 # rad (laser half FOV 2.356), [0, 3.14159]
+
+# Speed limit from the body clearance: full speed above full_speed_clearance, ramping down to
+# min_speed_fraction of the mode's max speed at min_speed_clearance (ours; the paper's code slows
+# through its low-speed mode only).
+slowdown:
+  min_speed_clearance: 0.1   # m, [0, 5]
+  full_speed_clearance: 0.6  # m, [0, 10]
+  min_speed_fraction: 0.4    # [0, 1]
+
+collision:
+  # Footprint points are skipped when the whole-body circle already proves this clearance (m).
+  exact_check_distance: 0.5  # [0, 10]
+  # A robot already inside its margin may still move if it keeps its clearance minus this (m).
+  escape_tolerance: 0.02     # [0, 0.5]
+
+# Wall-clock budget per cycle (ms); 0 = off: the fixed sample counts above are used, so a
+# simulation is reproducible. On a robot, set e.g. 20: the sample count is cut to what fits.
+compute_budget_ms: 0.0       # [0, 1000]

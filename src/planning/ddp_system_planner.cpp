@@ -1,0 +1,697 @@
+#include "planning/ddp_system_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace ddpnav {
+namespace {
+
+constexpr double kPathSpacing = 0.1;      // m between resampled local-path points
+constexpr std::size_t kPathCapacity = 256; // 25.6 m of local path
+constexpr std::size_t kMemoryCapacity = 2048;
+constexpr double kMemorySpacing = 0.05;   // m: scan points closer than this to the last kept are skipped
+constexpr int kValidationRows = 3;
+constexpr double kRotationStep = 0.1;     // rad between checked poses of an in-place rotation
+constexpr double kRotationLookahead = 0.6;  // rad of rotation that must be clear before turning
+constexpr double kReverseStep = 0.05;     // m between checked poses of a back-up
+constexpr int kMinBudgetSamples = 32;     // a compute budget never cuts sampling below this
+
+bool finite(double v) { return std::isfinite(v); }
+
+double ramp(double x, double lo, double hi) {
+  if (hi <= lo) return x >= hi ? 1.0 : 0.0;
+  return std::clamp((x - lo) / (hi - lo), 0.0, 1.0);
+}
+
+}  // namespace
+
+DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerOptions& options)
+    : config_(config),
+      options_(options),
+      v_max_(std::min(options.max_speed, options.robot.limits.max_linear_velocity)),
+      model_(options.robot.limits),
+      engine_(model_, FidelitySchedule::from_config(config.schedule, options.robot.footprint_points)),
+      modes_(config.transitions, {}, config.recovery.max_time),
+      rng_(options.seed) {
+  if (!finite(options.max_speed) || options.max_speed <= 0.0)
+    throw std::invalid_argument("ddp: max_speed must be finite and > 0, got " + std::to_string(options.max_speed));
+  const VelocityLimits& lim = options.robot.limits;
+  auto setup = [&](ModeSetup& m, const DdpModeParameters& p) {
+    m.params = p;
+    m.v_max = std::max(p.speed_fraction * v_max_, 0.0);
+    m.v_min = std::clamp(p.min_linear_velocity, lim.min_linear_velocity, 0.0);
+    m.w_max = std::min(p.max_angular_velocity, lim.max_angular_velocity);
+    CollisionCheckConfig cc;
+    cc.margin = p.margin;
+    cc.exact_check_distance = config.exact_check_distance;
+    cc.escape_tolerance = config.escape_tolerance;
+    m.checker = std::make_unique<FootprintCollisionChecker>(options.robot.footprint, options.robot.footprint_points, cc);
+  };
+  setup(high_, config.high_speed);
+  setup(low_, config.low_speed);
+  setup(recovery_, config.recovery_mode);
+  modes_ = DdpModeMachine(config.transitions, DdpModeThresholds::resolve(config.transitions, v_max_, low_.v_max),
+                          config.recovery.max_time);
+
+  const int K = engine_.steps();
+  const int capacity = std::max({high_.params.samples, low_.params.samples, recovery_.params.samples});
+  batch_.allocate(capacity, K);
+  check_batch_.allocate(kValidationRows, K);
+  noise_.assign(static_cast<std::size_t>(capacity) * static_cast<std::size_t>(K) * 2, 0.0f);
+  for (auto* v : {&nominal_v_, &nominal_w_, &mean_v_, &mean_w_, &total_cost_}) v->assign(static_cast<std::size_t>(capacity), 0.0);
+  raw_cost_.assign(static_cast<std::size_t>(capacity), DdpCostVector{});
+  valid_index_.reserve(static_cast<std::size_t>(capacity));
+  dt_.resize(static_cast<std::size_t>(K));
+  for (int t = 0; t < K; ++t) dt_[static_cast<std::size_t>(t)] = engine_.schedule().step(t).interval;
+  last_quarter_begin_ = std::min(K - 1, (3 * K) / 4);
+  for (int q = 1; q <= 4; ++q) {
+    const int t = std::max(0, (q * K) / 4 - 1);
+    if (checkpoints_.empty() || checkpoints_.back() != t) checkpoints_.push_back(t);
+  }
+  path_.reserve(kPathCapacity);
+  memory_.reserve(kMemoryCapacity);
+  memory_scratch_.reserve(kMemoryCapacity);
+  reset();
+}
+
+double DdpSystemPlanner::mode_max_speed(DdpMode mode) const {
+  switch (mode) {
+    case DdpMode::high_speed: return high_.v_max;
+    case DdpMode::low_speed: return low_.v_max;
+    case DdpMode::recovery: return recovery_.v_max;
+    case DdpMode::brake: return 0.0;
+  }
+  return 0.0;
+}
+
+void DdpSystemPlanner::reset() {
+  modes_.reset();
+  rng_.seed(options_.seed);
+  recovery_state_ = {};
+  last_command_ = {};
+  have_stamp_ = false;
+  last_stamp_ = 0.0;
+  last_mode_ = DdpMode::high_speed;
+  memory_.clear();
+  path_.clear();
+  path_valid_ = false;
+}
+
+double DdpSystemPlanner::speed_cap(const ModeSetup& mode, double body_clearance) const {
+  const auto& s = config_.slowdown;
+  const double f = ramp(body_clearance, s.min_speed_clearance, s.full_speed_clearance);
+  return mode.v_max * (s.min_speed_fraction + (1.0 - s.min_speed_fraction) * f);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Local path and obstacle memory
+
+void DdpSystemPlanner::update_local_path(const PlanningRequest& request, Vec2 robot) {
+  path_.clear();
+  path_valid_ = false;
+  if (request.global_path == nullptr || request.global_path->empty()) return;
+  const std::vector<Vec2>& gp = *request.global_path;
+  for (const Vec2& p : gp)
+    if (!finite(p.x) || !finite(p.y)) return;
+  // Nearest point of the polyline to the robot: the path may start behind it.
+  std::size_t seg = 0;
+  Vec2 foot = gp.front();
+  double best = distance(robot, foot);
+  for (std::size_t i = 0; i + 1 < gp.size(); ++i) {
+    const Vec2 q = closest_point_on_segment(robot, gp[i], gp[i + 1]);
+    const double d = distance(robot, q);
+    if (d < best) {
+      best = d;
+      seg = i;
+      foot = q;
+    }
+  }
+  const double max_length = std::max(v_max_ * engine_.schedule().horizon() * 1.2 + 1.0,
+                                     std::max({high_.params.lookahead, low_.params.lookahead, recovery_.params.lookahead,
+                                               config_.recovery.path_lookahead}) + 0.5);
+  path_.push_back(foot);
+  double need = kPathSpacing;  // distance still to walk before the next sample
+  Vec2 from = foot;
+  for (std::size_t i = seg + 1; i < gp.size() && path_.size() < kPathCapacity; ++i) {
+    const Vec2 to = gp[i];
+    double len = distance(from, to);
+    while (len >= need && path_.size() < kPathCapacity) {
+      from = from + (to - from) * (need / len);
+      path_.push_back(from);
+      len -= need;
+      need = kPathSpacing;
+      if (static_cast<double>(path_.size() - 1) * kPathSpacing >= max_length) {
+        path_valid_ = path_.size() >= 2;
+        return;
+      }
+    }
+    need -= len;
+    from = to;
+  }
+  if (path_.size() < kPathCapacity && distance(path_.back(), gp.back()) > 1e-6) path_.push_back(gp.back());
+  path_valid_ = path_.size() >= 2;
+}
+
+Vec2 DdpSystemPlanner::path_point_at(double arc_length, Vec2 fallback) const {
+  if (!path_valid_) return fallback;
+  const auto i = static_cast<std::size_t>(std::clamp(arc_length / kPathSpacing, 0.0, static_cast<double>(path_.size() - 1)));
+  return path_[i];
+}
+
+void DdpSystemPlanner::project_on_path(Vec2 p, double& dist, double& arc) const {
+  std::size_t best_i = 0;
+  double best = std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < path_.size(); ++i) {
+    const double d = (path_[i] - p).squared_norm();
+    if (d < best) {
+      best = d;
+      best_i = i;
+    }
+  }
+  dist = std::sqrt(best);
+  arc = static_cast<double>(best_i) * kPathSpacing;
+  // Refine on the neighbouring segments so that progress is not quantised to the spacing.
+  for (int side = -1; side <= 1; side += 2) {
+    const long j = static_cast<long>(best_i) + side;
+    if (j < 0 || j >= static_cast<long>(path_.size())) continue;
+    const Vec2 a = path_[std::min(best_i, static_cast<std::size_t>(j))];
+    const Vec2 b = path_[std::max(best_i, static_cast<std::size_t>(j))];
+    const Vec2 q = closest_point_on_segment(p, a, b);
+    const double d = distance(p, q);
+    if (d < dist) {
+      dist = d;
+      arc = static_cast<double>(std::min(best_i, static_cast<std::size_t>(j))) * kPathSpacing + distance(a, q);
+    }
+  }
+}
+
+void DdpSystemPlanner::update_memory(const PlanningRequest& request, const Pose2& pose) {
+  const double r2 = config_.recovery.memory_radius * config_.recovery.memory_radius;
+  const Pose2 laser = pose.compose(options_.robot.laser_mount);
+  // Points the laser sees now come back with this scan; only those behind it must be remembered.
+  const double blind_from = config_.recovery.memory_fov_half_angle;
+  memory_scratch_.clear();
+  for (const Vec2& p : memory_) {
+    if ((p - pose.position()).squared_norm() > r2) continue;
+    const Vec2 l = laser.inverse_transform(p);
+    if (std::abs(std::atan2(l.y, l.x)) < blind_from) continue;
+    memory_scratch_.push_back(p);
+  }
+  memory_.swap(memory_scratch_);
+  if (request.obstacle_points == nullptr) return;
+  Vec2 last{std::numeric_limits<double>::max(), 0.0};
+  for (const Vec2& p : *request.obstacle_points) {
+    if (memory_.size() >= kMemoryCapacity) break;
+    if (!finite(p.x) || !finite(p.y)) continue;
+    if ((p - pose.position()).squared_norm() > r2) continue;
+    if ((p - last).squared_norm() < kMemorySpacing * kMemorySpacing) continue;
+    memory_.push_back(p);
+    last = p;
+  }
+}
+
+double DdpSystemPlanner::memory_clearance(const Pose2& pose) const {
+  double best = std::numeric_limits<double>::max();
+  const double reach = options_.robot.footprint.circumscribed_radius() + 1.0;
+  for (const Vec2& p : memory_) {
+    if ((p - pose.position()).squared_norm() > reach * reach) continue;
+    best = std::min(best, distance_to_rectangle(p, pose, options_.robot.footprint));
+  }
+  return best;
+}
+
+bool DdpSystemPlanner::poses_clear(const DistanceField& field, const FootprintCollisionChecker& checker,
+                                   const Pose2* poses, int count, double required) const {
+  const int n = checker.footprint_points();
+  PoseClearance prev = checker.pose_clearance(field, poses[0].x, poses[0].y, poses[0].yaw, n);
+  prev.body = std::min(prev.body, memory_clearance(poses[0]));
+  for (int i = 1; i < count; ++i) {
+    PoseClearance here = checker.pose_clearance(field, poses[i].x, poses[i].y, poses[i].yaw, n);
+    const double mem = memory_clearance(poses[i]);
+    here.body = std::min(here.body, mem);
+    // The circle bound would ignore remembered points; fold them into the centre clearance too.
+    here.centre = std::min(here.centre, mem + checker.circumscribed_radius());
+    const double seg = checker.segment_clearance(prev, here, distance(poses[i - 1].position(), poses[i].position()),
+                                                 poses[i].yaw - poses[i - 1].yaw);
+    if (seg < required) return false;
+    prev = here;
+  }
+  return true;
+}
+
+bool DdpSystemPlanner::rotation_clear(const DistanceField& field, const Start& start, int direction) const {
+  constexpr int kPoses = static_cast<int>(kRotationLookahead / kRotationStep) + 1;
+  Pose2 poses[kPoses + 1];
+  for (int i = 0; i <= kPoses; ++i) poses[i] = {start.x, start.y, start.yaw + direction * kRotationStep * i};
+  const auto& checker = *recovery_.checker;
+  return poses_clear(field, checker, poses, kPoses + 1, checker.required_clearance(start.body_clearance));
+}
+
+bool DdpSystemPlanner::reverse_clear(const DistanceField& field, const Start& start) const {
+  const int count = static_cast<int>(std::ceil(config_.recovery.reverse_distance / kReverseStep)) + 1;
+  constexpr int kMax = 64;
+  Pose2 poses[kMax];
+  const int n = std::min(count, kMax);
+  const double c = std::cos(start.yaw), s = std::sin(start.yaw);
+  for (int i = 0; i < n; ++i) poses[i] = {start.x - c * kReverseStep * i, start.y - s * kReverseStep * i, start.yaw};
+  const auto& checker = *recovery_.checker;
+  return poses_clear(field, checker, poses, n, checker.required_clearance(start.body_clearance));
+}
+
+double DdpSystemPlanner::front_clearance(const DistanceField& field, const Start& start) const {
+  const Pose2 pose{start.x, start.y, start.yaw};
+  const double hl = options_.robot.footprint.half_length();
+  double best = std::numeric_limits<double>::max();
+  for (const Vec2& p : recovery_.checker->points()) {
+    if (p.x < hl - 1e-9) continue;
+    best = std::min(best, field.clearance(pose.transform(p)));
+  }
+  return best;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sampling
+
+DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSetup& mode, const Start& start, Vec2 goal,
+                                                                    const DistanceField& field,
+                                                                    PlanDiagnostics& diagnostics) {
+  SampleOutcome out;
+  const int K = engine_.steps();
+  const double horizon = engine_.schedule().horizon();
+  int S = std::min(mode.params.samples, batch_.capacity());
+  if (config_.compute_budget_ms > 0.0 && sample_time_ms_ > 0.0) {
+    const int affordable = static_cast<int>(0.9 * config_.compute_budget_ms / sample_time_ms_);
+    S = std::clamp(affordable, std::min(S, kMinBudgetSamples), S);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+
+  // Dynamic window around the measured velocity, inside the mode's limits and the clearance speed cap.
+  const auto& sp = config_.sampling;
+  const double v_top = std::max(std::min(mode.v_max, speed_cap(mode, start.body_clearance)), mode.v_min);
+  const double v_lo = std::clamp(start.v - sp.window_linear, mode.v_min, v_top);
+  const double v_hi = std::clamp(start.v + sp.window_linear, mode.v_min, v_top);
+  const double w_lo = std::clamp(start.w - sp.window_angular, -mode.w_max, mode.w_max);
+  const double w_hi = std::clamp(start.w + sp.window_angular, -mode.w_max, mode.w_max);
+  const double a_lat = mode.params.max_lateral_acceleration;
+  auto w_bound = [&](double v) {
+    return a_lat > 0.0 ? std::min(mode.w_max, a_lat / std::max(std::abs(v), 1e-3)) : mode.w_max;
+  };
+
+  rng_.fill_normal(noise_.data(), static_cast<std::size_t>(S) * static_cast<std::size_t>(K) * 2);
+  for (int s = 0; s < S; ++s) {
+    double v, w;
+    bool noisy = true;
+    if (sp.warm_start && s == 0) {
+      v = std::clamp(last_command_.linear, v_lo, v_hi);
+      w = std::clamp(last_command_.angular, w_lo, w_hi);
+      noisy = false;
+    } else if (sp.warm_start && s == 1) {
+      v = v_hi;
+      w = std::clamp(0.0, w_lo, w_hi);
+      noisy = false;
+    } else {
+      v = v_lo + (v_hi - v_lo) * rng_.uniform();
+      w = w_lo + (w_hi - w_lo) * rng_.uniform();
+    }
+    const double wb = w_bound(v);
+    w = std::clamp(w, -wb, wb);
+    nominal_v_[static_cast<std::size_t>(s)] = v;
+    nominal_w_[static_cast<std::size_t>(s)] = w;
+    const float* n = noise_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(K) * 2;
+    double sum_v = 0.0, sum_w = 0.0;
+    for (int t = 0; t < K; ++t) {
+      double vt = v, wt = w;
+      if (noisy) {
+        vt = std::clamp(v + sp.linear_stddev * n[2 * t], mode.v_min, v_top);
+        wt = std::clamp(w + sp.angular_stddev * n[2 * t + 1], -wb, wb);
+      }
+      batch_.v_cmd(s, t) = static_cast<float>(vt);
+      batch_.w_cmd(s, t) = static_cast<float>(wt);
+      sum_v += vt * dt_[static_cast<std::size_t>(t)];
+      sum_w += wt * dt_[static_cast<std::size_t>(t)];
+    }
+    mean_v_[static_cast<std::size_t>(s)] = sum_v / horizon;
+    mean_w_[static_cast<std::size_t>(s)] = sum_w / horizon;
+  }
+
+  batch_.set_samples(S);
+  const RolloutStart rs{start.x, start.y, start.yaw, start.v, start.w, 0.0};
+  engine_.propagate(rs, batch_);
+  engine_.check_collisions(*mode.checker, field, rs, batch_);
+  out.evaluated = S;
+
+  // Raw cost terms of the collision-free samples that travel far enough.
+  const auto& cp = config_.costs;
+  const double inv_influence = 1.0 / cp.obstacle_influence;
+  const int quarter = K - last_quarter_begin_;
+  valid_index_.clear();
+  for (int s = 0; s < S; ++s) {
+    if (!batch_.valid(s)) continue;
+    double length = 0.0, angular = 0.0, obstacle = 0.0;
+    for (int t = 0; t < K; ++t) {
+      const double dt = dt_[static_cast<std::size_t>(t)];
+      length += std::abs(batch_.v(s, t)) * dt;
+      angular += std::abs(batch_.w(s, t)) * dt;
+      const double c = std::max(static_cast<double>(batch_.clearance(s, t)), cp.obstacle_floor);
+      if (c < cp.obstacle_influence) obstacle += 1.0 / c - inv_influence;
+    }
+    if (length < mode.params.min_length) continue;
+    double goal_cost = 0.0, heading = 0.0;
+    for (int t = last_quarter_begin_; t < K; ++t) {
+      const double dx = goal.x - batch_.x(s, t), dy = goal.y - batch_.y(s, t);
+      const double d = std::hypot(dx, dy);
+      goal_cost += d;
+      // 1 - cos of the bearing error: monotone in |error| and free of atan2.
+      if (d > 1e-3) heading += 0.5 * (1.0 - (batch_.cos_yaw(s, t) * dx + batch_.sin_yaw(s, t) * dy) / d);
+    }
+    double path_cost = 0.0, progress = 0.0;
+    if (path_valid_) {
+      for (int t : checkpoints_) {
+        double d, arc;
+        project_on_path({batch_.x(s, t), batch_.y(s, t)}, d, arc);
+        path_cost += d;
+        if (t == K - 1) progress = -arc;
+      }
+      path_cost /= static_cast<double>(checkpoints_.size());
+    }
+    const double dv = (nominal_v_[static_cast<std::size_t>(s)] - last_command_.linear) / std::max(mode.v_max, 0.1);
+    const double dw = (nominal_w_[static_cast<std::size_t>(s)] - last_command_.angular) / std::max(mode.w_max, 0.1);
+    DdpCostVector& c = raw_cost_[static_cast<std::size_t>(s)];
+    c[static_cast<int>(DdpCostTerm::goal)] = goal_cost / quarter;
+    c[static_cast<int>(DdpCostTerm::obstacle)] = obstacle;
+    c[static_cast<int>(DdpCostTerm::path)] = path_cost;
+    c[static_cast<int>(DdpCostTerm::progress)] = progress;
+    c[static_cast<int>(DdpCostTerm::smoothness)] = dv * dv + dw * dw;
+    c[static_cast<int>(DdpCostTerm::heading)] = heading / quarter;
+    c[static_cast<int>(DdpCostTerm::angular)] = angular / horizon;
+    valid_index_.push_back(s);
+  }
+  out.valid = static_cast<int>(valid_index_.size());
+
+  // Min-max normalisation over the valid samples (with a floor on the range per term), weighted sum.
+  DdpCostVector lo, range;
+  lo.fill(std::numeric_limits<double>::max());
+  DdpCostVector hi;
+  hi.fill(std::numeric_limits<double>::lowest());
+  for (int s : valid_index_)
+    for (int i = 0; i < kDdpCostTerms; ++i) {
+      lo[i] = std::min(lo[i], raw_cost_[static_cast<std::size_t>(s)][i]);
+      hi[i] = std::max(hi[i], raw_cost_[static_cast<std::size_t>(s)][i]);
+    }
+  const DdpCostVector& weight = mode.params.weights;
+  for (int i = 0; i < kDdpCostTerms; ++i) range[i] = std::max(hi[i] - lo[i], cp.normalization_floor[i]);
+  auto term = [&](int s, int i) {
+    return range[i] > 0.0 ? weight[i] * (raw_cost_[static_cast<std::size_t>(s)][i] - lo[i]) / range[i] : 0.0;
+  };
+  for (int s : valid_index_) {
+    double j = 0.0;
+    for (int i = 0; i < kDdpCostTerms; ++i) j += term(s, i);
+    total_cost_[static_cast<std::size_t>(s)] = j;
+  }
+
+  if (diagnostics.rollouts != nullptr) {
+    auto& r = *diagnostics.rollouts;
+    r.resize(static_cast<std::size_t>(S));
+    for (int s = 0; s < S; ++s) {
+      auto& sample = r[static_cast<std::size_t>(s)];
+      sample.poses.resize(static_cast<std::size_t>(K) + 1);
+      sample.poses[0] = {start.x, start.y, start.yaw};
+      for (int t = 0; t < K; ++t) sample.poses[static_cast<std::size_t>(t) + 1] = {batch_.x(s, t), batch_.y(s, t), batch_.yaw(s, t)};
+      sample.valid = false;
+      sample.cost = 0.0;
+    }
+    for (int s : valid_index_) {
+      r[static_cast<std::size_t>(s)].valid = true;
+      r[static_cast<std::size_t>(s)].cost = total_cost_[static_cast<std::size_t>(s)];
+    }
+  }
+
+  if (!valid_index_.empty()) {
+    // The N best, weighted by exp(-(J - Jmin) / lambda), optionally times the paper's rank factor.
+    const int N = std::min<int>(config_.selection.best_count, static_cast<int>(valid_index_.size()));
+    std::partial_sort(valid_index_.begin(), valid_index_.begin() + N, valid_index_.end(), [&](int a, int b) {
+      const double ja = total_cost_[static_cast<std::size_t>(a)], jb = total_cost_[static_cast<std::size_t>(b)];
+      return ja < jb || (ja == jb && a < b);
+    });
+    const int best = valid_index_[0];
+    const double j_min = total_cost_[static_cast<std::size_t>(best)];
+    double wsum = 0.0, v_avg = 0.0, w_avg = 0.0;
+    for (int k = 0; k < N; ++k) {
+      const int s = valid_index_[static_cast<std::size_t>(k)];
+      double wk = std::exp(-(total_cost_[static_cast<std::size_t>(s)] - j_min) / config_.selection.temperature);
+      if (config_.selection.rank_factor) {
+        const double r = static_cast<double>(N - k) / N;
+        wk *= r * r;
+      }
+      const double vs = config_.selection.time_weighted_command ? mean_v_[static_cast<std::size_t>(s)] : batch_.v_cmd(s, 0);
+      const double ws = config_.selection.time_weighted_command ? mean_w_[static_cast<std::size_t>(s)] : batch_.w_cmd(s, 0);
+      wsum += wk;
+      v_avg += wk * vs;
+      w_avg += wk * ws;
+    }
+    v_avg /= wsum;
+    w_avg /= wsum;
+    const double best_v = config_.selection.time_weighted_command ? mean_v_[static_cast<std::size_t>(best)] : batch_.v_cmd(best, 0);
+    const double best_w = config_.selection.time_weighted_command ? mean_w_[static_cast<std::size_t>(best)] : batch_.w_cmd(best, 0);
+
+    // An average of safe rollouts need not be safe (two ways round an obstacle): re-verify the
+    // averaged command, then the best sample's own command, then the best sample itself.
+    check_batch_.set_samples(kValidationRows);
+    for (int t = 0; t < K; ++t) {
+      check_batch_.v_cmd(0, t) = static_cast<float>(v_avg);
+      check_batch_.w_cmd(0, t) = static_cast<float>(w_avg);
+      check_batch_.v_cmd(1, t) = static_cast<float>(best_v);
+      check_batch_.w_cmd(1, t) = static_cast<float>(best_w);
+      check_batch_.v_cmd(2, t) = batch_.v_cmd(best, t);
+      check_batch_.w_cmd(2, t) = batch_.w_cmd(best, t);
+    }
+    engine_.propagate(rs, check_batch_);
+    engine_.check_collisions(*mode.checker, field, rs, check_batch_);
+    int chosen = -1;
+    for (int row = 0; row < kValidationRows && chosen < 0; ++row) {
+      if (!check_batch_.valid(row)) continue;
+      if (!memory_.empty()) {
+        // The field knows only the current scan; remembered points cover the laser's blind rear.
+        const double required = std::min(mode.params.margin, start.memory_clearance - config_.escape_tolerance);
+        bool clear = true;
+        for (int t = 0; t < K && clear; ++t)
+          clear = memory_clearance({check_batch_.x(row, t), check_batch_.y(row, t), check_batch_.yaw(row, t)}) >= required;
+        if (!clear) continue;
+      }
+      chosen = row;
+    }
+    if (chosen >= 0) {
+      out.found = true;
+      if (chosen == 0) out.command = {v_avg, w_avg};
+      else if (chosen == 1) out.command = {best_v, best_w};
+      else out.command = {batch_.v_cmd(best, 0), batch_.w_cmd(best, 0)};
+      out.best_cost = j_min;
+      for (int i = 0; i < kDdpCostTerms; ++i) out.best_terms[i] = term(best, i);
+      diagnostics.chosen.resize(static_cast<std::size_t>(K) + 1);
+      diagnostics.chosen[0] = {start.x, start.y, start.yaw};
+      for (int t = 0; t < K; ++t)
+        diagnostics.chosen[static_cast<std::size_t>(t) + 1] = {check_batch_.x(chosen, t), check_batch_.y(chosen, t),
+                                                               check_batch_.yaw(chosen, t)};
+    } else {
+      out.valid = 0;
+    }
+  }
+
+  const double elapsed = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (S > 0) sample_time_ms_ = elapsed / S;
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Recovery
+
+VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, const DistanceField& field, double dt,
+                                               PlanDiagnostics& diagnostics) {
+  RecoveryState& rs = recovery_state_;
+  const auto& rp = config_.recovery;
+  rs.elapsed += dt;
+
+  if (rs.reversing) {
+    rs.reverse_time += dt;
+    const bool done = rs.reverse_time >= rp.reverse_time ||
+                      distance(rs.reverse_start, {start.x, start.y}) >= rp.reverse_distance || !reverse_clear(field, start);
+    if (!done) return {-rp.reverse_speed, 0.0};
+    rs.reversing = false;
+    rs.rotate_time = 0.0;
+  }
+
+  const Vec2 target = path_point_at(rp.path_lookahead, goal);
+  const double heading_error = wrap_angle(std::atan2(target.y - start.y, target.x - start.x) - start.yaw);
+  auto start_reverse = [&]() -> bool {
+    if (!reverse_clear(field, start)) return false;
+    rs.reversing = true;
+    rs.reverse_time = 0.0;
+    rs.reverse_start = {start.x, start.y};
+    return true;
+  };
+  auto rotate = [&]() -> bool {
+    if (rs.direction == 0) rs.direction = heading_error >= 0.0 ? 1 : -1;
+    rs.rotate_time += dt;
+    if (rs.rotate_time >= rp.rotate_flip_time) {
+      rs.direction = -rs.direction;
+      rs.rotate_time = 0.0;
+    }
+    if (!rotation_clear(field, start, rs.direction)) {
+      if (!rotation_clear(field, start, -rs.direction)) return false;
+      rs.direction = -rs.direction;
+      rs.rotate_time = 0.0;
+    }
+    return true;
+  };
+
+  const bool blocked = front_clearance(field, start) < rp.front_blocked_distance;
+  if (blocked && start_reverse()) return {-rp.reverse_speed, 0.0};
+
+  if (std::abs(heading_error) > rp.aligned_heading) {
+    if (rotate()) return {0.0, rs.direction * rp.rotate_speed};
+    if (start_reverse()) return {-rp.reverse_speed, 0.0};
+  } else {
+    rs.direction = 0;
+    rs.rotate_time = 0.0;
+  }
+
+  const SampleOutcome o = sample_and_select(recovery_, start, goal, field, diagnostics);
+  record(o, diagnostics);
+  if (o.found) {
+    if (++rs.successes >= rp.success_cycles) modes_.force(DdpMode::low_speed);
+    return o.command;
+  }
+  rs.successes = 0;
+  if (start_reverse()) return {-rp.reverse_speed, 0.0};
+  if (rotate()) return {0.0, rs.direction * rp.rotate_speed};
+  diagnostics.fallback = true;
+  return {0.0, 0.0};
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void DdpSystemPlanner::record(const SampleOutcome& o, PlanDiagnostics& diagnostics) const {
+  diagnostics.samples_evaluated += o.evaluated;
+  diagnostics.samples_valid = o.valid;
+  if (!o.found) return;
+  diagnostics.best_cost = o.best_cost;
+  diagnostics.best_cost_terms.clear();
+  for (int i = 0; i < kDdpCostTerms; ++i)
+    diagnostics.best_cost_terms.emplace_back(ddp_cost_term_name(static_cast<DdpCostTerm>(i)), o.best_terms[i]);
+}
+
+void DdpSystemPlanner::fill_chosen_constant(const Start& start, VelocityCommand command,
+                                            PlanDiagnostics& diagnostics) const {
+  // Predicted motion of a fixed command over the horizon (brake, rotate, back up).
+  MotionState s;
+  s.x = start.x;
+  s.y = start.y;
+  s.yaw = start.yaw;
+  s.v = start.v;
+  s.w = start.w;
+  const int K = engine_.steps();
+  diagnostics.chosen.resize(static_cast<std::size_t>(K) + 1);
+  diagnostics.chosen[0] = s.pose();
+  for (int t = 0; t < K; ++t) {
+    model_.step(s, {command.linear, command.angular}, dt_[static_cast<std::size_t>(t)], true);
+    diagnostics.chosen[static_cast<std::size_t>(t) + 1] = s.pose();
+  }
+}
+
+VelocityCommand DdpSystemPlanner::finish(VelocityCommand c, PlanDiagnostics& diagnostics, bool fallback) {
+  const VelocityLimits& lim = options_.robot.limits;
+  if (!finite(c.linear) || !finite(c.angular)) {
+    c = {0.0, 0.0};
+    fallback = true;
+  }
+  c.linear = std::clamp(c.linear, std::max(lim.min_linear_velocity, -v_max_), v_max_);
+  c.angular = std::clamp(c.angular, -lim.max_angular_velocity, lim.max_angular_velocity);
+  diagnostics.fallback = diagnostics.fallback || fallback;
+  diagnostics.mode = to_string(modes_.mode());
+  last_command_ = c;
+  last_mode_ = modes_.mode();
+  return c;
+}
+
+VelocityCommand DdpSystemPlanner::plan(const PlanningRequest& request, PlanDiagnostics& diagnostics) {
+  diagnostics.samples_evaluated = 0;
+  diagnostics.samples_valid = 0;
+  diagnostics.best_cost = 0.0;
+  diagnostics.best_cost_terms.clear();
+  diagnostics.fallback = false;
+  diagnostics.chosen.clear();
+  if (diagnostics.rollouts != nullptr) diagnostics.rollouts->resize(0);
+
+  if (request.odometry == nullptr || request.distance_field == nullptr) return finish({0.0, 0.0}, diagnostics, true);
+  const Odometry& odom = *request.odometry;
+  if (!finite(odom.pose.x) || !finite(odom.pose.y) || !finite(odom.pose.yaw) || !finite(odom.linear_velocity) ||
+      !finite(odom.angular_velocity))
+    return finish({0.0, 0.0}, diagnostics, true);
+
+  double dt = finite(request.time_step) && request.time_step > 0.0 ? request.time_step : 0.05;
+  if (have_stamp_ && finite(odom.stamp) && odom.stamp > last_stamp_) dt = std::min(odom.stamp - last_stamp_, 1.0);
+  if (finite(odom.stamp)) {
+    last_stamp_ = odom.stamp;
+    have_stamp_ = true;
+  }
+
+  const DistanceField& field = *request.distance_field;
+  Start start;
+  start.x = odom.pose.x;
+  start.y = odom.pose.y;
+  start.yaw = odom.pose.yaw;
+  start.v = odom.linear_velocity;
+  start.w = odom.angular_velocity;
+  start.body_clearance =
+      high_.checker->pose_clearance(field, start.x, start.y, start.yaw, high_.checker->footprint_points()).body;
+  update_memory(request, odom.pose);
+  start.memory_clearance = memory_clearance(odom.pose);
+  update_local_path(request, {start.x, start.y});
+
+  Vec2 local_goal = request.local_goal;
+  if (!finite(local_goal.x) || !finite(local_goal.y)) local_goal = request.global_goal;
+  if (!finite(local_goal.x) || !finite(local_goal.y)) return finish({0.0, 0.0}, diagnostics, true);
+
+  const DdpMode mode = modes_.update(start.v, dt);
+  if (mode == DdpMode::recovery && last_mode_ != DdpMode::recovery) recovery_state_ = {};
+  auto goal_for = [&](const ModeSetup& m) {
+    return m.params.lookahead > 0.0 ? path_point_at(m.params.lookahead, local_goal) : local_goal;
+  };
+
+  switch (mode) {
+    case DdpMode::high_speed: {
+      const SampleOutcome o = sample_and_select(high_, start, goal_for(high_), field, diagnostics);
+      record(o, diagnostics);
+      if (o.found) return finish(o.command, diagnostics, false);
+      modes_.force(DdpMode::low_speed);
+      [[fallthrough]];
+    }
+    case DdpMode::low_speed: {
+      const SampleOutcome o = sample_and_select(low_, start, goal_for(low_), field, diagnostics);
+      record(o, diagnostics);
+      if (o.found) return finish(o.command, diagnostics, false);
+      modes_.force(DdpMode::brake);
+      fill_chosen_constant(start, {0.0, 0.0}, diagnostics);
+      return finish({0.0, 0.0}, diagnostics, true);
+    }
+    case DdpMode::brake:
+      fill_chosen_constant(start, {0.0, 0.0}, diagnostics);
+      return finish({0.0, 0.0}, diagnostics, false);
+    case DdpMode::recovery: {
+      const VelocityCommand c = run_recovery(start, goal_for(recovery_), field, dt, diagnostics);
+      if (diagnostics.chosen.empty()) fill_chosen_constant(start, c, diagnostics);
+      return finish(c, diagnostics, false);
+    }
+  }
+  return finish({0.0, 0.0}, diagnostics, true);
+}
+
+std::unique_ptr<Planner> make_ddp_system_planner(const ConfigStore& config, const PlannerOptions& options) {
+  return std::make_unique<DdpSystemPlanner>(DdpSystemConfig::from_config(config.get("ddp")), options);
+}
+
+}  // namespace ddpnav

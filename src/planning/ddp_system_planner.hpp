@@ -1,0 +1,130 @@
+// The standalone DDP navigation system (planner "ddp"): random (v, w) samples with per-step noise,
+// rolled out under the decremental fidelity schedule, scored, the best N averaged; plus speed modes.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/fidelity_schedule.hpp"
+#include "model/motion_model.hpp"
+#include "planning/collision_checker.hpp"
+#include "planning/ddp_system_config.hpp"
+#include "planning/ddp_system_modes.hpp"
+#include "planning/planner.hpp"
+#include "planning/rollout.hpp"
+#include "planning/sampling.hpp"
+
+namespace ddpnav {
+
+class DdpSystemPlanner final : public Planner {
+ public:
+  DdpSystemPlanner(const DdpSystemConfig& config, const PlannerOptions& options);
+
+  const std::string& name() const override { return name_; }
+  void reset() override;
+  VelocityCommand plan(const PlanningRequest& request, PlanDiagnostics& diagnostics) override;
+
+  DdpMode mode() const { return modes_.mode(); }
+  const FidelitySchedule& schedule() const { return engine_.schedule(); }
+  /// The max forward speed of each mode after resolving fractions against the run's max speed.
+  double mode_max_speed(DdpMode mode) const;
+
+ private:
+  /// A sampling mode with speeds resolved for this run.
+  struct ModeSetup {
+    DdpModeParameters params;
+    double v_max = 0.0, v_min = 0.0, w_max = 0.0;
+    std::unique_ptr<FootprintCollisionChecker> checker;
+  };
+  struct Start {
+    double x = 0, y = 0, yaw = 0, v = 0, w = 0;
+    double body_clearance = 0.0;  // lower bound at the current pose, all footprint points
+    double memory_clearance = 0.0;  // body to the nearest remembered point at the current pose
+  };
+  /// Outcome of one sampling pass.
+  struct SampleOutcome {
+    bool found = false;
+    VelocityCommand command;
+    double best_cost = 0.0;
+    DdpCostVector best_terms{};
+    int evaluated = 0;
+    int valid = 0;
+  };
+  struct RecoveryState {
+    double elapsed = 0.0;
+    int successes = 0;
+    int direction = 0;        // rotation sense chosen (+1 left, -1 right, 0 undecided)
+    double rotate_time = 0.0; // time rotating in the current sense
+    bool reversing = false;
+    double reverse_time = 0.0;
+    Vec2 reverse_start;
+  };
+
+  SampleOutcome sample_and_select(const ModeSetup& mode, const Start& start, Vec2 goal, const DistanceField& field,
+                                  PlanDiagnostics& diagnostics);
+  VelocityCommand run_recovery(const Start& start, Vec2 goal, const DistanceField& field, double dt,
+                               PlanDiagnostics& diagnostics);
+  void update_local_path(const PlanningRequest& request, Vec2 robot);
+  Vec2 path_point_at(double arc_length, Vec2 fallback) const;
+  /// Distance from p to the local path and the arc coordinate of its projection.
+  void project_on_path(Vec2 p, double& distance, double& arc) const;
+  void update_memory(const PlanningRequest& request, const Pose2& pose);
+  /// Smallest distance from the body at `pose` to a remembered point (exact rectangle distance).
+  double memory_clearance(const Pose2& pose) const;
+  /// True when the body can go through `poses` (from the current pose) keeping `required` clearance,
+  /// against both the scan's field and the remembered points.
+  bool poses_clear(const DistanceField& field, const FootprintCollisionChecker& checker, const Pose2* poses, int count,
+                   double required) const;
+  bool rotation_clear(const DistanceField& field, const Start& start, int direction) const;
+  bool reverse_clear(const DistanceField& field, const Start& start) const;
+  double front_clearance(const DistanceField& field, const Start& start) const;
+  double speed_cap(const ModeSetup& mode, double body_clearance) const;
+  void record(const SampleOutcome& outcome, PlanDiagnostics& diagnostics) const;
+  VelocityCommand finish(VelocityCommand command, PlanDiagnostics& diagnostics, bool fallback);
+  void fill_chosen_constant(const Start& start, VelocityCommand command, PlanDiagnostics& diagnostics) const;
+
+  std::string name_ = "ddp";
+  DdpSystemConfig config_;
+  PlannerOptions options_;
+  double v_max_ = 1.0;
+  DiffDriveModel model_;
+  RolloutEngine engine_;
+  ModeSetup high_, low_, recovery_;
+  DdpModeMachine modes_;
+  NormalSampler rng_;
+
+  // Per-cycle buffers, sized once at construction (capacity = the largest sample count).
+  RolloutBatch batch_;
+  RolloutBatch check_batch_;  // the few candidate commands that are re-verified before sending
+  std::vector<float> noise_;
+  std::vector<double> nominal_v_, nominal_w_, mean_v_, mean_w_, total_cost_;
+  std::vector<DdpCostVector> raw_cost_;
+  std::vector<int> valid_index_;
+  std::vector<double> dt_;          // schedule intervals
+  int last_quarter_begin_ = 0;
+  std::vector<int> checkpoints_;    // steps whose end states measure path distance
+
+  // Local path: the global path from the robot's nearest point on, resampled every kPathSpacing.
+  std::vector<Vec2> path_;
+  bool path_valid_ = false;
+
+  // Scan points remembered around the robot; only those outside the laser's field of view are kept.
+  std::vector<Vec2> memory_;
+  std::vector<Vec2> memory_scratch_;
+
+  RecoveryState recovery_state_;
+  VelocityCommand last_command_;
+  double sample_time_ms_ = 0.0;  // measured cost of one sample (compute budget)
+  double last_stamp_ = 0.0;
+  bool have_stamp_ = false;
+  DdpMode last_mode_ = DdpMode::high_speed;
+};
+
+/// Builds the planner from ddp.yaml (the registry's "ddp" entry).
+std::unique_ptr<Planner> make_ddp_system_planner(const ConfigStore& config, const PlannerOptions& options);
+
+}  // namespace ddpnav
