@@ -1,0 +1,82 @@
+# DWA (Fox, Burgard, Thrun 1997) for planners "dwa" and "dwa-ddp". The two differ ONLY in the
+# schedule section they read (schedule.baseline / schedule.ddp); everything else is shared, so a
+# comparison measures the fidelity schedule and nothing else. Every value is range-checked when the
+# planner is built (src/planning/*.cpp); unknown keys are an error.
+
+limits:
+  # The speed setting of a run (1.0 / 1.5 / 2.0 m/s) is PlannerOptions::max_speed, not a key here.
+  # Forward only, as the paper's DWA (v in [max(v0 - 1, 0), ...]).
+  min_linear_velocity: 0.0     # m/s, [-10, 0]; never below robot.yaml's min_linear_velocity
+  # The paper's code caps |w| at 2 rad/s in normal mode (Robot_config::update_angular_velocity).
+  max_angular_velocity: 2.0    # rad/s, [0.01, 20]; never above robot.yaml's
+
+sampling:
+  # The paper's DWAPlanner grid: 20 v values x 18 w values (+ a w = 0 column when the window
+  # straddles it), over v0 +- 1.0 m/s and w0 +- 1.25 rad/s (20 m/s^2 and 25 rad/s^2 times 0.05 s).
+  linear_samples: 20           # [1, 1000]
+  angular_samples: 18          # [1, 1000]
+  window_linear: 1.0           # m/s, [0, 20]
+  window_angular: 1.25         # rad/s, [0, 50]
+
+collision:
+  # Required body clearance over every step's sweep (our choice: the planner footprint already
+  # carries 2.5 cm of padding over the Jackal's envelope, see robot.yaml).
+  margin: 0.02                 # m, [0, 1]
+  # Beyond this whole-body-circle clearance the footprint points are not queried (speed only).
+  exact_check_distance: 0.5    # m, [0, 10]
+  # Inside the margin already, rollouts that keep the current clearance minus this stay valid.
+  escape_tolerance: 0.02       # m, [0, 0.5]
+
+schedule:
+  # The paper's DWA: 20 uniform steps of 0.05 s (a 1.0 s horizon), every footprint point checked.
+  # For an equal-horizon comparison use e.g. --set dwa.schedule.baseline.dt=0.09.
+  baseline:
+    type: uniform
+    steps: 20                  # [1, 1000]
+    dt: 0.05                   # s, [0.001, 10]
+  # The paper's DWA-DDP: T = 1.8 s, K = 20, p = 1.3 (DDPDWAPlanner.cpp), checking a shrinking
+  # prefix of the robot's footprint points (robot.yaml footprint.points) along the horizon.
+  ddp:
+    type: decremental
+    horizon: 1.8               # s, [0.01, 60]
+    steps: 20                  # [1, 1000]
+    exponent: 1.3              # [0.1, 10]
+
+path:
+  # The local path the path critic measures against: resampled every 0.1 m, at most this many points.
+  spacing: 0.1                 # m, [0.01, 1]
+  max_points: 256              # [8, 100000]
+
+critics:
+  # Costs in natural units (m, or 0..1 fractions), weight * raw^power, summed. Our weights: the
+  # paper's DWA gains (goal 0.7, obs 0.7, path 0.7, aw 0.2 that it forgot to add) adapted to
+  # unnormalised terms, where the goal term is metres to the local goal.
+  goal:                        # m from the rollout's end to the local goal
+    weight: 1.0                # [0, 1e6]
+    power: 1                   # [0.5, 4]
+  obstacle:                    # ((d - min clearance) / d)+, d = influence_distance
+    weight: 1.0
+    power: 2
+    influence_distance: 0.5    # m, [0.01, 5]
+  path:                        # mean m from the rollout to the local path
+    weight: 0.7
+    power: 1
+    evaluation_points: 4       # [1, 100]
+  heading:                     # |heading error to the local goal| / pi at the rollout's end
+    weight: 0.2
+    power: 1
+    min_distance: 0.3          # m, [0, 5]: nearer than this the bearing is ignored
+  angular_velocity:            # time-mean (w / w_max)^2
+    weight: 0.2
+    power: 1
+  smoothness:                  # ((dv / v_max)^2 + (dw / w_max)^2) from the previous command
+    weight: 0.1
+    power: 1
+    sequence_scale: 0.0        # [0, 100]: DWA sequences are constant
+  speed:                       # (1 - mean v / v_max)+
+    weight: 0.1
+    power: 1
+
+diagnostics:
+  # Rollouts copied into PlanDiagnostics::rollouts when the caller asks for them.
+  max_rollouts: 64             # [0, 100000]

@@ -1,0 +1,86 @@
+# Log-MPPI (Mohamed, Yin, Liu 2022) for planners "log-mppi" and "log-mppi-ddp": MPPI whose
+# perturbations are normal x log-normal (NLN, heavier tails), checking collisions on the rolling
+# costmap built from the scan with a binary obstacle cost, as log-MPPI_ros does. The two planners
+# differ ONLY in the schedule section they read. Every value is range-checked when the planner is
+# built (src/planning/*.cpp); unknown keys are an error.
+
+limits:
+  min_linear_velocity: 0.0     # m/s, [-10, 0]
+  max_angular_velocity: 2.0    # rad/s, [0.01, 20]
+
+sampling:
+  samples: 1000                # [2, 100000]; as mppi.yaml
+  # log-MPPI_ros uses std [0.045, 0.047] and lambda 0.169 where its MPPI uses [0.152, 0.166] and
+  # 0.572. We keep those ratios against our mppi.yaml (0.25 / 0.6, lambda 0.2): the NLN factor
+  # exp(mu + sigma z) with mu = exp(v/2), sigma = sqrt(exp(v)(exp(v) - 1)), v = mean std, then gives
+  # an effective std of 0.25 / 0.57, i.e. MPPI's, with heavier tails.
+  linear_std: 0.075            # m/s, [0, 10]
+  angular_std: 0.17            # rad/s, [0, 20]
+  noise: normal_log_normal     # gaussian | normal_log_normal
+  temperature: 0.06            # [1e-6, 1e6]: 0.2 x 0.169 / 0.572
+  averaging: all               # all | best_n
+  best_n: 10                   # [1, 100000]
+  rank_weighting: false
+  include_stop_sample: true
+
+collision:
+  # Only escape_tolerance/margin matter to the distance-field checker, which Log-MPPI does not
+  # use; they are kept for the shared reader. The costmap decides collisions: the centre cell at
+  # or above INSCRIBED (253), and a footprint point (DDP variant, early steps) on a cell at or
+  # above point_cost_threshold (254 = LETHAL, an obstacle cell, as Nav2's footprint check).
+  margin: 0.0                  # m, [0, 1]
+  exact_check_distance: 0.5    # m, [0, 10]
+  escape_tolerance: 0.02       # m, [0, 0.5]
+  point_cost_threshold: 254    # [1, 254]
+
+schedule:
+  # Log-MPPI: 20 uniform steps of 0.05 s (1.0 s), the centre point only (footprint_points 0).
+  baseline:
+    type: uniform
+    steps: 20                  # [1, 1000]
+    dt: 0.05                   # s, [0.001, 10]
+    footprint_points: 0        # [0, 256]: 0 = centre only
+  # Log-MPPI-DDP: the MPPI-DDP intervals (T = 2.0, K = 20, p = 1.7) and a few footprint points
+  # early: N_t = ceil(8 (1 - (t/K)^p)) of the ordered points (corners first) while N_t >= 4,
+  # then the centre only.
+  ddp:
+    type: decremental
+    horizon: 2.0               # s, [0.01, 60]
+    steps: 20                  # [1, 1000]
+    exponent: 1.7              # [0.1, 10]
+    footprint_points: 8        # [0, 256]
+
+path:
+  spacing: 0.1                 # m, [0.01, 1]
+  max_points: 256              # [8, 100000]
+
+critics:
+  # As mppi.yaml, without the distance-field obstacle term: Log-MPPI's obstacle cost is binary.
+  # The optional costmap term (time-mean inflation cost / 253) is off, as in log-MPPI_ros.
+  goal:
+    weight: 1.0
+    power: 1
+  path:
+    weight: 0.7
+    power: 1
+    evaluation_points: 4
+  heading:
+    weight: 0.2
+    power: 1
+    min_distance: 0.3
+  angular_velocity:
+    weight: 0.2
+    power: 1
+  smoothness:
+    weight: 0.1
+    power: 1
+    sequence_scale: 0.1
+  speed:
+    weight: 0.1
+    power: 1
+  costmap:
+    weight: 0.0
+    power: 1
+
+diagnostics:
+  max_rollouts: 64             # [0, 100000]

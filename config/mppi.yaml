@@ -1,0 +1,84 @@
+# MPPI (Williams et al. 2016) for planners "mppi" and "mppi-ddp": a warm-started control sequence,
+# Gaussian perturbations per step, rollouts, weights exp(-(S - S_min) / temperature), weighted
+# average. The two planners differ ONLY in the schedule section they read. Every value is
+# range-checked when the planner is built (src/planning/*.cpp); unknown keys are an error.
+
+limits:
+  min_linear_velocity: 0.0     # m/s, [-10, 0]: forward only, as the paper's MPPI
+  max_angular_velocity: 2.0    # rad/s, [0.01, 20]: the paper's normal-mode cap
+
+sampling:
+  # The paper's "MPPI" draws 600 samples of 20 steps; Nav2 recommends 1000-2000. A cycle of 1000
+  # x 20 costs about a millisecond here (benchmarks/planning_benchmarks.cpp).
+  samples: 1000                # [2, 100000]
+  # Per-step std of the perturbation. Nav2's defaults are vx 0.2, wz 0.4; the paper's code jitters
+  # (0.1, 0.05) around uniformly drawn nominal pairs. White noise averages out over the horizon,
+  # so w needs more spread than the paper's to explore turns around obstacles.
+  linear_std: 0.25             # m/s, [0, 10]
+  angular_std: 0.6             # rad/s, [0, 20]
+  noise: gaussian              # gaussian | normal_log_normal
+  # lambda, in cost units (our costs are O(1): metres to the goal, 0..1 fractions). Nav2: 0.3.
+  temperature: 0.2             # [1e-6, 1e6]
+  # all: Williams' average over every collision-free sample. best_n: the paper's code, only the N
+  # lowest-cost collision-free samples (with rank_weighting, times ((N - k) / N)^2).
+  averaging: all               # all | best_n
+  best_n: 10                   # [1, 100000]
+  rank_weighting: false
+  # One sample is the all-stop sequence, so braking is always evaluated.
+  include_stop_sample: true
+
+collision:
+  margin: 0.02                 # m, [0, 1]; see dwa.yaml
+  exact_check_distance: 0.5    # m, [0, 10]
+  escape_tolerance: 0.02       # m, [0, 0.5]
+
+schedule:
+  # The paper's MPPI: 20 uniform steps of 0.05 s (1.0 s), every footprint point checked.
+  baseline:
+    type: uniform
+    steps: 20                  # [1, 1000]
+    dt: 0.05                   # s, [0.001, 10]
+  # The paper's MPPI-DDP: T = 2.0 s, K = 20, p = 1.7 (DDPMPPIPlanner.cpp), with the decremental
+  # footprint-point rule.
+  ddp:
+    type: decremental
+    horizon: 2.0               # s, [0.01, 60]
+    steps: 20                  # [1, 1000]
+    exponent: 1.7              # [0.1, 10]
+
+path:
+  spacing: 0.1                 # m, [0.01, 1]
+  max_points: 256              # [8, 100000]
+
+critics:
+  # Weights after the paper's MPPI gains (goal 0.8, obs 0.5, path 0.7, speed 0.1, aw 0.8 that it
+  # forgot to add), for our unnormalised terms (see dwa.yaml for each term's meaning).
+  goal:
+    weight: 1.0
+    power: 1
+  obstacle:
+    weight: 1.0
+    power: 2
+    influence_distance: 0.5    # m, [0.01, 5]
+  path:
+    weight: 0.7
+    power: 1
+    evaluation_points: 4
+  heading:
+    weight: 0.2
+    power: 1
+    min_distance: 0.3
+  angular_velocity:
+    weight: 0.2
+    power: 1
+  smoothness:
+    weight: 0.1
+    power: 1
+    # Penalises step-to-step changes inside a sequence too: MPPI samples are white noise.
+    sequence_scale: 0.1        # [0, 100]
+  speed:
+    weight: 0.1
+    power: 1
+
+diagnostics:
+  max_rollouts: 64             # [0, 100000]

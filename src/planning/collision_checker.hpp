@@ -1,0 +1,77 @@
+// Footprint collision checks over the scan's distance field: a lower bound on the body's clearance
+// at a pose from a prefix of the ordered boundary points, and over the sweep between two checked poses.
+#pragma once
+
+#include <vector>
+
+#include "config/config.hpp"
+#include "geometry/geometry.hpp"
+#include "perception/distance_field.hpp"
+
+namespace ddpnav {
+
+struct CollisionCheckConfig {
+  /// Required clearance (m) of the body, over every segment between checked states.
+  double margin = 0.02;
+  /// When the whole-body circle alone already proves at least this clearance (m), the footprint
+  /// points are not queried: far from obstacles they could only raise the bound, never lower it.
+  double exact_check_distance = 0.5;
+  /// If the robot is already closer than `margin` (a disturbance pushed it there), rollouts that
+  /// keep at least its current clearance minus this tolerance (m) stay valid, so it can back out.
+  double escape_tolerance = 0.02;
+
+  /// Reads a planner's `collision` section (keys margin, exact_check_distance, escape_tolerance).
+  static CollisionCheckConfig from_config(const ConfigNode& section);
+};
+
+/// Clearance bounds at one pose.
+struct PoseClearance {
+  double centre = 0.0;  // clearance of the body centre point (m)
+  double body = 0.0;    // lower bound on the clearance of the whole rectangle (m); <= 0 may overlap
+  int queries = 0;      // distance-field lookups spent
+};
+
+class FootprintCollisionChecker {
+ public:
+  /// `footprint_points` >= 4 ordered boundary points (model/footprint_points.hpp) are prepared, with
+  /// the coverage gap of every prefix.
+  FootprintCollisionChecker(const RectangleFootprint& footprint, int footprint_points, const CollisionCheckConfig& config = {});
+
+  /// Lower bound on the body's clearance at (x, y, yaw) from the centre and the first k ordered
+  /// points: min over the checked points of their clearance minus the prefix gap, and never less
+  /// than the centre clearance minus the circumscribed radius. k = 0 (or k < 4) is that circle
+  /// alone; k is capped at footprint_points().
+  PoseClearance pose_clearance(const DistanceField& field, double x, double y, double yaw, int k) const;
+  /// The same with the heading given as cos/sin (rollouts have them already).
+  PoseClearance pose_clearance_cs(const DistanceField& field, double x, double y, double cos_yaw, double sin_yaw, int k) const;
+
+  /// Lower bound on the body's clearance during the motion from pose a to pose b, where the centre
+  /// moves `translation` (m) and the heading turns `rotation` (rad). Every boundary point travels at
+  /// most D = translation + R |rotation| (R the circumscribed radius), so a point of the path at arc
+  /// length s from a is at least max(a.body - s, b.body - (D - s)) from any obstacle; the bound is
+  /// the minimum of that over s. The circumscribed circle does not care about rotation, which gives
+  /// a second bound from the centre clearances; the larger of the two is returned. A thin obstacle
+  /// between two far-apart checked states therefore cannot hide between them.
+  double segment_clearance(const PoseClearance& a, const PoseClearance& b, double translation, double rotation) const;
+
+  /// The clearance a segment needs to be valid, given the robot's clearance now: the margin, or,
+  /// when the robot is already inside the margin, its current clearance minus the escape tolerance.
+  double required_clearance(double start_body_clearance) const;
+
+  int footprint_points() const { return static_cast<int>(points_.size()); }
+  const std::vector<Vec2>& points() const { return points_; }
+  /// Coverage gap of the first k points (k >= 4), or the circumscribed radius for k < 4.
+  double prefix_gap(int k) const;
+  double circumscribed_radius() const { return circumscribed_radius_; }
+  const RectangleFootprint& footprint() const { return footprint_; }
+  const CollisionCheckConfig& config() const { return config_; }
+
+ private:
+  RectangleFootprint footprint_;
+  CollisionCheckConfig config_;
+  std::vector<Vec2> points_;
+  std::vector<double> gaps_;  // gaps_[k] for k = 0..n; below 4 the circle radius
+  double circumscribed_radius_ = 0.0;
+};
+
+}  // namespace ddpnav

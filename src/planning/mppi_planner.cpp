@@ -1,0 +1,205 @@
+#include "planning/mppi_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace ddpnav {
+namespace {
+
+const std::vector<std::string>& mppi_critics() {
+  static const std::vector<std::string> names{"goal", "obstacle", "path", "heading", "angular_velocity", "smoothness", "speed", "costmap"};
+  return names;
+}
+
+// Log-MPPI sees obstacles through the costmap only: no distance-field obstacle term.
+const std::vector<std::string>& log_mppi_critics() {
+  static const std::vector<std::string> names{"goal", "path", "heading", "angular_velocity", "smoothness", "speed", "costmap"};
+  return names;
+}
+
+MppiSampling read_sampling(const ConfigNode& yaml) { return MppiSampling::from_config(yaml.child("sampling")); }
+
+}  // namespace
+
+MppiSampling MppiSampling::from_config(const ConfigNode& section) {
+  MppiSampling s;
+  s.samples = section.get_int("samples", 2, 100000);
+  s.linear_std = section.get_double("linear_std", 0.0, 10.0);
+  s.angular_std = section.get_double("angular_std", 0.0, 20.0);
+  s.temperature = section.get_double("temperature", 1e-6, 1e6);
+  s.noise = section.get_string("noise", {"gaussian", "normal_log_normal"}) == "gaussian" ? NoiseKind::gaussian
+                                                                                          : NoiseKind::normal_log_normal;
+  s.averaging = section.get_string("averaging", {"all", "best_n"}) == "all" ? Averaging::all : Averaging::best_n;
+  s.best_n = section.get_int("best_n", 1, 100000);
+  s.rank_weighting = section.get_bool("rank_weighting");
+  s.include_stop_sample = section.get_bool("include_stop_sample");
+  return s;
+}
+
+LogNormalFactor LogNormalFactor::from_normal_std(double linear_std, double angular_std) {
+  const double v = 0.5 * (linear_std + angular_std);
+  LogNormalFactor f;
+  f.mu = std::exp(0.5 * v);
+  f.sigma = std::sqrt(std::exp(v) * (std::exp(v) - 1.0));
+  return f;
+}
+
+double LogNormalFactor::effective_std(double normal_std) const { return normal_std * std::exp(mu + sigma * sigma); }
+
+MppiPlanner::MppiPlanner(std::string name, const ConfigNode& yaml, const std::string& variant,
+                         const PlannerOptions& options, bool log_mppi)
+    : SamplingPlanner(std::move(name), yaml, variant, options,
+                      log_mppi ? CollisionSource::costmap : CollisionSource::distance_field,
+                      log_mppi ? log_mppi_critics() : mppi_critics(), read_sampling(yaml).samples),
+      sampling_(read_sampling(yaml)),
+      log_normal_(LogNormalFactor::from_normal_std(sampling_.linear_std, sampling_.angular_std)),
+      rng_(options.seed) {
+  const int K = engine_.steps();
+  mean_v_.setZero(K);
+  mean_w_.setZero(K);
+  shifted_v_.setZero(K);
+  shifted_w_.setZero(K);
+  weights_.setZero(sampling_.samples);
+  lognormal_scratch_.setZero(sampling_.samples);
+  order_.resize(static_cast<std::size_t>(sampling_.samples));
+  mean_batch_.allocate(1, K);
+}
+
+void MppiPlanner::reset() {
+  SamplingPlanner::reset();
+  rng_.seed(options_.seed);
+  initialised_ = false;
+  mean_v_.setZero();
+  mean_w_.setZero();
+}
+
+void MppiPlanner::warm_start(double elapsed) {
+  if (!initialised_) {
+    // First cycle: continue what the robot is doing now.
+    mean_v_.setConstant(static_cast<float>(std::clamp(start_.v, limits_.min_linear_velocity, limits_.max_linear_velocity)));
+    mean_w_.setConstant(static_cast<float>(std::clamp(start_.w, -limits_.max_angular_velocity, limits_.max_angular_velocity)));
+    initialised_ = true;
+    return;
+  }
+  // Shift by the control period in time, not by one step: under a decremental schedule the steps
+  // have different lengths. Each new step takes the old control in force at its start + elapsed.
+  const auto& sched = schedule();
+  const int K = sched.steps();
+  int old = 0;
+  for (int t = 0; t < K; ++t) {
+    const double tau = sched.step(t).start_time + elapsed;
+    while (old + 1 < K && sched.step(old).end_time() <= tau) ++old;
+    shifted_v_[t] = mean_v_[old];
+    shifted_w_[t] = mean_w_[old];
+  }
+  mean_v_ = shifted_v_;
+  mean_w_ = shifted_w_;
+}
+
+void MppiPlanner::sample_controls(int n) {
+  const int K = batch_.steps();
+  const float v_lo = static_cast<float>(limits_.min_linear_velocity), v_hi = static_cast<float>(limits_.max_linear_velocity);
+  const float w_hi = static_cast<float>(limits_.max_angular_velocity);
+  const bool nln = sampling_.noise == NoiseKind::normal_log_normal;
+  const float mu = static_cast<float>(log_normal_.mu), sigma = static_cast<float>(log_normal_.sigma);
+  auto ln = lognormal_scratch_.head(n);
+  for (int t = 0; t < K; ++t) {
+    auto vc = batch_.v_cmd.col(t).head(n);
+    auto wc = batch_.w_cmd.col(t).head(n);
+    rng_.fill_normal(vc.data(), static_cast<std::size_t>(n));
+    rng_.fill_normal(wc.data(), static_cast<std::size_t>(n));
+    if (nln) {
+      rng_.fill_normal(ln.data(), static_cast<std::size_t>(n));
+      vc *= (mu + sigma * ln).exp();
+      rng_.fill_normal(ln.data(), static_cast<std::size_t>(n));
+      wc *= (mu + sigma * ln).exp();
+    }
+    vc = (mean_v_[t] + static_cast<float>(sampling_.linear_std) * vc).max(v_lo).min(v_hi);
+    wc = (mean_w_[t] + static_cast<float>(sampling_.angular_std) * wc).max(-w_hi).min(w_hi);
+    // Sample 0 is the mean itself; the last one (optionally) a full stop.
+    vc[0] = std::clamp(mean_v_[t], v_lo, v_hi);
+    wc[0] = std::clamp(mean_w_[t], -w_hi, w_hi);
+    if (sampling_.include_stop_sample && n > 1) {
+      vc[n - 1] = std::clamp(0.0f, v_lo, v_hi);
+      wc[n - 1] = 0.0f;
+    }
+  }
+}
+
+bool MppiPlanner::update_mean() {
+  const int n = batch_.samples();
+  const auto& total = costs_.total();
+  auto w = weights_.head(n);
+  w.setZero();
+  float s_min = std::numeric_limits<float>::infinity();
+  for (int s = 0; s < n; ++s) s_min = std::min(s_min, total[s]);
+  if (!std::isfinite(s_min)) return false;
+  const float inv_lambda = static_cast<float>(1.0 / sampling_.temperature);
+  if (sampling_.averaging == Averaging::all) {
+    for (int s = 0; s < n; ++s) w[s] = std::isfinite(total[s]) ? std::exp(-(total[s] - s_min) * inv_lambda) : 0.0f;
+  } else {
+    // The N lowest-cost valid samples (the paper's "best N collision-free").
+    int valid = 0;
+    for (int s = 0; s < n; ++s)
+      if (std::isfinite(total[s])) order_[static_cast<std::size_t>(valid++)] = s;
+    const int N = std::min(sampling_.best_n, valid);
+    std::partial_sort(order_.begin(), order_.begin() + N, order_.begin() + valid, [&](int a, int b) {
+      return total[a] < total[b] || (total[a] == total[b] && a < b);
+    });
+    for (int k = 0; k < N; ++k) {
+      const int s = order_[static_cast<std::size_t>(k)];
+      float wk = std::exp(-(total[s] - s_min) * inv_lambda);
+      if (sampling_.rank_weighting) {
+        const float r = static_cast<float>(N - k) / static_cast<float>(N);
+        wk *= r * r;
+      }
+      w[s] = wk;
+    }
+  }
+  const float sum = w.sum();
+  if (!(sum > 0.0f)) return false;
+  w /= sum;
+  for (int t = 0; t < batch_.steps(); ++t) {
+    mean_v_[t] = (batch_.v_cmd.col(t).head(n) * w).sum();
+    mean_w_[t] = (batch_.w_cmd.col(t).head(n) * w).sum();
+  }
+  return true;
+}
+
+VelocityCommand MppiPlanner::plan(const PlanningRequest& request, PlanDiagnostics& diagnostics) {
+  if (!begin_cycle(request, diagnostics)) return stop(diagnostics);
+  const double elapsed = std::isfinite(request.time_step) && request.time_step > 0.0 ? request.time_step : 0.0;
+  warm_start(elapsed);
+  const int n = sampling_.samples;
+  sample_controls(n);
+  evaluate(request, n);
+  const int best = best_sample();
+  fill_diagnostics(best, diagnostics);
+  if (best < 0 || !update_mean()) {
+    initialised_ = false;  // start over from the measured velocity next cycle
+    return stop(diagnostics);
+  }
+
+  // An average of collision-free sequences can itself collide (two ways around one obstacle): roll
+  // the mean out and, if it fails, send the best sample instead.
+  mean_batch_.set_samples(1);
+  mean_batch_.v_cmd.row(0) = mean_v_.transpose();
+  mean_batch_.w_cmd.row(0) = mean_w_.transpose();
+  engine_.propagate(start_, mean_batch_);
+  if (source_ == CollisionSource::distance_field)
+    engine_.check_collisions(checker_, *request.distance_field, start_, mean_batch_);
+  else
+    engine_.check_costmap(*request.costmap, checker_, costmap_point_threshold_, mean_batch_);
+  if (!mean_batch_.valid(0)) {
+    mean_v_ = batch_.v_cmd.row(best).transpose();
+    mean_w_ = batch_.w_cmd.row(best).transpose();
+    poses_of(batch_, best, start_, diagnostics.chosen);
+  } else {
+    poses_of(mean_batch_, 0, start_, diagnostics.chosen);
+  }
+  return finish({mean_v_[0], mean_w_[0]});
+}
+
+}  // namespace ddpnav

@@ -1,0 +1,72 @@
+// MPPI (Williams et al. 2016) and Log-MPPI (Mohamed et al. 2022): a warm-started control sequence is
+// perturbed (Gaussian, or normal x log-normal), rolled out, weighted by exp(-(S - S_min) / lambda) and
+// averaged. Log-MPPI checks collisions on the rolling costmap with a binary obstacle cost.
+#pragma once
+
+#include <vector>
+
+#include "planning/sampling.hpp"
+#include "planning/sampling_planner.hpp"
+
+namespace ddpnav {
+
+enum class NoiseKind { gaussian, normal_log_normal };
+enum class Averaging { all, best_n };
+
+struct MppiSampling {
+  int samples = 1000;
+  double linear_std = 0.2;   // m/s: std of the normal factor of the per-step perturbation
+  double angular_std = 0.5;  // rad/s
+  double temperature = 0.3;  // lambda, in cost units
+  NoiseKind noise = NoiseKind::gaussian;
+  Averaging averaging = Averaging::all;
+  int best_n = 10;
+  bool rank_weighting = false;      // best_n: multiply by ((N - k) / N)^2 (the paper's code)
+  bool include_stop_sample = true;  // one sample is the all-zero sequence: braking is always on the menu
+  static MppiSampling from_config(const ConfigNode& section);
+};
+
+/// Log-normal factor parameters of the NLN noise (log-MPPI_ros `Normal2LogN(0, mean(std))`, with the
+/// corrected log-normal variance): the factor is exp(mu + sigma z), z ~ N(0, 1).
+struct LogNormalFactor {
+  double mu = 0.0;
+  double sigma = 0.0;
+  /// From the mean of the normal stds v: mu = exp(v / 2), sigma = sqrt(exp(v) (exp(v) - 1)), i.e.
+  /// the mean and standard deviation of a log-normal whose underlying normal has variance v.
+  static LogNormalFactor from_normal_std(double linear_std, double angular_std);
+  /// Standard deviation of the product std * N(0,1) * factor: std * exp(mu + sigma^2).
+  double effective_std(double normal_std) const;
+};
+
+class MppiPlanner final : public SamplingPlanner {
+ public:
+  /// `yaml` is mppi.yaml (distance-field footprint checks) or log_mppi.yaml (costmap, NLN noise:
+  /// `log_mppi` true); `variant` names the schedule section ("baseline" or "ddp").
+  MppiPlanner(std::string name, const ConfigNode& yaml, const std::string& variant, const PlannerOptions& options,
+              bool log_mppi);
+  VelocityCommand plan(const PlanningRequest& request, PlanDiagnostics& diagnostics) override;
+  void reset() override;
+
+  const MppiSampling& sampling() const { return sampling_; }
+  /// The current mean control sequence (after the last plan(), before the next shift).
+  const Eigen::ArrayXf& mean_linear() const { return mean_v_; }
+  const Eigen::ArrayXf& mean_angular() const { return mean_w_; }
+
+ private:
+  void warm_start(double elapsed);
+  void sample_controls(int n);
+  /// Weighted average of the valid samples into mean_v_/mean_w_; false when none is valid.
+  bool update_mean();
+
+  MppiSampling sampling_;
+  LogNormalFactor log_normal_;
+  NormalSampler rng_;
+  bool initialised_ = false;
+  Eigen::ArrayXf mean_v_, mean_w_, shifted_v_, shifted_w_;
+  Eigen::ArrayXf weights_;
+  Eigen::ArrayXf lognormal_scratch_;
+  std::vector<int> order_;
+  RolloutBatch mean_batch_;  // the averaged sequence, rolled out and checked before it is sent
+};
+
+}  // namespace ddpnav

@@ -1,0 +1,113 @@
+// The planner registry: one table from name to factory. The baselines and their DDP variants are
+// the same class with a different schedule section; "ddp" (the standalone DDP system) is listed
+// and gets its factory from register_planner() (or a line in kTable once it lives in this module).
+#include <mutex>
+#include <stdexcept>
+
+#include "planning/dwa_planner.hpp"
+#include "planning/mppi_planner.hpp"
+#include "planning/planner.hpp"
+
+namespace ddpnav {
+namespace {
+
+template <class Make>
+PlannerFactory family(const char* stem, const char* variant, Make make) {
+  return [stem, variant, make](const std::string& name, const ConfigStore& config, const PlannerOptions& options) {
+    const ConfigNode yaml = config.get(stem);
+    std::unique_ptr<Planner> planner = make(name, yaml, variant, options);
+    reject_unused_planner_keys(yaml, variant);
+    return planner;
+  };
+}
+
+auto dwa = [](const std::string& name, const ConfigNode& yaml, const char* variant, const PlannerOptions& options) {
+  return std::unique_ptr<Planner>(std::make_unique<DwaPlanner>(name, yaml, variant, options));
+};
+auto mppi = [](const std::string& name, const ConfigNode& yaml, const char* variant, const PlannerOptions& options) {
+  return std::unique_ptr<Planner>(std::make_unique<MppiPlanner>(name, yaml, variant, options, false));
+};
+auto log_mppi = [](const std::string& name, const ConfigNode& yaml, const char* variant, const PlannerOptions& options) {
+  return std::unique_ptr<Planner>(std::make_unique<MppiPlanner>(name, yaml, variant, options, true));
+};
+
+struct Entry {
+  std::string name;
+  PlannerFactory factory;  // empty: listed but not built into this binary yet
+};
+
+std::vector<Entry>& table() {
+  static std::vector<Entry> entries{
+      {"dwa", family("dwa", "baseline", dwa)},
+      {"dwa-ddp", family("dwa", "ddp", dwa)},
+      {"mppi", family("mppi", "baseline", mppi)},
+      {"mppi-ddp", family("mppi", "ddp", mppi)},
+      {"log-mppi", family("log_mppi", "baseline", log_mppi)},
+      {"log-mppi-ddp", family("log_mppi", "ddp", log_mppi)},
+      // The standalone DDP navigation system: installed with register_planner("ddp", ...).
+      {"ddp", {}},
+  };
+  return entries;
+}
+
+std::mutex& table_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::string joined_names() {
+  std::string list;
+  for (const auto& e : table()) list += (list.empty() ? "" : ", ") + e.name;
+  return list;
+}
+
+}  // namespace
+
+const std::vector<std::string>& planner_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& e : table()) n.push_back(e.name);
+    return n;
+  }();
+  return names;
+}
+
+void register_planner(const std::string& name, PlannerFactory factory) {
+  std::lock_guard<std::mutex> lock(table_mutex());
+  for (auto& e : table()) {
+    if (e.name == name) {
+      e.factory = std::move(factory);
+      return;
+    }
+  }
+  throw std::invalid_argument("register_planner: '" + name + "' is not a planner name (one of " + joined_names() + ")");
+}
+
+std::unique_ptr<Planner> make_planner(const std::string& name, const ConfigStore& config, const PlannerOptions& options) {
+  PlannerFactory factory;
+  {
+    std::lock_guard<std::mutex> lock(table_mutex());
+    bool found = false;
+    for (const auto& e : table()) {
+      if (e.name == name) {
+        factory = e.factory;
+        found = true;
+      }
+    }
+    if (!found) throw std::invalid_argument("unknown planner '" + name + "' (one of " + joined_names() + ")");
+  }
+  if (!factory) throw std::invalid_argument("planner '" + name + "' is listed but not built yet (no factory registered)");
+  return factory(name, config, options);
+}
+
+void reject_unused_planner_keys(const ConfigNode& yaml, const std::string& variant) {
+  std::string unused;
+  const std::string own = "schedule." + variant + ".";
+  for (const auto& key : yaml.unused_keys()) {
+    const bool other_schedule = key.rfind("schedule.", 0) == 0 && key.rfind(own, 0) != 0;
+    if (!other_schedule) unused += (unused.empty() ? "" : ", ") + key;
+  }
+  if (!unused.empty()) throw ConfigError(yaml.file() + ": unknown or unused keys: " + unused);
+}
+
+}  // namespace ddpnav

@@ -1,0 +1,213 @@
+#include "planning/rollout.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ddpnav {
+
+void RolloutBatch::allocate(int capacity, int steps) {
+  if (capacity < 1 || steps < 1) throw std::invalid_argument("RolloutBatch: capacity and steps must be >= 1");
+  if (this->capacity() == capacity && this->steps() == steps) return;
+  for (auto* a : {&v_cmd, &w_cmd, &x, &y, &yaw, &v, &w, &cos_yaw, &sin_yaw, &clearance}) a->setZero(capacity, steps);
+  min_clearance.setZero(capacity);
+  first_invalid.setConstant(capacity, -1);
+  samples_ = std::min(samples_, capacity);
+}
+
+void RolloutBatch::set_samples(int n) {
+  if (n < 0 || n > capacity())
+    throw std::invalid_argument("RolloutBatch: sample count " + std::to_string(n) + " outside [0, " +
+                                std::to_string(capacity()) + "]");
+  samples_ = n;
+}
+
+RolloutEngine::RolloutEngine(const MotionModel& model, FidelitySchedule schedule)
+    : model_(&model), diff_drive_(dynamic_cast<const DiffDriveModel*>(&model)), schedule_(std::move(schedule)) {
+  if (schedule_.steps() < 1) throw std::invalid_argument("RolloutEngine: the schedule has no steps");
+  intervals_.resize(schedule_.steps());
+  for (int t = 0; t < schedule_.steps(); ++t) intervals_[t] = static_cast<float>(schedule_.step(t).interval);
+}
+
+void RolloutEngine::propagate(const RolloutStart& start, RolloutBatch& batch) const {
+  if (batch.steps() != steps())
+    throw std::invalid_argument("RolloutEngine: batch has " + std::to_string(batch.steps()) + " steps, schedule " +
+                                std::to_string(steps()));
+  if (diff_drive_ != nullptr)
+    propagate_diff_drive(*diff_drive_, start, batch);
+  else
+    propagate_generic(start, batch);
+}
+
+namespace {
+
+// One step of DiffDriveModel::step for a whole column; the previous state comes in as expressions
+// so that step 0 can read the scalar start state without a copy.
+template <class PV, class PW, class PYaw, class PX, class PY>
+void diff_drive_column(RolloutBatch& b, int t, int n, float dt, bool full, const VelocityLimits& lim, const PV& v_prev,
+                       const PW& w_prev, const PYaw& yaw_prev, const PX& x_prev, const PY& y_prev) {
+  const float v_lo = static_cast<float>(lim.min_linear_velocity), v_hi = static_cast<float>(lim.max_linear_velocity);
+  const float w_hi = static_cast<float>(lim.max_angular_velocity);
+  auto v_target = b.v_cmd.col(t).head(n).max(v_lo).min(v_hi);
+  auto w_target = b.w_cmd.col(t).head(n).max(-w_hi).min(w_hi);
+  auto v = b.v.col(t).head(n);
+  auto w = b.w.col(t).head(n);
+  if (full) {
+    const float dv = static_cast<float>(lim.max_linear_acceleration) * dt;
+    const float dw = static_cast<float>(lim.max_angular_acceleration) * dt;
+    v = v_prev + (v_target - v_prev).max(-dv).min(dv);
+    w = w_prev + (w_target - w_prev).max(-dw).min(dw);
+  } else {
+    v = v_target;
+    w = w_target;
+  }
+  auto yaw = b.yaw.col(t).head(n);
+  yaw = yaw_prev + w * dt;
+  auto c = b.cos_yaw.col(t).head(n);
+  auto s = b.sin_yaw.col(t).head(n);
+  c = yaw.cos();
+  s = yaw.sin();
+  b.x.col(t).head(n) = x_prev + v * c * dt;
+  b.y.col(t).head(n) = y_prev + v * s * dt;
+}
+
+}  // namespace
+
+void RolloutEngine::propagate_diff_drive(const DiffDriveModel& model, const RolloutStart& start,
+                                         RolloutBatch& b) const {
+  const int n = b.samples();
+  if (n == 0) return;
+  const auto& lim = model.limits();
+  using Col = Eigen::ArrayXf;
+  for (int t = 0; t < steps(); ++t) {
+    const float dt = intervals_[t];
+    const bool full = schedule_.step(t).full_dynamics;
+    if (t == 0) {
+      diff_drive_column(b, t, n, dt, full, lim, Col::Constant(n, static_cast<float>(start.v)),
+                        Col::Constant(n, static_cast<float>(start.w)), Col::Constant(n, static_cast<float>(start.yaw)),
+                        Col::Constant(n, static_cast<float>(start.x)), Col::Constant(n, static_cast<float>(start.y)));
+    } else {
+      diff_drive_column(b, t, n, dt, full, lim, b.v.col(t - 1).head(n), b.w.col(t - 1).head(n),
+                        b.yaw.col(t - 1).head(n), b.x.col(t - 1).head(n), b.y.col(t - 1).head(n));
+    }
+  }
+}
+
+void RolloutEngine::propagate_generic(const RolloutStart& start, RolloutBatch& b) const {
+  const int n = b.samples();
+  for (int s = 0; s < n; ++s) {
+    MotionState st;
+    st.x = start.x;
+    st.y = start.y;
+    st.yaw = start.yaw;
+    st.v = start.v;
+    st.w = start.w;
+    st.steering = start.steering;
+    for (int t = 0; t < steps(); ++t) {
+      const StepFidelity& f = schedule_.step(t);
+      model_->step(st, {b.v_cmd(s, t), b.w_cmd(s, t)}, f.interval, f.full_dynamics);
+      b.x(s, t) = static_cast<float>(st.x);
+      b.y(s, t) = static_cast<float>(st.y);
+      b.yaw(s, t) = static_cast<float>(st.yaw);
+      b.v(s, t) = static_cast<float>(st.v);
+      b.w(s, t) = static_cast<float>(st.w);
+    }
+  }
+  for (int t = 0; t < steps(); ++t) {
+    b.cos_yaw.col(t).head(n) = b.yaw.col(t).head(n).cos();
+    b.sin_yaw.col(t).head(n) = b.yaw.col(t).head(n).sin();
+  }
+}
+
+CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChecker& checker, const DistanceField& field,
+                                                    const RolloutStart& start, RolloutBatch& b) const {
+  CollisionStatistics stats;
+  const int n = b.samples();
+  const PoseClearance at_start = checker.pose_clearance(field, start.x, start.y, start.yaw, checker.footprint_points());
+  stats.field_queries += at_start.queries;
+  stats.start_clearance = at_start.body;
+  const double required = checker.required_clearance(at_start.body);
+  stats.required_clearance = required;
+  if (prev_centre_.size() < b.capacity()) {
+    prev_centre_.resize(b.capacity());
+    prev_body_.resize(b.capacity());
+  }
+  prev_centre_.head(n).setConstant(static_cast<float>(at_start.centre));
+  prev_body_.head(n).setConstant(static_cast<float>(at_start.body));
+  b.first_invalid.head(n).setConstant(-1);
+  b.min_clearance.head(n).setConstant(std::numeric_limits<float>::max());
+  int alive = n;
+  for (int t = 0; t < steps() && alive > 0; ++t) {
+    const int k = schedule_.step(t).collision_points;
+    const float* xs = &b.x(0, t);
+    const float* ys = &b.y(0, t);
+    const float* yaws = &b.yaw(0, t);
+    const float* cs = &b.cos_yaw(0, t);
+    const float* ss = &b.sin_yaw(0, t);
+    float* clear = &b.clearance(0, t);
+    for (int s = 0; s < n; ++s) {
+      if (b.first_invalid[s] >= 0) continue;
+      double px, py, pyaw;
+      if (t == 0) {
+        px = start.x;
+        py = start.y;
+        pyaw = start.yaw;
+      } else {
+        px = b.x(s, t - 1);
+        py = b.y(s, t - 1);
+        pyaw = b.yaw(s, t - 1);
+      }
+      const PoseClearance here = checker.pose_clearance_cs(field, xs[s], ys[s], cs[s], ss[s], k);
+      stats.field_queries += here.queries;
+      ++stats.states_checked;
+      const PoseClearance before{prev_centre_[s], prev_body_[s], 0};
+      const double seg = checker.segment_clearance(before, here, std::hypot(xs[s] - px, ys[s] - py), yaws[s] - pyaw);
+      clear[s] = static_cast<float>(seg);
+      b.min_clearance[s] = std::min(b.min_clearance[s], static_cast<float>(seg));
+      prev_centre_[s] = static_cast<float>(here.centre);
+      prev_body_[s] = static_cast<float>(here.body);
+      if (seg < required) {
+        b.first_invalid[s] = t;
+        --alive;
+      }
+    }
+  }
+  b.valid_count_ = alive;
+  return stats;
+}
+
+CollisionStatistics RolloutEngine::check_costmap(const RollingCostmap& costmap, const FootprintCollisionChecker& checker,
+                                                 std::uint8_t point_cost_threshold, RolloutBatch& b) const {
+  CollisionStatistics stats;
+  const int n = b.samples();
+  b.first_invalid.head(n).setConstant(-1);
+  b.min_clearance.head(n).setConstant(1.0f);
+  const auto& pts = checker.points();
+  int alive = n;
+  for (int t = 0; t < steps() && alive > 0; ++t) {
+    const int k = std::min<int>(schedule_.step(t).collision_points, static_cast<int>(pts.size()));
+    for (int s = 0; s < n; ++s) {
+      if (b.first_invalid[s] >= 0) continue;
+      const double x = b.x(s, t), y = b.y(s, t), c = b.cos_yaw(s, t), sn = b.sin_yaw(s, t);
+      bool hit = costmap.in_collision({x, y});
+      int queries = 1;
+      for (int i = 0; i < k && !hit; ++i) {
+        const Vec2 p = pts[static_cast<std::size_t>(i)];
+        hit = costmap.cost({x + c * p.x - sn * p.y, y + sn * p.x + c * p.y}) >= point_cost_threshold;
+        ++queries;
+      }
+      stats.field_queries += queries;
+      ++stats.states_checked;
+      b.clearance(s, t) = hit ? 0.0f : 1.0f;
+      if (hit) {
+        b.first_invalid[s] = t;
+        b.min_clearance[s] = 0.0f;
+        --alive;
+      }
+    }
+  }
+  b.valid_count_ = alive;
+  return stats;
+}
+
+}  // namespace ddpnav

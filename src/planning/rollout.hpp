@@ -1,0 +1,100 @@
+// The batched rollout engine: S control sequences of K steps become states under a fidelity schedule
+// and a motion model, as structure-of-arrays vectorised over the batch, then collision-checked.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "model/fidelity_schedule.hpp"
+#include "model/motion_model.hpp"
+#include "perception/costmap.hpp"
+#include "perception/distance_field.hpp"
+#include "planning/collision_checker.hpp"
+
+namespace ddpnav {
+
+/// The state a rollout starts from (odometry frame, measured velocities).
+struct RolloutStart {
+  double x = 0.0, y = 0.0, yaw = 0.0;
+  double v = 0.0, w = 0.0;
+  double steering = 0.0;  // car-like models only
+};
+
+/// One batch: every array is capacity x steps, column-major, so column t (time step t) is contiguous
+/// over the samples and the engine's loops run over time while vector operations run over the batch.
+/// Only the first `samples` rows are meaningful in a cycle. States are those at the END of step t.
+struct RolloutBatch {
+  /// Sizes the arrays; allocates only when capacity or steps change.
+  void allocate(int capacity, int steps);
+  int capacity() const { return static_cast<int>(v_cmd.rows()); }
+  int steps() const { return static_cast<int>(v_cmd.cols()); }
+  /// Sets the active sample count (0 .. capacity).
+  void set_samples(int n);
+  int samples() const { return samples_; }
+  bool valid(int s) const { return first_invalid[s] < 0; }
+  int valid_count() const { return valid_count_; }
+
+  // Controls (inputs): diff drive (v, w) targets; car-like (v, steering) targets.
+  Eigen::ArrayXXf v_cmd, w_cmd;
+  // States after each step, and cos/sin of the heading (shared by collision checks and costs).
+  Eigen::ArrayXXf x, y, yaw, v, w, cos_yaw, sin_yaw;
+  // Conservative clearance (m) over the motion of step t (from the state before it to the state after).
+  Eigen::ArrayXXf clearance;
+  // Per sample: the smallest clearance over the checked steps, and the first invalid step (-1: valid).
+  Eigen::ArrayXf min_clearance;
+  Eigen::ArrayXi first_invalid;
+
+  int samples_ = 0;
+  int valid_count_ = 0;
+};
+
+/// Counts of the work one collision pass did, for diagnostics and benchmarks.
+struct CollisionStatistics {
+  std::int64_t field_queries = 0;  // distance-field (or costmap) lookups
+  std::int64_t states_checked = 0;
+  double start_clearance = 0.0;    // body clearance bound at the start pose
+  double required_clearance = 0.0; // what every segment had to keep
+};
+
+class RolloutEngine {
+ public:
+  /// `model` must outlive the engine. A DiffDriveModel is integrated vectorised over the batch; any
+  /// other model (e.g. the bicycle) is stepped one state at a time through MotionModel::step.
+  RolloutEngine(const MotionModel& model, FidelitySchedule schedule);
+
+  const FidelitySchedule& schedule() const { return schedule_; }
+  int steps() const { return schedule_.steps(); }
+  const MotionModel& model() const { return *model_; }
+
+  /// Integrates the first batch.samples() control rows from `start`. Controls are clamped into the
+  /// model's limits on the way (the batch's control arrays are left as given).
+  void propagate(const RolloutStart& start, RolloutBatch& batch) const;
+
+  /// Footprint checks on the distance field: per step, the schedule's collision_points prefix at the
+  /// end state and the sweep bound over the step. A sample becomes invalid at its first step whose
+  /// bound falls below the required clearance; later steps of that sample are not checked.
+  CollisionStatistics check_collisions(const FootprintCollisionChecker& checker, const DistanceField& field,
+                                       const RolloutStart& start, RolloutBatch& batch) const;
+
+  /// Binary costmap checks (Log-MPPI): a step is in collision when the centre cell is at least
+  /// inscribed, or when any of the schedule's collision_points prefix lands on a cell of at least
+  /// `point_cost_threshold`. clearance holds 1 for free steps and 0 for the colliding one.
+  CollisionStatistics check_costmap(const RollingCostmap& costmap, const FootprintCollisionChecker& checker,
+                                    std::uint8_t point_cost_threshold, RolloutBatch& batch) const;
+
+  /// Intervals as floats, indexed by step.
+  const Eigen::ArrayXf& intervals() const { return intervals_; }
+
+ private:
+  void propagate_diff_drive(const DiffDriveModel& model, const RolloutStart& start, RolloutBatch& batch) const;
+  void propagate_generic(const RolloutStart& start, RolloutBatch& batch) const;
+
+  const MotionModel* model_;
+  const DiffDriveModel* diff_drive_;  // non-null when the fast path applies
+  FidelitySchedule schedule_;
+  Eigen::ArrayXf intervals_;
+  // Per-sample scratch of the collision pass (sized with the batch on first use).
+  mutable Eigen::ArrayXf prev_centre_, prev_body_;
+};
+
+}  // namespace ddpnav

@@ -1,0 +1,186 @@
+#include "planning/sampling_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ddpnav {
+namespace {
+
+double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
+
+int schedule_points(const ConfigNode& section, const RobotSpec& robot) {
+  return section.get_int_or("footprint_points", robot.footprint_points, 0, 256);
+}
+
+FidelitySchedule schedule_from(const ConfigNode& yaml, const std::string& variant, const RobotSpec& robot) {
+  const ConfigNode section = yaml.child("schedule").child(variant);
+  return FidelitySchedule::from_config(section, schedule_points(section, robot));
+}
+
+int checker_points(const ConfigNode& yaml, const std::string& variant, const RobotSpec& robot) {
+  return std::max(4, schedule_points(yaml.child("schedule").child(variant), robot));
+}
+
+}  // namespace
+
+PlannerLimits PlannerLimits::make(const RobotSpec& robot, double max_speed, const ConfigNode& section) {
+  const VelocityLimits& r = robot.limits;
+  if (!std::isfinite(max_speed) || max_speed <= 0.0)
+    throw std::invalid_argument("planner max_speed must be finite and > 0, got " + std::to_string(max_speed));
+  PlannerLimits l;
+  l.max_linear_velocity = std::min(max_speed, r.max_linear_velocity);
+  l.min_linear_velocity = std::max(section.get_double("min_linear_velocity", -10.0, 0.0), r.min_linear_velocity);
+  l.max_angular_velocity = std::min(section.get_double("max_angular_velocity", 0.01, 20.0), r.max_angular_velocity);
+  l.max_linear_acceleration = r.max_linear_acceleration;
+  l.max_angular_acceleration = r.max_angular_acceleration;
+  return l;
+}
+
+VelocityLimits PlannerLimits::velocity_limits() const {
+  VelocityLimits v;
+  v.max_linear_velocity = max_linear_velocity;
+  v.min_linear_velocity = min_linear_velocity;
+  v.max_angular_velocity = max_angular_velocity;
+  v.max_linear_acceleration = max_linear_acceleration;
+  v.max_angular_acceleration = max_angular_acceleration;
+  return v;
+}
+
+VelocityCommand PlannerLimits::clamp(VelocityCommand u) const {
+  return {std::clamp(finite_or_zero(u.linear), min_linear_velocity, max_linear_velocity),
+          std::clamp(finite_or_zero(u.angular), -max_angular_velocity, max_angular_velocity)};
+}
+
+bool rollout_start_from(const Odometry& odometry, RolloutStart& start) {
+  const Pose2& p = odometry.pose;
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.yaw)) return false;
+  start.x = p.x;
+  start.y = p.y;
+  start.yaw = p.yaw;
+  start.v = finite_or_zero(odometry.linear_velocity);
+  start.w = finite_or_zero(odometry.angular_velocity);
+  start.steering = 0.0;
+  return true;
+}
+
+SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const std::string& variant,
+                                 const PlannerOptions& options, CollisionSource source,
+                                 const std::vector<std::string>& allowed_critics, int capacity)
+    : name_(std::move(name)),
+      options_(options),
+      limits_(PlannerLimits::make(options.robot, options.max_speed, yaml.child("limits"))),
+      model_(limits_.velocity_limits()),
+      engine_(model_, schedule_from(yaml, variant, options.robot)),
+      checker_(options.robot.footprint, checker_points(yaml, variant, options.robot),
+               CollisionCheckConfig::from_config(yaml.child("collision"))),
+      source_(source),
+      costs_(make_critics(yaml.child("critics"), allowed_critics)),
+      path_(yaml.child("path").get_int("max_points", 8, 100000), yaml.child("path").get_double("spacing", 0.01, 1.0)) {
+  if (source_ == CollisionSource::costmap)
+    costmap_point_threshold_ = static_cast<std::uint8_t>(yaml.child("collision").get_int("point_cost_threshold", 1, 254));
+  max_diagnostic_rollouts_ = yaml.child("diagnostics").get_int("max_rollouts", 0, 100000);
+  batch_.allocate(capacity, engine_.steps());
+  costs_.allocate(capacity);
+  context_.batch = &batch_;
+  context_.schedule = &engine_.schedule();
+  context_.path = &path_;
+  context_.max_linear_velocity = limits_.max_linear_velocity;
+  context_.max_angular_velocity = limits_.max_angular_velocity;
+}
+
+void SamplingPlanner::reset() { previous_command_ = {}; }
+
+bool SamplingPlanner::begin_cycle(const PlanningRequest& request, PlanDiagnostics& diagnostics) {
+  if (request.odometry == nullptr) throw std::invalid_argument(name_ + ": planning request without odometry");
+  if (source_ == CollisionSource::distance_field && request.distance_field == nullptr)
+    throw std::invalid_argument(name_ + ": planning request without a distance field");
+  if (source_ == CollisionSource::costmap && request.costmap == nullptr)
+    throw std::invalid_argument(name_ + ": planning request without a costmap");
+  diagnostics.mode = "normal";
+  diagnostics.fallback = false;
+  diagnostics.samples_evaluated = 0;
+  diagnostics.samples_valid = 0;
+  diagnostics.best_cost = 0.0;
+  diagnostics.chosen.clear();
+  if (!rollout_start_from(*request.odometry, start_)) return false;
+  const bool goal_ok = std::isfinite(request.local_goal.x) && std::isfinite(request.local_goal.y);
+  if (!goal_ok) return false;
+  context_.start = start_;
+  context_.local_goal = request.local_goal;
+  context_.global_goal = request.global_goal;
+  context_.costmap = request.costmap;
+  context_.previous_command = previous_command_;
+  path_.update(request.global_path, {start_.x, start_.y}, limits_.max_linear_velocity * schedule().horizon() + 1.0);
+  return true;
+}
+
+void SamplingPlanner::evaluate(const PlanningRequest& request, int samples) {
+  batch_.set_samples(samples);
+  engine_.propagate(start_, batch_);
+  if (source_ == CollisionSource::distance_field)
+    collision_stats_ = engine_.check_collisions(checker_, *request.distance_field, start_, batch_);
+  else
+    collision_stats_ = engine_.check_costmap(*request.costmap, checker_, costmap_point_threshold_, batch_);
+  costs_.evaluate(context_);
+}
+
+int SamplingPlanner::best_sample() const {
+  const auto& total = costs_.total();
+  int best = -1;
+  float best_cost = std::numeric_limits<float>::infinity();
+  for (int s = 0; s < batch_.samples(); ++s) {
+    if (total[s] < best_cost) {
+      best_cost = total[s];
+      best = s;
+    }
+  }
+  return best;
+}
+
+void SamplingPlanner::poses_of(const RolloutBatch& b, int s, const RolloutStart& start, std::vector<Pose2>& out) {
+  out.resize(static_cast<std::size_t>(b.steps()) + 1);
+  out[0] = {start.x, start.y, start.yaw};
+  for (int t = 0; t < b.steps(); ++t) out[static_cast<std::size_t>(t) + 1] = {b.x(s, t), b.y(s, t), wrap_angle(b.yaw(s, t))};
+}
+
+void SamplingPlanner::fill_diagnostics(int best, PlanDiagnostics& d) const {
+  d.samples_evaluated = batch_.samples();
+  d.samples_valid = batch_.valid_count();
+  if (best >= 0) {
+    d.best_cost = costs_.total()[best];
+    costs_.terms_of(best, d.best_cost_terms);
+  }
+  if (d.rollouts == nullptr) return;
+  const int n = batch_.samples();
+  const int count = std::min(n, max_diagnostic_rollouts_);
+  d.rollouts->resize(static_cast<std::size_t>(count));
+  if (count == 0) return;
+  // An even spread over the batch; the chosen sample takes the first slot.
+  const double stride = static_cast<double>(n) / count;
+  for (int i = 0; i < count; ++i) {
+    int s = static_cast<int>(i * stride);
+    if (i == 0 && best >= 0) s = best;
+    TrajectorySample& r = (*d.rollouts)[static_cast<std::size_t>(i)];
+    poses_of(batch_, s, start_, r.poses);
+    r.valid = batch_.valid(s);
+    // Invalid samples carry the sum of their (finite) terms, so a trace stays finite.
+    double sum = 0.0;
+    for (int i = 0; i < costs_.size(); ++i) sum += costs_.term(i, s);
+    r.cost = r.valid ? costs_.total()[s] : sum;
+  }
+}
+
+VelocityCommand SamplingPlanner::stop(PlanDiagnostics& diagnostics) {
+  diagnostics.fallback = true;
+  diagnostics.chosen.clear();
+  return finish(VelocityCommand{0.0, 0.0});
+}
+
+VelocityCommand SamplingPlanner::finish(VelocityCommand command) {
+  previous_command_ = limits_.clamp(command);
+  return previous_command_;
+}
+
+}  // namespace ddpnav

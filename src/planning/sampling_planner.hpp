@@ -1,0 +1,98 @@
+// What every sampling planner shares: limits, the schedule and rollout engine, the collision check,
+// the critics, the cycle's start state and local path, fallbacks and diagnostics. DWA and the MPPI
+// family differ only in how they fill the control batch and how they pick the command from it.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "config/config.hpp"
+#include "model/fidelity_schedule.hpp"
+#include "model/motion_model.hpp"
+#include "model/robot_spec.hpp"
+#include "planning/collision_checker.hpp"
+#include "planning/critics.hpp"
+#include "planning/planner.hpp"
+#include "planning/rollout.hpp"
+
+namespace ddpnav {
+
+/// The planner's velocity box for this run: the robot's limits, the speed setting and the planner's
+/// own (tighter) choices. Commands are always clamped into it.
+struct PlannerLimits {
+  double min_linear_velocity = 0.0;   // m/s
+  double max_linear_velocity = 1.0;   // m/s
+  double max_angular_velocity = 2.0;  // rad/s
+  double max_linear_acceleration = 20.0;
+  double max_angular_acceleration = 25.0;
+
+  /// From the robot, the speed setting (capped by the robot's maximum) and a planner's `limits`
+  /// section (min_linear_velocity, max_angular_velocity; each capped by the robot's).
+  static PlannerLimits make(const RobotSpec& robot, double max_speed, const ConfigNode& limits_section);
+  VelocityLimits velocity_limits() const;
+  /// Clamps into the box; a non-finite component becomes 0 (then clamped).
+  VelocityCommand clamp(VelocityCommand u) const;
+};
+
+/// The rollout start from odometry; false when the pose is not finite (the planner must stop).
+/// Non-finite velocities are read as 0.
+bool rollout_start_from(const Odometry& odometry, RolloutStart& start);
+
+/// Which collision input a planner uses.
+enum class CollisionSource { distance_field, costmap };
+
+class SamplingPlanner : public Planner {
+ public:
+  const std::string& name() const override { return name_; }
+  void reset() override;
+
+  const FidelitySchedule& schedule() const { return engine_.schedule(); }
+  const PlannerLimits& limits() const { return limits_; }
+  const RolloutBatch& batch() const { return batch_; }
+  const CostFunction& costs() const { return costs_; }
+  const FootprintCollisionChecker& checker() const { return checker_; }
+  /// Work done by the last cycle's collision pass.
+  const CollisionStatistics& collision_statistics() const { return collision_stats_; }
+
+ protected:
+  /// Reads the common sections of `yaml`: limits, collision, schedule.<variant>, critics, and
+  /// diagnostics. `capacity` is the largest batch the planner will use.
+  SamplingPlanner(std::string name, const ConfigNode& yaml, const std::string& variant, const PlannerOptions& options,
+                  CollisionSource source, const std::vector<std::string>& allowed_critics, int capacity);
+
+  /// Checks the request, reads the start state and prepares the local path. False: the planner
+  /// cannot plan this cycle and must send a safe stop (the caller fills diagnostics via stop()).
+  bool begin_cycle(const PlanningRequest& request, PlanDiagnostics& diagnostics);
+  /// Propagates, collision-checks and scores the first `samples` rows of batch_.
+  void evaluate(const PlanningRequest& request, int samples);
+  /// Lowest-cost valid sample, or -1.
+  int best_sample() const;
+  /// Diagnostics for the chosen sample `best` (costs, terms, rollouts); the caller fills `chosen`.
+  void fill_diagnostics(int best, PlanDiagnostics& diagnostics) const;
+  /// The safe stop with fallback set.
+  VelocityCommand stop(PlanDiagnostics& diagnostics);
+  /// Clamps, remembers it as the previous command and returns it.
+  VelocityCommand finish(VelocityCommand command);
+  /// Poses of sample s of `batch` (start pose first) into out, reusing its storage.
+  static void poses_of(const RolloutBatch& batch, int s, const RolloutStart& start, std::vector<Pose2>& out);
+
+  std::string name_;
+  PlannerOptions options_;
+  PlannerLimits limits_;
+  DiffDriveModel model_;
+  RolloutEngine engine_;
+  FootprintCollisionChecker checker_;
+  CollisionSource source_;
+  std::uint8_t costmap_point_threshold_ = RollingCostmap::kLethal;
+  CostFunction costs_;
+  LocalPath path_;
+  RolloutBatch batch_;
+  RolloutStart start_;
+  CostContext context_;
+  CollisionStatistics collision_stats_;
+  VelocityCommand previous_command_;
+  int max_diagnostic_rollouts_ = 0;
+};
+
+}  // namespace ddpnav
