@@ -9,6 +9,10 @@
 #include "config/config.hpp"
 #include "model/robot_spec.hpp"
 #include "msgs/messages.hpp"
+#include "navigation/global_planner.hpp"
+#include "perception/costmap.hpp"
+#include "perception/distance_field.hpp"
+#include "perception/occupancy_grid.hpp"
 #include "perception/scan_processing.hpp"
 #include "planning/planner.hpp"
 
@@ -20,7 +24,11 @@ struct NavigatorConfig {
   int replan_every_cycles = 1;         // global path replanning period (cycles)
   double obstacle_range = 6.0;         // m: scan returns farther than this are ignored for local planning
   double global_inflation_radius = 0.30;  // m: C-space inflation of the occupancy grid for A*
-  /// Reads navigation.yaml. Perception grids take their own sections of the same file.
+  double control_period = 0.05;        // s: the cycle the planner is told it runs at (20 Hz)
+  double min_partial_path = 0.3;       // m: a partial path shorter than this is ignored (aim at the goal)
+  GlobalPlannerConfig global_planner;  // A* costs; its inflation_radius is global_inflation_radius
+  /// Reads navigation.yaml: the `navigator` and `global_planner` sections. Perception grids take
+  /// their own sections of the same file (distance_field, costmap, occupancy_grid).
   static NavigatorConfig from_config(const ConfigNode& navigation_yaml);
 };
 
@@ -29,13 +37,19 @@ struct CycleTrace {
   double stamp = 0.0;
   VelocityCommand command;
   Vec2 local_goal;
-  bool global_path_found = false;
+  bool global_path_found = false;   // the global path reaches the goal
+  bool global_path_partial = false; // the goal is unreachable on the map: best partial path used
+  bool replanned = false;           // the global path was recomputed this cycle
+  int global_expansions = 0;        // A* expansions of the last plan
+  bool command_sanitized = false;   // the planner's command was non-finite or outside the limits
   ScanStatistics scan;
   PlanDiagnostics diagnostics;  // diagnostics.rollouts points into the navigator when capture is on
 };
 
 class Navigator final : public Controller {
  public:
+  /// Perception sections missing from navigation_yaml (e.g. an empty ConfigNode in tests) take the
+  /// struct defaults. Throws std::invalid_argument for a null planner or a non-positive max_speed.
   Navigator(std::unique_ptr<Planner> planner, const RobotSpec& robot, const NavigatorConfig& config,
             const ConfigNode& navigation_yaml, double max_speed);
   ~Navigator() override;
@@ -50,6 +64,11 @@ class Navigator final : public Controller {
   void capture_rollouts(bool on);
   const std::vector<Vec2>& global_path() const;
   Planner& planner() { return *planner_; }
+  /// This cycle's perception products (odometry frame), for drawing and tests.
+  const DistanceField& distance_field() const;
+  const RollingCostmap& costmap() const;
+  const OccupancyGrid& occupancy_grid() const;
+  const std::vector<Vec2>& obstacle_points() const;
 
  private:
   struct Impl;

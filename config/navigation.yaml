@@ -1,0 +1,75 @@
+# The navigator (src/navigation/navigator.hpp) and the perception products it builds each cycle.
+# Every value is range-checked when loaded; the range is given after each key.
+
+navigator:
+  # Local goal = the global-path point at arc length local_goal_speed_gain * v_max + local_goal_base
+  # ahead of the robot: 2 v_max + 1 m is the paper's code (Jackal.cpp, NORMAL mode: 4.0 m at 1.5 m/s).
+  local_goal_base: 1.0          # m, [0, 20]
+  local_goal_speed_gain: 2.0    # s, [0, 20]
+  # A* over the whole 24 x 24 m map takes ~1 ms (benchmarks/perception_benchmarks.cpp,
+  # BM_GlobalPlanBarn), small against the 50 ms cycle, so we replan every cycle as navfn does at
+  # planner_frequency 20 Hz in the paper's move_base setup.
+  replan_every_cycles: 1        # cycles, [1, 1000]
+  # Scan returns farther than this are left out of the local products (distance field, costmap).
+  # The paper's code keeps returns within 2 v + 1 m (4 m at 1.5 m/s); 6 m covers the 2 s rollout
+  # at 2 m/s plus the footprint, and matches the distance field's half extent.
+  obstacle_range: 6.0           # m, [0.5, 100]
+  # The control period told to the planner: the paper's dt = 1/20 s (RunMP.cpp).
+  control_period: 0.05          # s, [0.001, 1]
+  # A partial global path (goal unreachable on the map) shorter than this gives no direction;
+  # then the local goal is the global goal itself. Our choice: about one robot length.
+  min_partial_path: 0.3         # m, [0, 10]
+
+global_planner:
+  # Cells whose centre is nearer than this to an occupied cell are blocked for A*: the planner
+  # footprint's inscribed radius (0.215 m) plus 5 mm, so that every gap the robot fits through
+  # broadside stays open on the map (the local planner checks the real footprint). The paper's
+  # navfn setup blocks 0.265 m (footprint 0.42 x 0.33 padded by 0.1).
+  inflation_radius: 0.22        # m, [0, 5]
+  # Beyond it, each metre costs 1 + cost_weight exp(-cost_decay (d - inflation_radius)) up to
+  # cost_range further out, so paths keep to the middle of gaps (navfn/costmap_2d inflation in
+  # spirit; weight 3 = GlobalPlanner's cost_factor in the paper's global_planner_params.yaml).
+  cost_range: 1.0               # m, [0, 20]
+  cost_weight: 3.0              # [0, 1000]
+  cost_decay: 3.0               # 1/m, [0, 100]
+  # 0 = no bound (the whole map, 57,600 cells); the plan always terminates anyway.
+  max_expansions: 0             # [0, 1e8]
+
+distance_field:
+  # The shared obstacle-distance input of every planner (SPEC 3), rebuilt each cycle around the
+  # robot. 5 cm cells: a clearance overestimates by at most a cell diagonal (7 cm), by < 2 mm for
+  # 99 % of queries near obstacles with clearance_refined (tests/perception/distance_field_test.cpp).
+  resolution: 0.05              # m, [0.005, 1]
+  half_extent: 6.0              # m, [0.5, 50]: 2 s at 2 m/s plus the footprint fits with margin
+  max_distance: 3.0             # m, [0.05, 50]: no cost term looks farther (the paper's obs cost ends at 1 m)
+  point_capacity: 4096          # [16, 1048576]: reserved points (a Jackal scan has 720)
+
+costmap:
+  # Log-MPPI's collision input (Mohamed et al.: 240 x 240 cells at 0.05 m, footprint radius 0.22 m,
+  # log-MPPI_ros mppi_params_sim.yaml). Inflation as costmap_2d's defaults (inflation_radius 0.55,
+  # cost_scaling_factor 10).
+  resolution: 0.05              # m, [0.005, 1]
+  half_extent: 6.0              # m, [0.5, 50]
+  inscribed_radius: 0.22        # m, [0, 5]
+  inflation_radius: 0.55        # m, [0, 10], >= inscribed_radius
+  cost_scaling: 10.0            # 1/m, [0, 1000]
+  point_capacity: 4096          # [16, 1048576]
+
+occupancy_grid:
+  # The global planner's map, accumulated in the odometry frame and laid around the midpoint of
+  # start and goal on the first cycle: 24 x 24 m holds BARN's 10 m start-goal run with 7 m to
+  # spare on every side. 0.1 m cells as the paper's global costmap (8 x 20 m at 0.1 m).
+  resolution: 0.1               # m, [0.01, 2]
+  width: 24.0                   # m, [1, 500]
+  height: 24.0                  # m, [1, 500]
+  # Rays are traced this far (move_base's raytrace_range is 5 m in the paper's setup; BARN's
+  # obstacle field is 4.5 m wide, so 8 m sees across it).
+  max_ray_range: 8.0            # m, [0.1, 100]
+  # OctoMap's sensor model: hit probability 0.7, miss 0.4 (log-odds 0.85, -0.4), clamped to
+  # [0.12, 0.97] (log-odds -2.0, 3.5) so that a cell can change its mind within ~9 scans.
+  hit_log_odds: 0.85            # [0.01, 10]
+  miss_log_odds: -0.4           # [-10, 0]
+  min_log_odds: -2.0            # [-50, 0]
+  max_log_odds: 3.5             # [0, 50]
+  # Occupied when more likely occupied than free; unknown cells (0) are free for A*.
+  occupied_threshold: 0.0       # [min_log_odds, max_log_odds)

@@ -1,0 +1,227 @@
+#include "navigation/global_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "perception/feature_transform.hpp"
+
+namespace ddpnav {
+
+GlobalPlannerConfig GlobalPlannerConfig::from_config(const ConfigNode& section) {
+  GlobalPlannerConfig c;
+  c.inflation_radius = section.get_double("inflation_radius", 0.0, 5.0);
+  c.cost_range = section.get_double("cost_range", 0.0, 20.0);
+  c.cost_weight = section.get_double("cost_weight", 0.0, 1000.0);
+  c.cost_decay = section.get_double("cost_decay", 0.0, 100.0);
+  c.max_expansions = section.get_int("max_expansions", 0, 100000000);
+  return c;
+}
+
+GlobalPlanner::GlobalPlanner(const GlobalPlannerConfig& config) : config_(config) {
+  if (!(config.inflation_radius >= 0.0) || !(config.cost_range >= 0.0) || !(config.cost_weight >= 0.0) ||
+      !(config.cost_decay >= 0.0) || config.max_expansions < 0)
+    throw std::invalid_argument("GlobalPlanner: radii, cost weight and decay must be >= 0, max_expansions >= 0");
+}
+
+void GlobalPlanner::reserve(std::size_t cells) {
+  features_.reserve(cells);
+  step_factor_.resize(cells);
+  nearest_.resize(cells);
+  dist2_.resize(cells);
+  g_.resize(cells);
+  parent_.resize(cells);
+  if (visit_.size() < cells) {
+    visit_.assign(cells, 0);
+    closed_.assign(cells, 0);
+    search_id_ = 0;
+  }
+  heap_.reserve(4 * cells);
+  reverse_.reserve(cells);
+}
+
+void GlobalPlanner::compute_costs(const OccupancyGrid& grid) {
+  const int nx = grid.width_cells(), ny = grid.height_cells();
+  const detail::GridFrame g{nx, ny, grid.resolution(), grid.origin()};
+  detail::clear_features(g, nearest_, dist2_);
+  features_.clear();
+  for (int iy = 0; iy < ny; ++iy) {
+    for (int ix = 0; ix < nx; ++ix) {
+      if (!grid.occupied(ix, iy)) continue;
+      features_.push_back(g.cell_center(ix, iy));
+      const std::size_t c = g.index(ix, iy);
+      nearest_[c] = static_cast<std::int32_t>(features_.size() - 1);
+      dist2_[c] = 0.0f;
+    }
+  }
+  if (!features_.empty()) detail::propagate_features(g, features_.data(), nearest_, dist2_);
+  const double r = config_.inflation_radius, r2 = r * r;
+  const double far = r + config_.cost_range, far2 = far * far;
+  for (std::size_t c = 0; c < step_factor_.size(); ++c) {
+    const double d2 = dist2_[c];
+    if (d2 < r2) {
+      step_factor_[c] = -1.0f;
+    } else if (d2 < far2) {
+      step_factor_[c] = static_cast<float>(1.0 + config_.cost_weight * std::exp(-config_.cost_decay * (std::sqrt(d2) - r)));
+    } else {
+      step_factor_[c] = 1.0f;
+    }
+  }
+}
+
+GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2 goal, std::vector<Vec2>& path) {
+  GlobalPlanResult result;
+  result.partial = true;
+  path.clear();
+  const int nx = grid.width_cells(), ny = grid.height_cells();
+  const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  if (step_factor_.size() != cells) reserve(cells);
+  int sx, sy;
+  if (!grid.to_cell(start, sx, sy)) return result;  // start outside the map: nothing to plan on
+  compute_costs(grid);
+
+  // A goal outside the grid is aimed at through the grid cell nearest to it.
+  int gx, gy;
+  bool goal_inside = grid.to_cell(goal, gx, gy);
+  if (!goal_inside) {
+    const double h = grid.resolution();
+    gx = std::clamp(static_cast<int>(std::floor((goal.x - grid.origin().x) / h)), 0, nx - 1);
+    gy = std::clamp(static_cast<int>(std::floor((goal.y - grid.origin().y) / h)), 0, ny - 1);
+    if (!std::isfinite(goal.x) || !std::isfinite(goal.y)) gx = sx, gy = sy;
+  }
+  if (++search_id_ == 0) {
+    std::fill(visit_.begin(), visit_.end(), 0u);
+    std::fill(closed_.begin(), closed_.end(), 0u);
+    search_id_ = 1;
+  }
+  const std::uint32_t id = search_id_;
+  const float h = static_cast<float>(grid.resolution());
+  const float diag = static_cast<float>(std::numbers::sqrt2) * h;
+  // Octile distance: admissible, since every step costs at least its length.
+  auto heuristic = [&](int x, int y) {
+    const float dx = static_cast<float>(std::abs(x - gx)), dy = static_cast<float>(std::abs(y - gy));
+    return h * (std::max(dx, dy) - std::min(dx, dy)) + diag * std::min(dx, dy);
+  };
+  auto heap_less = [](const HeapEntry& a, const HeapEntry& b) {  // min-heap on f, then h
+    return a.f > b.f || (a.f == b.f && a.h > b.h);
+  };
+  heap_.clear();
+  const std::int32_t start_cell = sy * nx + sx;
+  const std::int32_t goal_cell = gy * nx + gx;
+  g_[static_cast<std::size_t>(start_cell)] = 0.0f;
+  parent_[static_cast<std::size_t>(start_cell)] = -1;
+  visit_[static_cast<std::size_t>(start_cell)] = id;
+  const float h0 = heuristic(sx, sy);
+  heap_.push_back({h0, h0, start_cell});
+  std::int32_t best_cell = start_cell;
+  float best_h = h0, best_g = 0.0f;
+  const int max_exp = config_.max_expansions > 0 ? config_.max_expansions : static_cast<int>(cells);
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  bool reached = false;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), heap_less);
+    const HeapEntry top = heap_.back();
+    heap_.pop_back();
+    const std::size_t c = static_cast<std::size_t>(top.cell);
+    if (closed_[c] == id) continue;  // a stale duplicate
+    closed_[c] = id;
+    ++result.expansions;
+    if (top.h < best_h || (top.h == best_h && g_[c] < best_g)) {
+      best_h = top.h;
+      best_g = g_[c];
+      best_cell = top.cell;
+    }
+    if (top.cell == goal_cell) {
+      reached = true;
+      break;
+    }
+    if (result.expansions >= max_exp) break;
+    const int x = top.cell % nx, y = top.cell / nx;
+    const float factor_here = step_factor_[c];
+    const float d2_here = dist2_[c];
+    for (int k = 0; k < 8; ++k) {
+      const int x2 = x + kDx[k], y2 = y + kDy[k];
+      if (x2 < 0 || y2 < 0 || x2 >= nx || y2 >= ny) continue;
+      const std::size_t n = static_cast<std::size_t>(y2) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x2);
+      if (closed_[n] == id) continue;
+      float factor = step_factor_[n];
+      if (factor < 0.0f) {
+        // Blocked, unless both cells are blocked and the move leads away from the obstacle: the
+        // robot (or a start estimate) inside the inflation must still be able to climb out.
+        if (!(factor_here < 0.0f && dist2_[n] >= d2_here)) continue;
+        factor = static_cast<float>(1.0 + 10.0 * (config_.cost_weight + 1.0));
+      }
+      if (k >= 4) {  // no corner cutting past blocked cells
+        const std::size_t side_a = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x2);
+        const std::size_t side_b = static_cast<std::size_t>(y2) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x);
+        if ((step_factor_[side_a] < 0.0f || step_factor_[side_b] < 0.0f) && factor_here >= 0.0f) continue;
+      }
+      const float step = (k >= 4 ? diag : h) * 0.5f * (factor + std::max(factor_here, 1.0f));
+      const float g2 = g_[c] + step;
+      if (visit_[n] == id && g2 >= g_[n]) continue;
+      visit_[n] = id;
+      g_[n] = g2;
+      parent_[n] = top.cell;
+      const float h2 = heuristic(x2, y2);
+      heap_.push_back({g2 + h2, h2, static_cast<std::int32_t>(n)});
+      std::push_heap(heap_.begin(), heap_.end(), heap_less);
+    }
+  }
+
+  const std::int32_t end_cell = reached ? goal_cell : best_cell;
+  reverse_.clear();
+  for (std::int32_t c = end_cell; c >= 0; c = parent_[static_cast<std::size_t>(c)]) reverse_.push_back(c);
+  path.push_back(start);
+  // Skip the start cell's centre (the robot's own position replaces it).
+  for (std::size_t i = reverse_.size() - 1; i-- > 0;) {
+    const std::int32_t c = reverse_[i];
+    path.push_back(grid.cell_center(c % nx, c / nx));
+  }
+  result.reached_goal = reached && goal_inside;
+  result.partial = !result.reached_goal;
+  if (result.reached_goal) {
+    if (path.size() > 1) path.back() = goal;  // end exactly at the goal, not its cell centre
+    else path.push_back(goal);
+  }
+  result.length = path_length(path);
+  return result;
+}
+
+double path_length(const std::vector<Vec2>& path) {
+  double len = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) len += distance(path[i - 1], path[i]);
+  return len;
+}
+
+Vec2 point_ahead_on_path(const std::vector<Vec2>& path, Vec2 robot, double lookahead, int* nearest_segment) {
+  if (nearest_segment) *nearest_segment = 0;
+  if (path.empty()) return robot;
+  if (path.size() == 1) return path.front();
+  std::size_t best_seg = 0;
+  Vec2 best_point = path.front();
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Vec2 q = closest_point_on_segment(robot, path[i], path[i + 1]);
+    const double d2 = (q - robot).squared_norm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best_seg = i;
+      best_point = q;
+    }
+  }
+  if (nearest_segment) *nearest_segment = static_cast<int>(best_seg);
+  double remaining = std::max(lookahead, 0.0);
+  Vec2 from = best_point;
+  for (std::size_t i = best_seg + 1; i < path.size(); ++i) {
+    const double seg = distance(from, path[i]);
+    if (seg >= remaining && seg > 0.0) return from + (path[i] - from) * (remaining / seg);
+    remaining -= seg;
+    from = path[i];
+  }
+  return path.back();
+}
+
+}  // namespace ddpnav

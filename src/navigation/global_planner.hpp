@@ -1,0 +1,79 @@
+// The global planner: A* over the scan-built occupancy grid, 8-connected, with the robot's radius
+// as C-space inflation and a cost that rises near obstacles (navfn-like), so paths keep to the
+// middle of gaps. Unknown cells are free; an unreachable goal gives the best partial path.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "config/config.hpp"
+#include "geometry/geometry.hpp"
+#include "perception/occupancy_grid.hpp"
+
+namespace ddpnav {
+
+struct GlobalPlannerConfig {
+  double inflation_radius = 0.22;  // m: cells whose centre is closer to an occupied cell are blocked
+  double cost_range = 1.0;         // m beyond inflation_radius over which obstacles add cost
+  double cost_weight = 3.0;        // extra cost per metre at the inflation boundary (1 = double length)
+  double cost_decay = 3.0;         // 1/m: the extra cost is cost_weight exp(-cost_decay (d - inflation_radius))
+  int max_expansions = 0;          // bound on A* expansions per plan (0: the whole grid)
+  /// Reads a `global_planner` section (all fields; inflation_radius may be overridden by the navigator).
+  static GlobalPlannerConfig from_config(const ConfigNode& section);
+};
+
+struct GlobalPlanResult {
+  bool reached_goal = false;  // the path ends at the goal
+  bool partial = false;       // the goal was unreachable (or outside the grid): path to the nearest reachable cell
+  int expansions = 0;
+  double length = 0.0;        // m, along the returned path
+};
+
+class GlobalPlanner {
+ public:
+  explicit GlobalPlanner(const GlobalPlannerConfig& config = {});
+
+  /// Plans from start to goal on `grid` (odometry frame). `path` is cleared and filled from the
+  /// start to the goal (or to the reachable cell nearest the goal). Never throws for geometry; an
+  /// empty path means the start lies outside the grid. Allocation-free once the buffers have grown
+  /// to the grid's size (the first call, or construction with reserve()).
+  GlobalPlanResult plan(const OccupancyGrid& grid, Vec2 start, Vec2 goal, std::vector<Vec2>& path);
+  /// Sizes the internal buffers for a grid of `cells` cells.
+  void reserve(std::size_t cells);
+
+  const GlobalPlannerConfig& config() const { return config_; }
+  GlobalPlannerConfig& mutable_config() { return config_; }
+  /// Squared obstacle distance (m^2) of each cell in the last plan, row-major (drawing, tests).
+  const std::vector<float>& obstacle_distance_squared() const { return dist2_; }
+
+ private:
+  struct HeapEntry {
+    float f;
+    float h;
+    std::int32_t cell;
+  };
+  void compute_costs(const OccupancyGrid& grid);
+
+  GlobalPlannerConfig config_;
+  std::vector<Vec2> features_;           // occupied cell centres
+  std::vector<std::int32_t> nearest_;    // per cell: nearest occupied cell (feature index)
+  std::vector<float> dist2_;             // per cell: squared distance to it
+  std::vector<float> step_factor_;       // per cell: 1 + extra cost, or < 0 when blocked
+  std::vector<float> g_;
+  std::vector<std::int32_t> parent_;
+  std::vector<std::uint32_t> visit_;     // search id when g_ was set
+  std::vector<std::uint32_t> closed_;    // search id when expanded
+  std::vector<HeapEntry> heap_;
+  std::vector<std::int32_t> reverse_;    // path reconstruction scratch
+  std::uint32_t search_id_ = 0;
+};
+
+/// The point at arc length `lookahead` along `path`, measured from the point of the path nearest
+/// to `robot` (projected onto the segments). If the path is shorter, its last point. Empty path:
+/// `robot`. `nearest_segment` (optional) receives the segment index of the projection.
+Vec2 point_ahead_on_path(const std::vector<Vec2>& path, Vec2 robot, double lookahead, int* nearest_segment = nullptr);
+
+/// Length of a polyline.
+double path_length(const std::vector<Vec2>& path);
+
+}  // namespace ddpnav

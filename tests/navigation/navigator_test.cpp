@@ -1,0 +1,223 @@
+#include "navigation/navigator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "synthetic_world.hpp"
+
+namespace ddpnav {
+namespace {
+
+const std::string kNavigationYaml = std::string(DDPNAV_SOURCE_DIR) + "/config/navigation.yaml";
+
+/// Steers at the local goal: the simplest planner that exercises the whole request.
+class SeekPlanner final : public Planner {
+ public:
+  explicit SeekPlanner(double speed) : speed_(speed) {}
+  const std::string& name() const override { return name_; }
+  void reset() override { ++resets; }
+  VelocityCommand plan(const PlanningRequest& r, PlanDiagnostics& d) override {
+    const Pose2& p = r.odometry->pose;
+    const Vec2 to = r.local_goal - p.position();
+    const double err = wrap_angle(std::atan2(to.y, to.x) - p.yaw);
+    d.mode = "seek";
+    d.samples_evaluated = 1;
+    last_clearance = r.distance_field->clearance(p.position());
+    last_request_path = r.global_path;
+    return {speed_ * std::max(0.0, std::cos(err)), 2.0 * err};
+  }
+  int resets = 0;
+  double last_clearance = 0.0;
+  const std::vector<Vec2>* last_request_path = nullptr;
+
+ private:
+  std::string name_ = "seek";
+  double speed_;
+};
+
+/// Returns whatever it is told to.
+class FixedPlanner final : public Planner {
+ public:
+  const std::string& name() const override { return name_; }
+  void reset() override {}
+  VelocityCommand plan(const PlanningRequest&, PlanDiagnostics&) override { return command; }
+  VelocityCommand command;
+
+ private:
+  std::string name_ = "fixed";
+};
+
+Navigator make_navigator(std::unique_ptr<Planner> planner, double max_speed, int replan = 1) {
+  const ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);
+  NavigatorConfig config = NavigatorConfig::from_config(yaml);
+  config.replan_every_cycles = replan;
+  return Navigator(std::move(planner), RobotSpec{}, config, yaml, max_speed);
+}
+
+/// Exact unicycle motion over one control period.
+void drive(Odometry& odom, const VelocityCommand& c, double dt) {
+  Pose2& p = odom.pose;
+  if (std::abs(c.angular) < 1e-9) {
+    p.x += c.linear * std::cos(p.yaw) * dt;
+    p.y += c.linear * std::sin(p.yaw) * dt;
+  } else {
+    const double r = c.linear / c.angular, yaw2 = p.yaw + c.angular * dt;
+    p.x += r * (std::sin(yaw2) - std::sin(p.yaw));
+    p.y -= r * (std::cos(yaw2) - std::cos(p.yaw));
+    p.yaw = wrap_angle(yaw2);
+  }
+  odom.linear_velocity = c.linear;
+  odom.angular_velocity = c.angular;
+  odom.stamp += dt;
+}
+
+TEST(NavigatorConfig, ShippedFileIsReadCompletely) {
+  const ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);
+  const NavigatorConfig c = NavigatorConfig::from_config(yaml);
+  EXPECT_DOUBLE_EQ(c.local_goal_base, 1.0);
+  EXPECT_DOUBLE_EQ(c.local_goal_speed_gain, 2.0);
+  EXPECT_DOUBLE_EQ(c.global_inflation_radius, 0.22);
+  Navigator nav(std::make_unique<SeekPlanner>(1.0), RobotSpec{}, c, yaml, 1.5);
+  EXPECT_TRUE(yaml.unused_keys().empty()) << yaml.unused_keys().front();
+  EXPECT_EQ(nav.occupancy_grid().width_cells(), 240);
+  EXPECT_EQ(nav.distance_field().cells_per_side(), 240);
+}
+
+TEST(NavigatorConfig, BadValueNamesTheKey) {
+  ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);
+  yaml.override_value("navigator.replan_every_cycles", "0");
+  try {
+    NavigatorConfig::from_config(yaml);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("navigator.replan_every_cycles"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Navigator, LocalGoalIsTwoVmaxPlusOneAheadAndTheRobotArrives) {
+  auto planner = std::make_unique<SeekPlanner>(1.5);
+  SeekPlanner* seek = planner.get();
+  Navigator nav = make_navigator(std::move(planner), 1.5);
+  const std::vector<Circle> none;
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  const Vec2 goal{10.0, 0.0};
+  nav.reset(goal);
+  EXPECT_EQ(seek->resets, 1);
+  testing::render_scan(none, odom.pose, scan);
+  nav.compute_command(scan, odom);
+  const CycleTrace& t = nav.last_cycle();
+  EXPECT_TRUE(t.global_path_found);
+  EXPECT_TRUE(t.replanned);
+  EXPECT_EQ(t.scan.no_return, 720);
+  EXPECT_NEAR(t.local_goal.x, 4.0, 0.1);  // 2 * 1.5 + 1 m along a straight path
+  EXPECT_NEAR(t.local_goal.y, 0.0, 0.06);
+  EXPECT_EQ(seek->last_request_path, &nav.global_path());
+  EXPECT_DOUBLE_EQ(seek->last_clearance, 3.0);  // nothing in sight: the cap
+  int cycles = 1;
+  while (distance(odom.pose.position(), goal) > 0.5 && cycles < 400) {
+    drive(odom, nav.last_cycle().command, 0.05);
+    testing::render_scan(none, odom.pose, scan);
+    nav.compute_command(scan, odom);
+    ++cycles;
+  }
+  EXPECT_LT(distance(odom.pose.position(), goal), 0.5);
+  EXPECT_LT(cycles, 200);  // 10 m at 1.5 m/s is 134 cycles
+}
+
+TEST(Navigator, ReplansEveryNCycles) {
+  Navigator nav = make_navigator(std::make_unique<SeekPlanner>(1.0), 1.0, 5);
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  nav.reset({5.0, 0.0});
+  for (int i = 0; i < 12; ++i) {
+    nav.compute_command(scan, odom);
+    EXPECT_EQ(nav.last_cycle().replanned, i % 5 == 0) << "cycle " << i;
+  }
+}
+
+TEST(Navigator, NeverForwardsGarbage) {
+  auto planner = std::make_unique<FixedPlanner>();
+  FixedPlanner* fixed = planner.get();
+  Navigator nav = make_navigator(std::move(planner), 1.5);
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  nav.reset({5.0, 0.0});
+  fixed->command = {std::numeric_limits<double>::quiet_NaN(), 0.5};
+  EXPECT_EQ(nav.compute_command(scan, odom), VelocityCommand{});
+  EXPECT_TRUE(nav.last_cycle().command_sanitized);
+  fixed->command = {0.3, std::numeric_limits<double>::infinity()};
+  EXPECT_EQ(nav.compute_command(scan, odom), VelocityCommand{});
+  fixed->command = {9.0, -9.0};  // beyond the 1.5 m/s setting and the 3 rad/s limit
+  EXPECT_EQ(nav.compute_command(scan, odom), (VelocityCommand{1.5, -3.0}));
+  fixed->command = {-9.0, 1.0};
+  EXPECT_EQ(nav.compute_command(scan, odom), (VelocityCommand{-0.5, 1.0}));
+  fixed->command = {0.7, 0.2};
+  EXPECT_EQ(nav.compute_command(scan, odom), (VelocityCommand{0.7, 0.2}));
+  EXPECT_FALSE(nav.last_cycle().command_sanitized);
+}
+
+TEST(Navigator, BadSensorValuesAreSurvivedBadGeometryIsReported) {
+  auto planner = std::make_unique<FixedPlanner>();
+  planner->command = {0.5, 0.0};
+  Navigator nav = make_navigator(std::move(planner), 1.0);
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  EXPECT_EQ(nav.compute_command(scan, odom), VelocityCommand{});  // no goal yet: stand still
+  EXPECT_EQ(nav.last_cycle().diagnostics.mode, "no_goal");
+  nav.reset({5.0, 0.0});
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i)
+    scan.ranges[i] = i % 3 == 0 ? std::numeric_limits<float>::quiet_NaN() : (i % 3 == 1 ? -1.0f : 0.01f);
+  EXPECT_EQ(nav.compute_command(scan, odom), (VelocityCommand{0.5, 0.0}));
+  EXPECT_EQ(nav.last_cycle().scan.dropped_nan, 240);
+  EXPECT_EQ(nav.last_cycle().scan.dropped_negative, 240);
+  EXPECT_EQ(nav.last_cycle().scan.dropped_below_min, 240);
+  odom.pose.x = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(nav.compute_command(scan, odom), VelocityCommand{});
+  EXPECT_EQ(nav.last_cycle().diagnostics.mode, "bad_odometry");
+  odom.pose.x = 0.0;
+  scan.angle_increment = 0.0;
+  EXPECT_THROW(nav.compute_command(scan, odom), ScanError);
+  EXPECT_THROW(make_navigator(nullptr, 1.0), std::invalid_argument);
+  EXPECT_THROW(make_navigator(std::make_unique<FixedPlanner>(), 0.0), std::invalid_argument);
+}
+
+TEST(Navigator, BarnMapPathKeepsClearOfTheCylinders) {
+  // Drive (teleport) along the dataset's reference path of world 0, scanning as we go; then the
+  // global path from the start must keep the A* inflation from every cylinder it has seen, less
+  // the map's cell rounding (a hit lies within a cell diagonal, 0.071 m, of its cell centre).
+  const auto cylinders = testing::load_barn_cylinders(0);
+  const auto reference = testing::load_barn_path(0);
+  ASSERT_GT(cylinders.size(), 100u);
+  ASSERT_GT(reference.size(), 10u);
+  Navigator nav = make_navigator(std::make_unique<SeekPlanner>(1.0), 1.0);
+  const Pose2 start{-2.25, 3.0, 1.57};
+  const Vec2 goal{-2.25, 13.0};
+  nav.reset(goal);
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  odom.pose = start;
+  testing::render_scan(cylinders, odom.pose, scan);
+  nav.compute_command(scan, odom);
+  for (std::size_t i = 1; i < reference.size(); i += 2) {
+    const Vec2 d = reference[i] - reference[i - 1];
+    odom.pose = {reference[i].x, reference[i].y, std::atan2(d.y, d.x)};
+    testing::render_scan(cylinders, odom.pose, scan);
+    nav.compute_command(scan, odom);
+  }
+  odom.pose = start;
+  testing::render_scan(cylinders, odom.pose, scan);
+  nav.compute_command(scan, odom);
+  ASSERT_TRUE(nav.last_cycle().global_path_found);
+  const auto& path = nav.global_path();
+  double min_clear = 1e9;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    for (const Circle& c : cylinders) min_clear = std::min(min_clear, distance(path[i], c.center) - c.radius);
+  EXPECT_GE(min_clear, 0.22 - 0.0708);
+  EXPECT_LT(path_length(path), 14.0);  // start -> goal is 10 m; the field forces modest detours
+}
+
+}  // namespace
+}  // namespace ddpnav
