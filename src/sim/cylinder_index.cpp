@@ -42,21 +42,23 @@ CylinderIndex::CylinderIndex(const std::vector<Circle>& cylinders, double cell_s
   }
   inv_h_ = 1.0 / h_;
 
-  // A cylinder is listed in each cell its disc overlaps by more than a hair; a disc that only
-  // touches a cell's edge is found through the cell on the other side (the ray test and the
-  // rectangle query both allow for that).
+  // A cylinder is listed in each cell its disc overlaps or touches. Touching matters on the BARN
+  // lattice: a ray running exactly along a cell edge (x = -2.25 at the start, say) never enters
+  // the cell of a cylinder tangent to that edge, so the tangent cylinder must be listed on the
+  // ray's side too.
   const auto cells_of = [&](const Circle& c, auto&& emit) {
-    const int i0 = std::clamp(static_cast<int>(std::floor((c.center.x - c.radius - x0_) * inv_h_)), 0, nx_ - 1);
-    const int i1 = std::clamp(static_cast<int>(std::floor((c.center.x + c.radius - x0_) * inv_h_)), 0, nx_ - 1);
-    const int j0 = std::clamp(static_cast<int>(std::floor((c.center.y - c.radius - y0_) * inv_h_)), 0, ny_ - 1);
-    const int j1 = std::clamp(static_cast<int>(std::floor((c.center.y + c.radius - y0_) * inv_h_)), 0, ny_ - 1);
-    const double reach = c.radius * (1.0 - 1e-9);
+    // One cell of slack each way: the exact test below decides, rounding in floor() must not.
+    const int i0 = std::clamp(static_cast<int>(std::floor((c.center.x - c.radius - x0_) * inv_h_)) - 1, 0, nx_ - 1);
+    const int i1 = std::clamp(static_cast<int>(std::floor((c.center.x + c.radius - x0_) * inv_h_)) + 1, 0, nx_ - 1);
+    const int j0 = std::clamp(static_cast<int>(std::floor((c.center.y - c.radius - y0_) * inv_h_)) - 1, 0, ny_ - 1);
+    const int j1 = std::clamp(static_cast<int>(std::floor((c.center.y + c.radius - y0_) * inv_h_)) + 1, 0, ny_ - 1);
+    const double reach = c.radius * (1.0 + 1e-9);
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         const double cx0 = x0_ + i * h_, cy0 = y0_ + j * h_;
         const double dx = std::max({cx0 - c.center.x, 0.0, c.center.x - (cx0 + h_)});
         const double dy = std::max({cy0 - c.center.y, 0.0, c.center.y - (cy0 + h_)});
-        if (dx * dx + dy * dy < reach * reach) emit(j * nx_ + i);
+        if (dx * dx + dy * dy <= reach * reach) emit(j * nx_ + i);
       }
   };
   std::vector<std::uint32_t> counts(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
@@ -121,7 +123,10 @@ double CylinderIndex::raycast(Vec2 o, Vec2 d, double max_range) const {
       if (c <= 0.0) return 0.0;
       const double b = fx * d.x + fy * d.y;
       if (b >= 0.0) continue;  // moving away from the centre while outside: no hit ahead
-      const double disc = b * b - c;
+      // r^2 - (perpendicular distance)^2 rather than b^2 - c, which cancels catastrophically for
+      // near-tangent rays far from the cylinder.
+      const double px = fx - b * d.x, py = fy - b * d.y;
+      const double disc = it.r2 - (px * px + py * py);
       if (disc < 0.0) continue;
       // -b - sqrt(disc) loses digits when the hit is far and grazing; c / (-b + sqrt) does not.
       const double t = c / (-b + std::sqrt(disc));
@@ -161,7 +166,7 @@ bool CylinderIndex::for_each_in_box(double xmin, double ymin, double xmax, doubl
 bool CylinderIndex::intersects_rectangle(const Pose2& pose, const RectangleFootprint& rect, int* which) const {
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const double hl = rect.half_length(), hw = rect.half_width();
-  // The margin picks up discs that only touch a cell edge (listed in the neighbouring cell).
+  // A hair of margin so that rounding in the cell arithmetic never drops a touching disc.
   const double ex = std::abs(c) * hl + std::abs(s) * hw + 1e-6, ey = std::abs(s) * hl + std::abs(c) * hw + 1e-6;
   return for_each_in_box(pose.x - ex, pose.y - ey, pose.x + ex, pose.y + ey, [&](const Item& it) {
     const double dx = it.x - pose.x, dy = it.y - pose.y;

@@ -11,8 +11,9 @@ namespace ddpnav {
 
 class CylinderIndex {
  public:
-  /// `cell_size` 0.15 m matches the BARN lattice: each BARN cylinder then lands in exactly one
-  /// cell. Any cylinder set works; a cylinder is listed in every cell its disc overlaps.
+  /// `cell_size` 0.15 m matches the BARN lattice: each BARN cylinder then fills exactly one cell
+  /// (and touches its four edge neighbours). Any cylinder set works; a cylinder is listed in every
+  /// cell its disc overlaps or touches.
   explicit CylinderIndex(const std::vector<Circle>& cylinders, double cell_size = 0.15);
 
   /// Distance from `origin` along the unit vector `direction` to the first cylinder surface, or
@@ -32,7 +33,7 @@ class CylinderIndex {
   double cell_size() const { return h_; }
   int cells_x() const { return nx_; }
   int cells_y() const { return ny_; }
-  /// Entries over all cells (>= size(); equal when every cylinder fits one cell).
+  /// Entries over all cells (>= size()).
   std::size_t entries() const { return items_.size(); }
 
  private:

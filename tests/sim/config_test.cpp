@@ -1,0 +1,79 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "sim/simulation_config.hpp"
+#include "test_util.hpp"
+
+namespace ddpnav {
+namespace {
+
+TEST(SimulationConfigFiles, ShippedDefaultsLoadAndMatchTheStructDefaults) {
+  const ConfigStore store;
+  const SimulationConfig c = SimulationConfig::from_config(store);
+  const SimulationConfig d;
+  EXPECT_EQ(c.physics_rate, 200.0);
+  EXPECT_EQ(c.control_rate, 20.0);
+  EXPECT_EQ(c.lidar.rate, 50.0);
+  EXPECT_EQ(c.timeout, 100.0);
+  EXPECT_EQ(c.goal_tolerance, 1.0);
+  EXPECT_EQ(c.motion_threshold, 0.1);
+  EXPECT_EQ(c.collision_body.length, 0.458);
+  EXPECT_EQ(c.collision_body.width, 0.416);
+  EXPECT_EQ(c.plant.max_linear_velocity, d.plant.max_linear_velocity);
+  EXPECT_EQ(c.plant.max_angular_acceleration, d.plant.max_angular_acceleration);
+  EXPECT_EQ(c.plant.velocity_time_constant, d.plant.velocity_time_constant);
+  EXPECT_EQ(c.plant.command_latency_cycles, 1);
+  EXPECT_EQ(c.plant.yaw_rate_efficiency, d.plant.yaw_rate_efficiency);
+  EXPECT_EQ(c.plant.linear_velocity_noise, d.plant.linear_velocity_noise);
+  EXPECT_EQ(c.plant.odom_linear_velocity_noise, d.plant.odom_linear_velocity_noise);
+  EXPECT_EQ(c.lidar.beams, 720);
+  EXPECT_EQ(c.lidar.range_noise_stddev, d.lidar.range_noise_stddev);
+  EXPECT_EQ(c.lidar.mount.x, 0.055);
+  EXPECT_NO_THROW(c.validate());
+  // Every key in both files is read (no typos, nothing dead).
+  EXPECT_TRUE(store.get("plant").unused_keys().empty());
+  EXPECT_TRUE(store.get("lidar").unused_keys().empty());
+}
+
+TEST(SimulationConfigFiles, IdealSwitchAndOverrides) {
+  ConfigStore store;
+  store.add_override("plant.ideal=true");
+  store.add_override("plant.limits.max_linear_velocity=1.5");
+  const SimulationConfig c = SimulationConfig::from_config(store);
+  EXPECT_EQ(c.plant.velocity_time_constant, 0.0);
+  EXPECT_EQ(c.plant.command_latency_cycles, 0);
+  EXPECT_EQ(c.plant.linear_velocity_noise, 0.0);
+  EXPECT_EQ(c.plant.max_linear_velocity, 1.5);
+}
+
+TEST(SimulationConfigFiles, OutOfRangeValuesNameFileAndKey) {
+  const auto error = [](const std::string& assignment) {
+    ConfigStore store;
+    store.add_override(assignment);
+    try {
+      SimulationConfig::from_config(store);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error("plant.rates.physics=50"), ::testing::AllOf(::testing::HasSubstr("plant.yaml"), ::testing::HasSubstr("rates.physics")));
+  EXPECT_THAT(error("plant.slip.yaw_rate_efficiency=3"), ::testing::HasSubstr("slip.yaw_rate_efficiency"));
+  EXPECT_THAT(error("lidar.range_noise_stddev=-1"), ::testing::HasSubstr("lidar.yaml"));
+  EXPECT_THAT(error("lidar.angle_max=-2.5"), ::testing::HasSubstr("angle_max"));
+  EXPECT_THAT(error("lidar.rate=500"), ::testing::HasSubstr("rates.physics"));
+  EXPECT_THAT(error("plant.rates.control=300"), ::testing::HasSubstr("rates.control"));
+}
+
+TEST(SimulationConfigFiles, IdealIsExactButKeepsLimits) {
+  const SimulationConfig c = SimulationConfig::ideal();
+  EXPECT_EQ(c.plant.yaw_rate_efficiency, 1.0);
+  EXPECT_EQ(c.plant.lateral_slip_coefficient, 0.0);
+  EXPECT_EQ(c.lidar.range_noise_stddev, 0.0);
+  EXPECT_EQ(c.plant.max_linear_acceleration, 20.0);
+  EXPECT_EQ(c.plant.max_angular_velocity, 4.0);
+  EXPECT_EQ(c.timeout, 100.0);
+}
+
+}  // namespace
+}  // namespace ddpnav
