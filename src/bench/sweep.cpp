@@ -461,6 +461,8 @@ int bench_main(SweepOptions options, const EpisodeFn& episode, const ConfigStore
     if (!options.stop) options.stop = &stop_on_interrupt_signal();
     const SweepSummary s = run_sweep(options, episode, config);
     std::ostringstream line;
+    line.setf(std::ios::fixed);
+    line.precision(1);
     line << "bench: " << s.already_done + s.ran << "/" << s.total << " episodes in " << s.out_path << " (" << s.ran
          << " run now, " << s.already_done << " resumed), success "
          << (s.already_done + s.ran ? 100.0 * static_cast<double>(s.successes) / static_cast<double>(s.already_done + s.ran) : 0.0)
