@@ -107,7 +107,7 @@ transitions:
   high_to_low_gain: 0.5      # high -> low when |v| < 0.5 v_max + 0.1 ...  [0, 1]
   high_to_low_offset: 0.1    # m/s, [-1, 2]
   high_to_low_time: 0.5      # ... for 0.5 s, [0, 10]
-  low_to_high_gain: 0.8      # low -> high when |v| >= 0.8 v_low + 0.1 (capped at 0.9 v_low) ...  [0, 1]
+  low_to_high_gain: 0.8      # low -> high when |v| >= 0.8 v_low + 0.1 (capped at 0.95 v_low) ...  [0, 1]
   low_to_high_offset: 0.1    # m/s, [-1, 2]
   low_to_high_time: 0.5      # ... for 0.5 s, [0, 10]
   low_to_brake_speed: 0.15   # low -> brake when |v| < 0.15 m/s ...  [0, 2]

@@ -26,7 +26,7 @@ DdpModeThresholds DdpModeThresholds::resolve(const DdpTransitionParameters& p, d
   t.high_to_low = p.high_to_low_gain * v_max + p.high_to_low_offset;
   // The paper's formula (0.8 v_low + 0.1) equals v_low at v_max = 1 m/s, where a plant that settles
   // a hair under its command would never leave low speed: keep the way up reachable.
-  t.low_to_high = std::min(p.low_to_high_gain * v_low + p.low_to_high_offset, 0.9 * v_low);
+  t.low_to_high = std::min(p.low_to_high_gain * v_low + p.low_to_high_offset, 0.95 * v_low);
   t.low_to_brake = p.low_to_brake_speed;
   t.stopped = p.brake_stopped_speed;
   return t;

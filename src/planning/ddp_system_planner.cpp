@@ -414,6 +414,7 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
   }
 
   if (diagnostics.rollouts != nullptr) {
+    rollouts_filled_ = true;
     auto& r = *diagnostics.rollouts;
     r.resize(static_cast<std::size_t>(S));
     for (int s = 0; s < S; ++s) {
@@ -612,6 +613,7 @@ VelocityCommand DdpSystemPlanner::finish(VelocityCommand c, PlanDiagnostics& dia
   c.angular = std::clamp(c.angular, -lim.max_angular_velocity, lim.max_angular_velocity);
   diagnostics.fallback = diagnostics.fallback || fallback;
   diagnostics.mode = to_string(modes_.mode());
+  if (diagnostics.rollouts != nullptr && !rollouts_filled_) diagnostics.rollouts->clear();
   last_command_ = c;
   last_mode_ = modes_.mode();
   return c;
@@ -624,7 +626,9 @@ VelocityCommand DdpSystemPlanner::plan(const PlanningRequest& request, PlanDiagn
   diagnostics.best_cost_terms.clear();
   diagnostics.fallback = false;
   diagnostics.chosen.clear();
-  if (diagnostics.rollouts != nullptr) diagnostics.rollouts->resize(0);
+  // The rollouts are resized (not cleared) when a sampling pass fills them, so their pose buffers
+  // are reused; finish() empties them after a cycle that sampled nothing.
+  rollouts_filled_ = false;
 
   if (request.odometry == nullptr || request.distance_field == nullptr) return finish({0.0, 0.0}, diagnostics, true);
   const Odometry& odom = *request.odometry;
@@ -691,7 +695,24 @@ VelocityCommand DdpSystemPlanner::plan(const PlanningRequest& request, PlanDiagn
 }
 
 std::unique_ptr<Planner> make_ddp_system_planner(const ConfigStore& config, const PlannerOptions& options) {
-  return std::make_unique<DdpSystemPlanner>(DdpSystemConfig::from_config(config.get("ddp")), options);
+  const ConfigNode yaml = config.get("ddp");
+  auto planner = std::make_unique<DdpSystemPlanner>(DdpSystemConfig::from_config(yaml), options);
+  // Read after construction: the schedule section is consumed by FidelitySchedule::from_config.
+  std::string unused;
+  for (const auto& key : yaml.unused_keys()) unused += (unused.empty() ? "" : ", ") + key;
+  if (!unused.empty()) throw ConfigError(yaml.file() + ": unknown or unused keys: " + unused);
+  return planner;
 }
+
+void register_ddp_system_planner() {
+  register_planner("ddp", [](const std::string&, const ConfigStore& config, const PlannerOptions& options) {
+    return make_ddp_system_planner(config, options);
+  });
+}
+
+namespace {
+// Installs "ddp" whenever this object file is linked in (it is, wherever the planner is used).
+const bool kRegistered = (register_ddp_system_planner(), true);
+}  // namespace
 
 }  // namespace ddpnav

@@ -118,6 +118,7 @@ class DdpSystemPlanner final : public Planner {
 
   RecoveryState recovery_state_;
   VelocityCommand last_command_;
+  bool rollouts_filled_ = false;
   double sample_time_ms_ = 0.0;  // measured cost of one sample (compute budget)
   double last_stamp_ = 0.0;
   bool have_stamp_ = false;
@@ -126,5 +127,9 @@ class DdpSystemPlanner final : public Planner {
 
 /// Builds the planner from ddp.yaml (the registry's "ddp" entry).
 std::unique_ptr<Planner> make_ddp_system_planner(const ConfigStore& config, const PlannerOptions& options);
+/// Installs make_ddp_system_planner as the registry's "ddp" factory (idempotent). A static
+/// initialiser calls it too, but a static library drops this object file from binaries that do
+/// not reference it: call this before make_planner("ddp") where that can be the case.
+void register_ddp_system_planner();
 
 }  // namespace ddpnav

@@ -1,0 +1,441 @@
+// Unit tests of the standalone DDP system (planner "ddp") on synthetic scenes built from obstacle
+// points, driven in a closed loop through an ideal diff-drive model.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "model/motion_model.hpp"
+#include "model/robot_spec.hpp"
+#include "perception/distance_field.hpp"
+#include "planning/ddp_system_config.hpp"
+#include "planning/ddp_system_modes.hpp"
+#include "planning/ddp_system_planner.hpp"
+#include "planning_test_util.hpp"
+
+namespace ddpnav {
+namespace {
+
+ConfigNode ddp_yaml() { return ConfigNode::load_file(std::string(DDPNAV_SOURCE_DIR) + "/config/ddp.yaml"); }
+DdpSystemConfig default_config() { return DdpSystemConfig::from_config(ddp_yaml()); }
+
+PlannerOptions options(double max_speed, std::uint64_t seed = 1) {
+  PlannerOptions o;
+  o.max_speed = max_speed;
+  o.seed = seed;
+  o.robot = RobotSpec::from_config(ConfigNode::load_file(std::string(DDPNAV_SOURCE_DIR) + "/config/robot.yaml"));
+  return o;
+}
+
+double body_clearance(const std::vector<Vec2>& points, const Pose2& pose, const RectangleFootprint& fp) {
+  double best = 1e9;
+  for (const Vec2& p : points) best = std::min(best, distance_to_rectangle(p, pose, fp));
+  return best;
+}
+
+std::vector<Vec2> straight_path(Vec2 a, Vec2 b) {
+  std::vector<Vec2> path;
+  const double len = distance(a, b);
+  const int n = std::max(1, static_cast<int>(len / 0.1));
+  for (int i = 0; i <= n; ++i) path.push_back(a + (b - a) * (static_cast<double>(i) / n));
+  return path;
+}
+
+/// A closed loop: the planner's command drives an ideal diff-drive plant for 0.05 s per cycle.
+struct Loop {
+  std::vector<Vec2> points;
+  DistanceField field;
+  Odometry odom;
+  Vec2 goal;
+  std::vector<Vec2> path;
+  PlanningRequest request;
+  PlanDiagnostics diagnostics;
+  MotionState state;
+  RobotSpec robot;
+  double max_speed;
+
+  Loop(std::vector<Vec2> pts, Pose2 start, Vec2 g, const RobotSpec& spec, double v_max)
+      : points(std::move(pts)), goal(g), robot(spec), max_speed(v_max) {
+    state.x = start.x;
+    state.y = start.y;
+    state.yaw = start.yaw;
+    path.reserve(1024);
+  }
+
+  /// Builds this cycle's request from the plant state.
+  const PlanningRequest& sense() {
+    odom.pose = state.pose();
+    odom.linear_velocity = state.v;
+    odom.angular_velocity = state.w;
+    field.build(points, odom.pose.position());
+    path = straight_path(odom.pose.position(), goal);
+    const double ahead = 2.0 * max_speed + 1.0;
+    const Vec2 to_goal = goal - odom.pose.position();
+    const double d = to_goal.norm();
+    request.odometry = &odom;
+    request.distance_field = &field;
+    request.obstacle_points = &points;
+    request.local_goal = d > ahead ? odom.pose.position() + to_goal * (ahead / d) : goal;
+    request.global_goal = goal;
+    request.global_path = &path;
+    request.time_step = 0.05;
+    return request;
+  }
+
+  void apply(const VelocityCommand& c) {
+    const DiffDriveModel model(robot.limits);
+    for (int i = 0; i < 5; ++i) model.step(state, {c.linear, c.angular}, 0.01, true);
+    odom.stamp += 0.05;
+  }
+};
+
+TEST(DdpSystemConfig, ShippedFileLoadsWithPaperDefaults) {
+  const DdpSystemConfig c = default_config();
+  EXPECT_EQ(c.selection.best_count, 10);
+  EXPECT_DOUBLE_EQ(c.selection.temperature, 1.0);
+  EXPECT_DOUBLE_EQ(c.sampling.linear_stddev, 0.05);
+  EXPECT_DOUBLE_EQ(c.transitions.high_to_low_gain, 0.5);
+  EXPECT_DOUBLE_EQ(c.transitions.low_to_brake_speed, 0.15);
+  EXPECT_DOUBLE_EQ(c.compute_budget_ms, 0.0);
+  DdpSystemPlanner planner(c, options(1.5));
+  const FidelitySchedule& s = planner.schedule();
+  ASSERT_EQ(s.steps(), 20);
+  EXPECT_NEAR(s.horizon(), 2.0, 1e-12);
+  EXPECT_NEAR(s.step(0).interval, 2.0 * std::pow(1.0 / 20.0, 1.7), 1e-12);  // 0.0123 s
+  EXPECT_EQ(s.step(0).collision_points, 16);
+  EXPECT_EQ(s.step(10).collision_points, static_cast<int>(std::ceil(16 * (1.0 - std::pow(0.5, 1.7)))));  // 12
+  EXPECT_NEAR(planner.mode_max_speed(DdpMode::low_speed), 0.75, 1e-12);
+}
+
+TEST(DdpSystemConfig, BadValueNamesFileKeyAndRange) {
+  ConfigStore store(std::string(DDPNAV_SOURCE_DIR) + "/config");
+  store.add_override("ddp.sampling.linear_stddev=-1");
+  try {
+    make_ddp_system_planner(store, options(1.0));
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("ddp.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("sampling.linear_stddev"), std::string::npos) << what;
+    EXPECT_NE(what.find("[0, 2]"), std::string::npos) << what;
+  }
+}
+
+TEST(DdpSystemConfig, RegisteredAsDdpInTheRegistry) {
+  register_ddp_system_planner();
+  ConfigStore store(std::string(DDPNAV_SOURCE_DIR) + "/config");
+  auto planner = make_planner("ddp", store, options(1.5));
+  ASSERT_NE(planner, nullptr);
+  EXPECT_EQ(planner->name(), "ddp");
+}
+
+TEST(DdpModeMachine, SwitchesOnTheTimedSpeedThresholdsOfThePaper) {
+  const DdpTransitionParameters p = default_config().transitions;
+  // v_max = 1.5, v_low = 0.75: high -> low below 0.85 m/s, low -> high at 0.7 m/s, brake below 0.15.
+  const DdpModeThresholds th = DdpModeThresholds::resolve(p, 1.5, 0.75);
+  EXPECT_NEAR(th.high_to_low, 0.85, 1e-12);
+  EXPECT_NEAR(th.low_to_high, 0.70, 1e-12);
+  DdpModeMachine m(p, th, 6.0);
+  // 0.45 s under the threshold is not enough; a fast cycle resets the timer.
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.8, 0.05), DdpMode::high_speed);
+  EXPECT_EQ(m.update(1.2, 0.05), DdpMode::high_speed);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.8, 0.05), DdpMode::high_speed);
+  EXPECT_EQ(m.update(0.8, 0.05), DdpMode::low_speed);  // the 10th cycle: 0.5 s
+  // Low -> high after 0.5 s at >= 0.7 m/s.
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.72, 0.05), DdpMode::low_speed);
+  EXPECT_EQ(m.update(0.72, 0.05), DdpMode::high_speed);
+  // Back to low, then stuck under 0.15 m/s for 0.5 s -> brake; stopped -> recovery.
+  for (int i = 0; i < 10; ++i) m.update(0.3, 0.05);
+  ASSERT_EQ(m.mode(), DdpMode::low_speed);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.1, 0.05), DdpMode::low_speed);
+  EXPECT_EQ(m.update(0.1, 0.05), DdpMode::brake);
+  EXPECT_EQ(m.update(0.08, 0.05), DdpMode::brake);
+  EXPECT_EQ(m.update(0.01, 0.05), DdpMode::recovery);
+  // Recovery always ends: after max_time (6 s) the machine hands back to low speed.
+  int cycles = 0;
+  while (m.update(0.0, 0.05) == DdpMode::recovery) ++cycles;
+  EXPECT_EQ(cycles, 119);
+  EXPECT_EQ(m.mode(), DdpMode::low_speed);
+}
+
+TEST(DdpModeMachine, BrakeEndsAfterItsMaximumTimeEvenIfTheRobotKeepsMoving) {
+  const DdpTransitionParameters p = default_config().transitions;
+  DdpModeMachine m(p, DdpModeThresholds::resolve(p, 1.0, 0.5), 6.0);
+  m.force(DdpMode::brake);
+  int cycles = 0;
+  while (m.update(0.5, 0.05) == DdpMode::brake) ++cycles;
+  EXPECT_EQ(cycles, 19);  // 1.0 s
+  EXPECT_EQ(m.mode(), DdpMode::recovery);
+}
+
+TEST(DdpModeMachine, LowToHighStaysReachableAtOneMetrePerSecond) {
+  const DdpTransitionParameters p = default_config().transitions;
+  // 0.8 * 0.5 + 0.1 = 0.5 = v_low: a plant settling a hair under its command would never go up.
+  const DdpModeThresholds th = DdpModeThresholds::resolve(p, 1.0, 0.5);
+  EXPECT_NEAR(th.low_to_high, 0.475, 1e-12);
+}
+
+TEST(DdpSystemPlanner, FreeSpaceDrivesToTheGoal) {
+  const PlannerOptions o = options(1.5);
+  DdpSystemPlanner planner(default_config(), o);
+  // A few far points so that the field is not empty.
+  Loop loop({{-5.0, 5.0}, {-5.0, -5.0}}, {0.0, 0.0, 0.0}, {8.0, 0.0}, o.robot, 1.5);
+  const VelocityCommand first = planner.plan(loop.sense(), loop.diagnostics);
+  EXPECT_GT(first.linear, 0.5);
+  EXPECT_LT(std::abs(first.angular), 0.3);
+  EXPECT_EQ(loop.diagnostics.mode, "high_speed");
+  loop.apply(first);
+  int cycles = 1;
+  for (; cycles < 400 && distance(loop.state.pose().position(), loop.goal) > 0.3; ++cycles)
+    loop.apply(planner.plan(loop.sense(), loop.diagnostics));
+  EXPECT_LT(distance(loop.state.pose().position(), loop.goal), 0.3);
+  // 8 m at up to 1.5 m/s: the robot keeps speed in open space (well under 2x the straight-line time).
+  EXPECT_LT(cycles * 0.05, 2.0 * 8.0 / 1.5);
+}
+
+TEST(DdpSystemPlanner, TurnsTowardASidewaysGoal) {
+  const PlannerOptions o = options(1.0);
+  DdpSystemPlanner planner(default_config(), o);
+  Loop loop({{-5.0, -5.0}}, {0.0, 0.0, 0.0}, {0.0, 6.0}, o.robot, 1.0);
+  const VelocityCommand c = planner.plan(loop.sense(), loop.diagnostics);
+  EXPECT_GT(c.angular, 0.5);  // left, toward +y
+}
+
+std::vector<Vec2> wall(double x, double y0, double y1) {
+  std::vector<Vec2> pts;
+  for (double y = y0; y <= y1 + 1e-9; y += 0.05) pts.push_back({x, y});
+  return pts;
+}
+
+TEST(DdpSystemPlanner, NeverDrivesIntoAWallBetweenItAndTheGoal) {
+  for (double v_max : {1.0, 2.0}) {
+    const PlannerOptions o = options(v_max);
+    DdpSystemPlanner planner(default_config(), o);
+    // A 6 m wall 1.5 m ahead, the goal straight behind it.
+    Loop loop(wall(1.5, -3.0, 3.0), {0.0, 0.0, 0.0}, {4.0, 0.0}, o.robot, v_max);
+    double min_clear = 1e9;
+    for (int i = 0; i < 300; ++i) {
+      const VelocityCommand c = planner.plan(loop.sense(), loop.diagnostics);
+      ASSERT_TRUE(std::isfinite(c.linear) && std::isfinite(c.angular));
+      loop.apply(c);
+      min_clear = std::min(min_clear, body_clearance(loop.points, loop.state.pose(), o.robot.footprint));
+    }
+    EXPECT_GT(min_clear, 0.0) << "v_max " << v_max;
+  }
+}
+
+TEST(DdpSystemPlanner, NoValidSampleGivesASafeStopThenOnlySafeMoves) {
+  const PlannerOptions o = options(1.5);
+  DdpSystemPlanner planner(default_config(), o);
+  // A closed ring of radius 0.40 m: the robot can turn in place (circumscribed radius 0.333) but
+  // any 0.1 m of forward travel puts a front corner (0.414 m from the centre) into it.
+  std::vector<Vec2> ring;
+  for (int i = 0; i < 120; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 120.0;
+    ring.push_back({0.40 * std::cos(a), 0.40 * std::sin(a)});
+  }
+  Loop loop(ring, {0.0, 0.0, 0.0}, {5.0, 0.0}, o.robot, 1.5);
+  const VelocityCommand first = planner.plan(loop.sense(), loop.diagnostics);
+  EXPECT_EQ(first.linear, 0.0);
+  EXPECT_EQ(first.angular, 0.0);
+  EXPECT_TRUE(loop.diagnostics.fallback);
+  EXPECT_EQ(loop.diagnostics.samples_valid, 0);
+  EXPECT_EQ(loop.diagnostics.mode, "brake");
+  bool saw_recovery = false;
+  for (int i = 0; i < 200; ++i) {
+    const VelocityCommand c = planner.plan(loop.sense(), loop.diagnostics);
+    saw_recovery = saw_recovery || loop.diagnostics.mode == "recovery";
+    loop.apply(c);
+    ASSERT_GT(body_clearance(ring, loop.state.pose(), o.robot.footprint), 0.0) << "cycle " << i;
+    EXPECT_LT(distance(loop.state.pose().position(), {0.0, 0.0}), 0.06) << "cycle " << i;
+  }
+  EXPECT_TRUE(saw_recovery);
+}
+
+TEST(DdpSystemPlanner, RecoveryTurnsTowardAPathBehindTheRobot) {
+  const PlannerOptions o = options(1.0);
+  DdpSystemPlanner planner(default_config(), o);
+  // A dead end: walls left, right and ahead, open behind; the goal is behind the robot.
+  std::vector<Vec2> pts = wall(0.55, -0.6, 0.6);
+  for (double x = -1.5; x <= 0.55; x += 0.05) {
+    pts.push_back({x, 0.6});
+    pts.push_back({x, -0.6});
+  }
+  Loop loop(pts, {0.0, 0.0, 0.0}, {-4.0, 0.0}, o.robot, 1.0);
+  double min_clear = 1e9;
+  for (int i = 0; i < 400 && distance(loop.state.pose().position(), loop.goal) > 0.5; ++i) {
+    loop.apply(planner.plan(loop.sense(), loop.diagnostics));
+    min_clear = std::min(min_clear, body_clearance(pts, loop.state.pose(), o.robot.footprint));
+  }
+  EXPECT_LT(distance(loop.state.pose().position(), loop.goal), 0.5);
+  EXPECT_GT(min_clear, 0.0);
+}
+
+TEST(DdpSystemPlanner, CommandsAreFiniteAndWithinLimitsOverRandomScenes) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double v_max : {1.0, 1.5, 2.0}) {
+    const PlannerOptions o = options(v_max, 3);
+    DdpSystemPlanner planner(default_config(), o);
+    for (int scene = 0; scene < 15; ++scene) {
+      planner.reset();
+      std::vector<Vec2> pts;
+      const int n = 5 + static_cast<int>(40 * (u(rng) + 1.0));
+      for (int i = 0; i < n; ++i) pts.push_back({3.0 * u(rng), 3.0 * u(rng)});
+      Loop loop(pts, {0.0, 0.0, std::numbers::pi * u(rng)}, {6.0 * u(rng), 6.0 * u(rng)}, o.robot, v_max);
+      loop.state.v = v_max * 0.5 * (u(rng) + 1.0);
+      loop.state.w = 2.0 * u(rng);
+      for (int i = 0; i < 30; ++i) {
+        const VelocityCommand c = planner.plan(loop.sense(), loop.diagnostics);
+        ASSERT_TRUE(std::isfinite(c.linear) && std::isfinite(c.angular));
+        ASSERT_LE(c.linear, v_max + 1e-12);
+        ASSERT_GE(c.linear, o.robot.limits.min_linear_velocity - 1e-12);
+        ASSERT_LE(std::abs(c.angular), o.robot.limits.max_angular_velocity + 1e-12);
+        loop.apply(c);
+      }
+    }
+  }
+}
+
+TEST(DdpSystemPlanner, BadInputGivesAFiniteStop) {
+  const PlannerOptions o = options(1.5);
+  DdpSystemPlanner planner(default_config(), o);
+  PlanDiagnostics d;
+  PlanningRequest empty;
+  EXPECT_EQ(planner.plan(empty, d), (VelocityCommand{0.0, 0.0}));
+  EXPECT_TRUE(d.fallback);
+  Loop loop({{2.0, 2.0}}, {0.0, 0.0, 0.0}, {5.0, 0.0}, o.robot, 1.5);
+  loop.sense();
+  loop.odom.linear_velocity = std::nan("");
+  EXPECT_EQ(planner.plan(loop.request, d), (VelocityCommand{0.0, 0.0}));
+  loop.sense();
+  loop.request.local_goal = {std::nan(""), 0.0};
+  loop.request.global_goal = {std::nan(""), 0.0};
+  EXPECT_EQ(planner.plan(loop.request, d), (VelocityCommand{0.0, 0.0}));
+  EXPECT_THROW(DdpSystemPlanner(default_config(), options(0.0)), std::invalid_argument);
+}
+
+std::vector<VelocityCommand> run_commands(std::uint64_t seed) {
+  const PlannerOptions o = options(1.5, seed);
+  DdpSystemPlanner planner(default_config(), o);
+  std::vector<Vec2> pts = wall(1.2, -0.5, 0.3);
+  for (double y = -2.0; y <= 2.0; y += 0.1) pts.push_back({2.5, y});
+  Loop loop(pts, {0.0, 0.0, 0.2}, {5.0, 1.0}, o.robot, 1.5);
+  std::vector<VelocityCommand> out;
+  for (int i = 0; i < 40; ++i) {
+    out.push_back(planner.plan(loop.sense(), loop.diagnostics));
+    loop.apply(out.back());
+  }
+  return out;
+}
+
+TEST(DdpSystemPlanner, SameSeedSameCommands) {
+  const auto a = run_commands(11), b = run_commands(11), c = run_commands(12);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "cycle " << i;
+  bool differ = false;
+  for (std::size_t i = 0; i < a.size(); ++i) differ = differ || !(a[i] == c[i]);
+  EXPECT_TRUE(differ);
+}
+
+TEST(DdpSystemPlanner, ResetReplaysTheEpisode) {
+  const PlannerOptions o = options(1.5, 5);
+  DdpSystemPlanner planner(default_config(), o);
+  auto episode = [&] {
+    Loop loop(wall(2.0, -0.4, 0.4), {0.0, 0.0, 0.0}, {5.0, 0.0}, o.robot, 1.5);
+    std::vector<VelocityCommand> out;
+    for (int i = 0; i < 20; ++i) {
+      out.push_back(planner.plan(loop.sense(), loop.diagnostics));
+      loop.apply(out.back());
+    }
+    return out;
+  };
+  const auto first = episode();
+  planner.reset();
+  EXPECT_EQ(first, episode());
+}
+
+TEST(DdpSystemPlanner, DiagnosticsExplainTheDecision) {
+  const PlannerOptions o = options(1.5);
+  const DdpSystemConfig cfg = default_config();
+  DdpSystemPlanner planner(cfg, o);
+  Loop loop(wall(1.5, -0.5, 0.5), {0.0, 0.0, 0.0}, {5.0, 0.0}, o.robot, 1.5);
+  std::vector<TrajectorySample> rollouts;
+  loop.diagnostics.rollouts = &rollouts;
+  planner.plan(loop.sense(), loop.diagnostics);
+  const PlanDiagnostics& d = loop.diagnostics;
+  EXPECT_EQ(d.mode, "high_speed");
+  EXPECT_EQ(d.samples_evaluated, cfg.high_speed.samples);
+  EXPECT_GT(d.samples_valid, 0);
+  EXPECT_LT(d.samples_valid, d.samples_evaluated);  // the wall rules some out
+  ASSERT_EQ(d.best_cost_terms.size(), static_cast<std::size_t>(kDdpCostTerms));
+  double sum = 0.0;
+  for (const auto& [name, value] : d.best_cost_terms) {
+    EXPECT_GE(value, 0.0) << name;
+    sum += value;
+  }
+  EXPECT_NEAR(sum, d.best_cost, 1e-9);
+  EXPECT_EQ(d.best_cost_terms[1].first, "obstacle");
+  EXPECT_EQ(d.chosen.size(), 21u);
+  EXPECT_EQ(rollouts.size(), static_cast<std::size_t>(cfg.high_speed.samples));
+  int valid = 0;
+  for (const auto& r : rollouts) {
+    EXPECT_EQ(r.poses.size(), 21u);
+    valid += r.valid ? 1 : 0;
+  }
+  EXPECT_EQ(valid, d.samples_valid);
+  EXPECT_FALSE(d.fallback);
+}
+
+TEST(DdpSystemPlanner, SteadyStateCycleMakesNoHeapAllocation) {
+  const PlannerOptions o = options(1.5);
+  std::vector<Vec2> pts = wall(1.5, -0.5, 0.5);
+  for (double x = -1.0; x < 4.0; x += 0.1) pts.push_back({x, 1.2});
+  // Without rollout capture: none at all after the first call, across mode switches. With capture:
+  // none once every mode has filled the caller's vectors (their sizes differ per mode).
+  for (bool capture : {false, true}) {
+    DdpSystemPlanner planner(default_config(), o);
+    Loop loop(pts, {0.0, 0.0, 0.0}, {5.0, 0.0}, o.robot, 1.5);
+    std::vector<TrajectorySample> rollouts;
+    if (capture) loop.diagnostics.rollouts = &rollouts;
+    loop.apply(planner.plan(loop.sense(), loop.diagnostics));
+    std::vector<std::string> seen_modes{loop.diagnostics.mode};
+    long allocations = 0;
+    for (int i = 0; i < 40; ++i) {
+      const PlanningRequest& r = loop.sense();  // the test's own field/path rebuild is outside the count
+      VelocityCommand c;
+      long n;
+      {
+        test::AllocationCounter counter;
+        c = planner.plan(r, loop.diagnostics);
+        n = counter.count();
+      }
+      const bool new_mode = std::find(seen_modes.begin(), seen_modes.end(), loop.diagnostics.mode) == seen_modes.end();
+      if (new_mode) seen_modes.push_back(loop.diagnostics.mode);
+      if (!(capture && new_mode)) allocations += n;
+      loop.apply(c);
+    }
+    EXPECT_EQ(allocations, 0) << "capture " << capture;
+    EXPECT_GE(seen_modes.size(), 2u);  // the scene slows the robot into low speed
+  }
+}
+
+TEST(DdpSystemPlanner, ComputeBudgetCutsTheSampleCount) {
+  DdpSystemConfig cfg = default_config();
+  cfg.compute_budget_ms = 0.05;  // far less than 600 samples take
+  const PlannerOptions o = options(1.5);
+  DdpSystemPlanner planner(cfg, o);
+  Loop loop(wall(1.5, -0.5, 0.5), {0.0, 0.0, 0.0}, {5.0, 0.0}, o.robot, 1.5);
+  planner.plan(loop.sense(), loop.diagnostics);  // the first cycle measures the per-sample cost
+  EXPECT_EQ(loop.diagnostics.samples_evaluated, cfg.high_speed.samples);
+  planner.plan(loop.sense(), loop.diagnostics);
+  EXPECT_LT(loop.diagnostics.samples_evaluated, cfg.high_speed.samples);
+  EXPECT_GE(loop.diagnostics.samples_evaluated, 32);
+}
+
+}  // namespace
+}  // namespace ddpnav
