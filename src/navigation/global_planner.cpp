@@ -6,7 +6,6 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "perception/feature_transform.hpp"
 
 namespace ddpnav {
 
@@ -27,9 +26,7 @@ GlobalPlanner::GlobalPlanner(const GlobalPlannerConfig& config) : config_(config
 }
 
 void GlobalPlanner::reserve(std::size_t cells) {
-  features_.reserve(cells);
   step_factor_.resize(cells);
-  nearest_.resize(cells);
   dist2_.resize(cells);
   g_.resize(cells);
   parent_.resize(cells);
@@ -43,31 +40,80 @@ void GlobalPlanner::reserve(std::size_t cells) {
 }
 
 void GlobalPlanner::compute_costs(const OccupancyGrid& grid) {
+  // Exact squared Euclidean distance (in cells) to the nearest occupied cell by the separable
+  // transform of Felzenszwalb and Huttenlocher: a column sweep, then per row the lower envelope of
+  // parabolas. Distances beyond the cost range are not needed, but the exact transform is cheaper
+  // than any bounded one here.
   const int nx = grid.width_cells(), ny = grid.height_cells();
-  const detail::GridFrame g{nx, ny, grid.resolution(), grid.origin()};
-  detail::clear_features(g, nearest_, dist2_);
-  features_.clear();
-  for (int iy = 0; iy < ny; ++iy) {
-    for (int ix = 0; ix < nx; ++ix) {
-      if (!grid.occupied(ix, iy)) continue;
-      features_.push_back(g.cell_center(ix, iy));
-      const std::size_t c = g.index(ix, iy);
-      nearest_[c] = static_cast<std::int32_t>(features_.size() - 1);
-      dist2_[c] = 0.0f;
+  constexpr float kFar = 1e20f;
+  for (int ix = 0; ix < nx; ++ix) {
+    int last = -1;
+    for (int iy = 0; iy < ny; ++iy) {
+      if (grid.occupied(ix, iy)) last = iy;
+      const float d = last < 0 ? kFar : static_cast<float>(iy - last);
+      dist2_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix)] = d;
+    }
+    last = -1;
+    for (int iy = ny - 1; iy >= 0; --iy) {
+      const std::size_t c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix);
+      if (dist2_[c] == 0.0f) last = iy;
+      float d = dist2_[c];
+      if (last >= 0) d = std::min(d, static_cast<float>(last - iy));
+      dist2_[c] = d >= kFar ? kFar : d * d;
     }
   }
-  if (!features_.empty()) detail::propagate_features(g, features_.data(), nearest_, dist2_);
-  const double r = config_.inflation_radius, r2 = r * r;
-  const double far = r + config_.cost_range, far2 = far * far;
-  for (std::size_t c = 0; c < step_factor_.size(); ++c) {
-    const double d2 = dist2_[c];
-    if (d2 < r2) {
-      step_factor_[c] = -1.0f;
-    } else if (d2 < far2) {
-      step_factor_[c] = static_cast<float>(1.0 + config_.cost_weight * std::exp(-config_.cost_decay * (std::sqrt(d2) - r)));
-    } else {
-      step_factor_[c] = 1.0f;
+  envelope_vertex_.resize(static_cast<std::size_t>(nx));
+  envelope_bound_.resize(static_cast<std::size_t>(nx) + 1);
+  row_.resize(static_cast<std::size_t>(nx));
+  for (int iy = 0; iy < ny; ++iy) {
+    float* out = dist2_.data() + static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx);
+    std::copy(out, out + nx, row_.begin());
+    int k = -1;
+    for (int q = 0; q < nx; ++q) {
+      const float fq = row_[static_cast<std::size_t>(q)];
+      if (fq >= kFar) continue;
+      float s = -std::numeric_limits<float>::infinity();
+      while (k >= 0) {
+        const int v = envelope_vertex_[static_cast<std::size_t>(k)];
+        s = ((fq + static_cast<float>(q) * q) - (row_[static_cast<std::size_t>(v)] + static_cast<float>(v) * v)) /
+            (2.0f * static_cast<float>(q - v));
+        if (s > envelope_bound_[static_cast<std::size_t>(k)]) break;
+        --k;
+      }
+      ++k;
+      envelope_vertex_[static_cast<std::size_t>(k)] = q;
+      envelope_bound_[static_cast<std::size_t>(k)] = k == 0 ? -std::numeric_limits<float>::infinity() : s;
+      envelope_bound_[static_cast<std::size_t>(k) + 1] = std::numeric_limits<float>::infinity();
     }
+    if (k < 0) continue;  // nothing occupied in any column's reach: the row stays kFar
+    int j = 0;
+    for (int x = 0; x < nx; ++x) {
+      while (envelope_bound_[static_cast<std::size_t>(j) + 1] < static_cast<float>(x)) ++j;
+      const int v = envelope_vertex_[static_cast<std::size_t>(j)];
+      const float dx = static_cast<float>(x - v);
+      out[x] = dx * dx + row_[static_cast<std::size_t>(v)];
+    }
+  }
+  // Features are cell centres, so a squared distance is an integer number of squared cells: the
+  // step factor comes from a table instead of an exp() per cell.
+  const double h = grid.resolution();
+  const double far = config_.inflation_radius + config_.cost_range;
+  const std::size_t table_size = static_cast<std::size_t>(std::ceil(far * far / (h * h))) + 2;
+  if (factor_table_.size() != table_size || table_resolution_ != h) {
+    factor_table_.resize(table_size);
+    table_resolution_ = h;
+    for (std::size_t k = 0; k < table_size; ++k) {
+      const double d = std::sqrt(static_cast<double>(k)) * h;
+      factor_table_[k] = d < config_.inflation_radius - 1e-9 ? -1.0f
+                         : d < far ? static_cast<float>(1.0 + config_.cost_weight *
+                                                                    std::exp(-config_.cost_decay * (d - config_.inflation_radius)))
+                                   : 1.0f;
+    }
+  }
+  const float last = static_cast<float>(table_size - 1);
+  for (std::size_t c = 0; c < step_factor_.size(); ++c) {
+    const float k = dist2_[c];
+    step_factor_[c] = k >= last ? 1.0f : factor_table_[static_cast<std::size_t>(k + 0.5f)];
   }
 }
 

@@ -42,8 +42,8 @@ class GlobalPlanner {
   void reserve(std::size_t cells);
 
   const GlobalPlannerConfig& config() const { return config_; }
-  GlobalPlannerConfig& mutable_config() { return config_; }
-  /// Squared obstacle distance (m^2) of each cell in the last plan, row-major (drawing, tests).
+  /// Squared obstacle distance of each cell in the last plan, in cells^2 (multiply by the grid's
+  /// resolution squared for m^2), row-major; 1e20 where no cell is occupied. For drawing and tests.
   const std::vector<float>& obstacle_distance_squared() const { return dist2_; }
 
  private:
@@ -55,10 +55,13 @@ class GlobalPlanner {
   void compute_costs(const OccupancyGrid& grid);
 
   GlobalPlannerConfig config_;
-  std::vector<Vec2> features_;           // occupied cell centres
-  std::vector<std::int32_t> nearest_;    // per cell: nearest occupied cell (feature index)
-  std::vector<float> dist2_;             // per cell: squared distance to it
+  std::vector<float> dist2_;             // per cell: squared distance (cells^2) to the nearest occupied cell
+  std::vector<int> envelope_vertex_;     // distance-transform scratch, one row
+  std::vector<float> envelope_bound_;
+  std::vector<float> row_;
   std::vector<float> step_factor_;       // per cell: 1 + extra cost, or < 0 when blocked
+  std::vector<float> factor_table_;      // step factor by squared distance in cells
+  double table_resolution_ = 0.0;
   std::vector<float> g_;
   std::vector<std::int32_t> parent_;
   std::vector<std::uint32_t> visit_;     // search id when g_ was set

@@ -1,0 +1,226 @@
+// Per-cycle cost of the perception products and the global planner on BARN world 0, from a
+// synthetic 720-beam scan (ray-circle intersection against the world's cylinders, parsed here so
+// that the benchmark needs no simulator).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "navigation/global_planner.hpp"
+#include "navigation/navigator.hpp"
+#include "perception/costmap.hpp"
+#include "perception/distance_field.hpp"
+#include "perception/occupancy_grid.hpp"
+#include "perception/scan_processing.hpp"
+
+namespace ddpnav {
+namespace {
+
+std::vector<Circle> barn_cylinders(int index) {
+  std::ifstream in(std::string(DDPNAV_BARN_DIR) + "/worlds/world_" + std::to_string(index) + ".txt");
+  std::vector<Circle> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    Circle c;
+    s >> c.center.x >> c.center.y >> c.radius;
+    if (s) out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<Vec2> barn_reference_path(int index) {
+  std::ifstream in(std::string(DDPNAV_BARN_DIR) + "/paths/path_" + std::to_string(index) + ".txt");
+  std::vector<Vec2> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    double row, col, xh, yh, xg, yg;
+    s >> row >> col >> xh >> yh >> xg >> yg;
+    if (s) out.push_back({xg, yg});
+  }
+  return out;
+}
+
+LaserScan scan_at(const std::vector<Circle>& cylinders, const Pose2& base) {
+  LaserScan s;
+  s.angle_min = -2.35619449;
+  s.angle_increment = 2.0 * 2.35619449 / 719.0;
+  s.range_min = 0.1;
+  s.range_max = 30.0;
+  s.mount = {0.055, 0.0, 0.0};
+  s.ranges.assign(720, std::numeric_limits<float>::infinity());
+  const Pose2 laser = base.compose(s.mount);
+  for (std::size_t i = 0; i < 720; ++i) {
+    const double a = laser.yaw + s.angle(i);
+    const Vec2 d{std::cos(a), std::sin(a)};
+    double best = std::numeric_limits<double>::infinity();
+    for (const Circle& c : cylinders) {
+      const Vec2 m = laser.position() - c.center;
+      const double b = m.dot(d), q = m.squared_norm() - c.radius * c.radius, disc = b * b - q;
+      if (disc < 0.0) continue;
+      const double t = -b - std::sqrt(disc);
+      if (t > 0.0 && t < best) best = t;
+    }
+    if (best < s.range_max) s.ranges[i] = static_cast<float>(best);
+  }
+  return s;
+}
+
+// Inside the obstacle field of world 0, facing the goal: a dense scan.
+struct Fixture {
+  std::vector<Circle> cylinders = barn_cylinders(0);
+  Pose2 pose{-2.1, 6.0, 1.57};
+  LaserScan scan = scan_at(cylinders, pose);
+  std::vector<Vec2> points;
+  Fixture() { scan_to_points(scan, pose, 6.0, points); }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+void BM_ScanToPoints(benchmark::State& state) {
+  const Fixture& f = fixture();
+  std::vector<Vec2> points;
+  points.reserve(1024);
+  for (auto _ : state) {
+    scan_to_points(f.scan, f.pose, 6.0, points);
+    benchmark::DoNotOptimize(points.data());
+  }
+  state.counters["points"] = static_cast<double>(points.size());
+}
+BENCHMARK(BM_ScanToPoints);
+
+void BM_DistanceFieldBuild(benchmark::State& state) {
+  const Fixture& f = fixture();
+  DistanceField field;  // 0.05 m, +-6 m: 240 x 240 cells
+  for (auto _ : state) {
+    field.build(f.points, f.pose.position());
+    benchmark::ClobberMemory();
+  }
+  state.counters["points"] = static_cast<double>(f.points.size());
+}
+BENCHMARK(BM_DistanceFieldBuild)->Unit(benchmark::kMicrosecond);
+
+void BM_ScanToDistanceField(benchmark::State& state) {
+  const Fixture& f = fixture();
+  DistanceField field;
+  std::vector<Vec2> points;
+  points.reserve(1024);
+  for (auto _ : state) {
+    scan_to_points(f.scan, f.pose, 6.0, points);
+    field.build(points, f.pose.position());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_ScanToDistanceField)->Unit(benchmark::kMicrosecond);
+
+template <bool kRefined>
+void BM_Clearance(benchmark::State& state) {
+  const Fixture& f = fixture();
+  DistanceField field;
+  field.build(f.points, f.pose.position());
+  // Query points where rollouts go: within 4 m of the robot. Precomputed, so only the query is timed.
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  std::vector<Vec2> queries(4096);
+  for (Vec2& q : queries) q = f.pose.position() + Vec2{u(rng), u(rng)};
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Vec2 q = queries[i++ & 4095];
+    benchmark::DoNotOptimize(kRefined ? field.clearance_refined(q) : field.clearance(q));
+  }
+}
+BENCHMARK(BM_Clearance<false>)->Name("BM_Clearance");
+BENCHMARK(BM_Clearance<true>)->Name("BM_ClearanceRefined");
+
+void BM_CostmapUpdate(benchmark::State& state) {
+  const Fixture& f = fixture();
+  RollingCostmap costmap(CostmapConfig{0.05, 6.0, 0.22, 0.55, 10.0});
+  for (auto _ : state) {
+    costmap.update(f.points, f.pose.position());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_CostmapUpdate)->Unit(benchmark::kMicrosecond);
+
+OccupancyGridConfig barn_grid() {
+  OccupancyGridConfig c;  // navigation.yaml: 24 x 24 m at 0.1 m, laid around start and goal
+  c.resolution = 0.1;
+  c.width = 24.0;
+  c.height = 24.0;
+  c.origin = {-2.25 - 12.0, 8.0 - 12.0};
+  return c;
+}
+
+void BM_OccupancyIntegrate(benchmark::State& state) {
+  const Fixture& f = fixture();
+  OccupancyGrid grid(barn_grid());
+  for (auto _ : state) {
+    grid.integrate_scan(f.scan, f.pose);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_OccupancyIntegrate)->Unit(benchmark::kMicrosecond);
+
+// A* from the start to the goal over the whole 24 x 24 m map, after the map has been built from
+// scans along the reference path (so the search meets every obstacle of the field).
+void BM_GlobalPlanBarn(benchmark::State& state) {
+  const Fixture& f = fixture();
+  OccupancyGrid grid(barn_grid());
+  const auto reference = barn_reference_path(0);
+  for (std::size_t i = 1; i < reference.size(); ++i) {
+    const Vec2 d = reference[i] - reference[i - 1];
+    const Pose2 p{reference[i].x, reference[i].y, std::atan2(d.y, d.x)};
+    grid.integrate_scan(scan_at(f.cylinders, p), p);
+  }
+  GlobalPlanner planner(GlobalPlannerConfig{0.22, 1.0, 3.0, 3.0, 0});
+  std::vector<Vec2> path;
+  GlobalPlanResult r;
+  for (auto _ : state) {
+    r = planner.plan(grid, {-2.25, 3.0}, {-2.25, 13.0}, path);
+    benchmark::DoNotOptimize(path.data());
+  }
+  state.counters["expansions"] = r.expansions;
+  state.counters["path_m"] = r.length;
+  state.counters["reached"] = r.reached_goal ? 1 : 0;
+}
+BENCHMARK(BM_GlobalPlanBarn)->Unit(benchmark::kMicrosecond);
+
+// One navigator cycle with a planner that costs nothing: the navigation overhead a real planner's
+// time adds to (scan points, distance field, costmap, occupancy update, A*, local goal).
+class NullPlanner final : public Planner {
+ public:
+  const std::string& name() const override { return name_; }
+  void reset() override {}
+  VelocityCommand plan(const PlanningRequest& r, PlanDiagnostics&) override {
+    return {0.0, r.local_goal.x > r.odometry->pose.x ? 0.1 : -0.1};
+  }
+
+ private:
+  std::string name_ = "null";
+};
+
+void BM_NavigatorCycleWithoutPlanner(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const ConfigNode yaml = ConfigNode::load_file(ConfigStore::default_directory() + "/navigation.yaml");
+  Navigator nav(std::make_unique<NullPlanner>(), RobotSpec{}, NavigatorConfig::from_config(yaml), yaml, 1.5);
+  nav.reset({-2.25, 13.0});
+  Odometry odom;
+  odom.pose = f.pose;
+  for (auto _ : state) benchmark::DoNotOptimize(nav.compute_command(f.scan, odom));
+  state.counters["expansions"] = nav.last_cycle().global_expansions;
+}
+BENCHMARK(BM_NavigatorCycleWithoutPlanner)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace ddpnav
