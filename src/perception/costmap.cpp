@@ -37,6 +37,7 @@ RollingCostmap::RollingCostmap(const CostmapConfig& config) : config_(config) {
   distance_scratch_.assign(cells, 0.0f);
   nearest_.assign(cells, -1);
   points_.reserve(static_cast<std::size_t>(std::max(config.point_capacity, 16)));
+  local_.reserve(points_.capacity());
   origin_ = {-config.half_extent, -config.half_extent};
 }
 
@@ -48,6 +49,7 @@ void RollingCostmap::update(const std::vector<Vec2>& points, Vec2 center) {
   detail::clear_features(g, nearest_, distance_scratch_);
   std::fill(cells_.begin(), cells_.end(), kFree);
   points_.clear();
+  local_.clear();
   const double reach = config_.inflation_radius;
   const double x0 = origin_.x - reach, x1 = origin_.x + size_ * h + reach;
   const double y0 = origin_.y - reach, y1 = origin_.y + size_ * h + reach;
@@ -57,11 +59,12 @@ void RollingCostmap::update(const std::vector<Vec2>& points, Vec2 center) {
     g.cell_of(p, ix, iy);
     if (g.inside(ix, iy)) cells_[g.index(ix, iy)] = kLethal;
     points_.push_back(p);
+    local_.push_back({static_cast<float>(p.x - origin_.x), static_cast<float>(p.y - origin_.y)});
     detail::seed_feature_block(g, ix, iy, p, static_cast<std::int32_t>(points_.size() - 1), 1, nearest_,
                                distance_scratch_);
   }
   if (points_.empty()) return;
-  detail::propagate_features(g, points_.data(), nearest_, distance_scratch_);
+  detail::propagate_features(g, local_.data(), nearest_, distance_scratch_);
   const double inscribed2 = config_.inscribed_radius * config_.inscribed_radius;
   const double inflation2 = config_.inflation_radius * config_.inflation_radius;
   for (std::size_t c = 0; c < cells_.size(); ++c) {

@@ -8,6 +8,7 @@
 
 #include "config/config.hpp"
 #include "geometry/geometry.hpp"
+#include "perception/feature_transform.hpp"
 
 namespace ddpnav {
 
@@ -61,6 +62,7 @@ class RollingCostmap {
   std::vector<float> distance_scratch_;  // per cell: squared distance to its nearest point
   std::vector<std::int32_t> nearest_;    // per cell: index into points_
   std::vector<Vec2> points_;
+  std::vector<detail::LocalFeature> local_;  // points_ relative to origin_, for the propagation
 };
 
 }  // namespace ddpnav

@@ -33,6 +33,7 @@ DistanceField::DistanceField(const DistanceFieldConfig& config) : config_(config
   nearest_index_.assign(cells, -1);
   dist2_.assign(cells, 0.0f);
   points_.reserve(static_cast<std::size_t>(std::max(config.point_capacity, 16)));
+  local_.reserve(points_.capacity());
   origin_ = {-config.half_extent, -config.half_extent};
 }
 
@@ -44,6 +45,7 @@ void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
   const detail::GridFrame g{size_, size_, h, origin_};
   detail::clear_features(g, nearest_index_, dist2_);
   points_.clear();
+  local_.clear();
   const double reach = config_.max_distance;
   const double x0 = origin_.x - reach, x1 = origin_.x + size_ * h + reach;
   const double y0 = origin_.y - reach, y1 = origin_.y + size_ * h + reach;
@@ -53,10 +55,11 @@ void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
     int ix, iy;
     g.cell_of(p, ix, iy);
     points_.push_back(p);
+    local_.push_back({static_cast<float>(p.x - origin_.x), static_cast<float>(p.y - origin_.y)});
     detail::seed_feature_block(g, ix, iy, p, static_cast<std::int32_t>(points_.size() - 1), kSeedRadius, nearest_index_, dist2_);
   }
   point_count_ = points_.size();
-  if (point_count_ > 0) detail::propagate_features(g, points_.data(), nearest_index_, dist2_);
+  if (point_count_ > 0) detail::propagate_features(g, local_.data(), nearest_index_, dist2_);
 }
 
 double DistanceField::clearance_refined(Vec2 p) const {

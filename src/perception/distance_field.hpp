@@ -10,6 +10,7 @@
 
 #include "config/config.hpp"
 #include "geometry/geometry.hpp"
+#include "perception/feature_transform.hpp"
 
 namespace ddpnav {
 
@@ -71,6 +72,7 @@ class DistanceField {
   double inv_resolution_ = 20.0;
   std::vector<std::int32_t> nearest_index_;  // per cell: index into points_, -1 none
   std::vector<Vec2> points_;
+  std::vector<detail::LocalFeature> local_;  // points_ relative to origin_, for the propagation
   std::vector<std::int32_t> scratch_;  // unused; kept for layout compatibility of the declared header
   std::vector<float> dist2_;           // per cell: squared distance from its centre to its feature
 };

@@ -40,12 +40,12 @@ void seed_feature_block(const GridFrame& g, int ix, int iy, Vec2 p, std::int32_t
 namespace {
 
 // Offers the feature of neighbour cell n to cell c, whose centre is (cx, cy).
-inline void relax(std::size_t c, std::size_t n, double cx, double cy, const Vec2* features, std::int32_t* nearest,
+inline void relax(std::size_t c, std::size_t n, float cx, float cy, const LocalFeature* features, std::int32_t* nearest,
                   float* dist2) {
   const std::int32_t f = nearest[n];
   if (f < 0 || f == nearest[c]) return;
-  const double dx = cx - features[f].x, dy = cy - features[f].y;
-  const float d2 = static_cast<float>(dx * dx + dy * dy);
+  const float dx = cx - features[f].x, dy = cy - features[f].y;
+  const float d2 = dx * dx + dy * dy;
   if (d2 < dist2[c]) {
     dist2[c] = d2;
     nearest[c] = f;
@@ -54,21 +54,21 @@ inline void relax(std::size_t c, std::size_t n, double cx, double cy, const Vec2
 
 }  // namespace
 
-void propagate_features(const GridFrame& g, const Vec2* features, std::vector<std::int32_t>& nearest_v,
+void propagate_features(const GridFrame& g, const LocalFeature* features, std::vector<std::int32_t>& nearest_v,
                         std::vector<float>& dist2_v) {
   const int nx = g.nx, ny = g.ny;
   const std::size_t row = static_cast<std::size_t>(nx);
   std::int32_t* nearest = nearest_v.data();
   float* dist2 = dist2_v.data();
-  const double h = g.resolution;
+  const float h = static_cast<float>(g.resolution);
   // Forward: rows bottom to top; each cell looks at its left, lower-left, lower and lower-right
   // neighbours, then the row is swept back looking right.
   for (int iy = 0; iy < ny; ++iy) {
-    const double cy = g.origin.y + (iy + 0.5) * h;
+    const float cy = (static_cast<float>(iy) + 0.5f) * h;
     const std::size_t base = static_cast<std::size_t>(iy) * row;
     for (int ix = 0; ix < nx; ++ix) {
       const std::size_t c = base + static_cast<std::size_t>(ix);
-      const double cx = g.origin.x + (ix + 0.5) * h;
+      const float cx = (static_cast<float>(ix) + 0.5f) * h;
       if (ix > 0) relax(c, c - 1, cx, cy, features, nearest, dist2);
       if (iy > 0) {
         if (ix > 0) relax(c, c - row - 1, cx, cy, features, nearest, dist2);
@@ -78,16 +78,16 @@ void propagate_features(const GridFrame& g, const Vec2* features, std::vector<st
     }
     for (int ix = nx - 2; ix >= 0; --ix) {
       const std::size_t c = base + static_cast<std::size_t>(ix);
-      relax(c, c + 1, g.origin.x + (ix + 0.5) * h, cy, features, nearest, dist2);
+      relax(c, c + 1, (static_cast<float>(ix) + 0.5f) * h, cy, features, nearest, dist2);
     }
   }
   // Backward: rows top to bottom, mirrored.
   for (int iy = ny - 1; iy >= 0; --iy) {
-    const double cy = g.origin.y + (iy + 0.5) * h;
+    const float cy = (static_cast<float>(iy) + 0.5f) * h;
     const std::size_t base = static_cast<std::size_t>(iy) * row;
     for (int ix = nx - 1; ix >= 0; --ix) {
       const std::size_t c = base + static_cast<std::size_t>(ix);
-      const double cx = g.origin.x + (ix + 0.5) * h;
+      const float cx = (static_cast<float>(ix) + 0.5f) * h;
       if (ix + 1 < nx) relax(c, c + 1, cx, cy, features, nearest, dist2);
       if (iy + 1 < ny) {
         if (ix + 1 < nx) relax(c, c + row + 1, cx, cy, features, nearest, dist2);
@@ -97,7 +97,7 @@ void propagate_features(const GridFrame& g, const Vec2* features, std::vector<st
     }
     for (int ix = 1; ix < nx; ++ix) {
       const std::size_t c = base + static_cast<std::size_t>(ix);
-      relax(c, c - 1, g.origin.x + (ix + 0.5) * h, cy, features, nearest, dist2);
+      relax(c, c - 1, (static_cast<float>(ix) + 0.5f) * h, cy, features, nearest, dist2);
     }
   }
 }

@@ -27,6 +27,12 @@ struct GridFrame {
   bool inside(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < nx && iy < ny; }
 };
 
+/// A feature in grid-local coordinates (metres from the grid origin), in float: the propagation
+/// is bandwidth-bound, and local coordinates keep float precision whatever the odometry frame.
+struct LocalFeature {
+  float x = 0.0f, y = 0.0f;
+};
+
 /// Resets the feature arrays (no allocation once sized).
 inline void clear_features(const GridFrame& g, std::vector<std::int32_t>& nearest, std::vector<float>& dist2) {
   nearest.assign(static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny), -1);
@@ -50,7 +56,7 @@ void seed_feature_block(const GridFrame& g, int ix, int iy, Vec2 p, std::int32_t
 /// mask) that hand each cell its neighbours' features when they are nearer to its centre, with the
 /// real feature coordinates. Exact for isolated features; elsewhere the rare misses of 8SSEDT
 /// cost well under a cell. O(cells), allocation-free.
-void propagate_features(const GridFrame& g, const Vec2* features, std::vector<std::int32_t>& nearest,
+void propagate_features(const GridFrame& g, const LocalFeature* features, std::vector<std::int32_t>& nearest,
                         std::vector<float>& dist2);
 
 }  // namespace ddpnav::detail
