@@ -36,11 +36,12 @@ class RollingCostmap {
   /// beyond, (kInscribed - 1) exp(-cost_scaling (d - inscribed_radius)) up to inflation_radius,
   /// as move_base's inflation layer computes it (d: cell centre to the nearest point).
   void update(const std::vector<Vec2>& points, Vec2 center);
-  /// Cost of the cell holding p; outside the window: free.
+  /// Cost of the cell holding p; outside the window (or NaN): free.
   std::uint8_t cost(Vec2 p) const {
-    const int ix = static_cast<int>(std::floor((p.x - origin_.x) * inv_resolution_));
-    const int iy = static_cast<int>(std::floor((p.y - origin_.y) * inv_resolution_));
-    if (ix < 0 || iy < 0 || ix >= size_ || iy >= size_) return kFree;
+    const double fx = std::floor((p.x - origin_.x) * inv_resolution_);
+    const double fy = std::floor((p.y - origin_.y) * inv_resolution_);
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) return kFree;  // also NaN
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
     return cells_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
   }
   /// Cell access for drawing and tests: cells_per_side() x cells_per_side(), row-major from origin().

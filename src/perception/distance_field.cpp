@@ -64,8 +64,10 @@ void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
 
 double DistanceField::clearance_refined(Vec2 p) const {
   // Cells (ix, iy) .. (ix + 1, iy + 1) have the centres around p.
-  const int ix = static_cast<int>(std::floor((p.x - origin_.x) * inv_resolution_ - 0.5));
-  const int iy = static_cast<int>(std::floor((p.y - origin_.y) * inv_resolution_ - 0.5));
+  const double fx = std::floor((p.x - origin_.x) * inv_resolution_ - 0.5);
+  const double fy = std::floor((p.y - origin_.y) * inv_resolution_ - 0.5);
+  if (!(fx >= -1.0 && fy >= -1.0 && fx < size_ && fy < size_)) return config_.max_distance;
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
   double best2 = config_.max_distance * config_.max_distance;
   for (int dy = 0; dy <= 1; ++dy) {
     for (int dx = 0; dx <= 1; ++dx) {
@@ -80,9 +82,10 @@ double DistanceField::clearance_refined(Vec2 p) const {
 }
 
 bool DistanceField::nearest_obstacle(Vec2 p, Vec2& nearest) const {
-  const int ix = static_cast<int>(std::floor((p.x - origin_.x) * inv_resolution_));
-  const int iy = static_cast<int>(std::floor((p.y - origin_.y) * inv_resolution_));
-  if (ix < 0 || iy < 0 || ix >= size_ || iy >= size_) return false;
+  const double fx = std::floor((p.x - origin_.x) * inv_resolution_);
+  const double fy = std::floor((p.y - origin_.y) * inv_resolution_);
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) return false;
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
   const std::int32_t f = nearest_index_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
   if (f < 0) return false;
   const Vec2 q = points_[static_cast<std::size_t>(f)];

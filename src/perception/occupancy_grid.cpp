@@ -111,8 +111,13 @@ void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose
     std::fill(miss_stamp_.begin(), miss_stamp_.end(), 0u);
     scan_id_ = 1;
   }
-  ++revision_;
   const Pose2 laser = base_pose.compose(scan.mount);
+  // A pose we cannot place (non-finite, or absurdly far from the map) carries no usable rays, and
+  // its cell indices would overflow.
+  const double far = 1e6 + config_.width + config_.height;
+  if (!(std::abs(laser.x - config_.origin.x) < far && std::abs(laser.y - config_.origin.y) < far && std::isfinite(laser.yaw)))
+    return;
+  ++revision_;
   const double inv = 1.0 / config_.resolution;
   auto cell_of = [&](double x, double y, int& ix, int& iy) {
     ix = static_cast<int>(std::floor((x - config_.origin.x) * inv));

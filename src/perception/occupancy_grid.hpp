@@ -36,7 +36,8 @@ class OccupancyGrid {
   /// crosses get one miss per scan, a beam's end cell one hit; a cell both hit and crossed in the same
   /// scan counts as hit (so grazing rays do not erase thin obstacles). +inf / >= range_max beams
   /// clear out to min(range_max, max_ray_range); NaN, negative and below-range_min beams are ignored.
-  /// Throws ScanError for unusable scan geometry (validate_scan_fields). Allocation-free.
+  /// Throws ScanError for unusable scan geometry (validate_scan_fields); a non-finite base pose
+  /// is ignored (the map is left as it was). Allocation-free.
   void integrate_scan(const LaserScan& scan, const Pose2& base_pose);
 
   int width_cells() const { return nx_; }

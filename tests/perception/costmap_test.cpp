@@ -31,6 +31,7 @@ TEST(RollingCostmap, LethalInscribedAndExponentialInflation) {
   EXPECT_FALSE(map.in_collision(q2));
   EXPECT_EQ(map.cost({1.012 - 0.6, 0.013}), RollingCostmap::kFree);  // beyond 0.5 m
   EXPECT_EQ(map.cost({40.0, 0.0}), RollingCostmap::kFree);           // outside the window
+  EXPECT_EQ(map.cost({std::nan(""), 0.0}), RollingCostmap::kFree);
 }
 
 TEST(RollingCostmap, CostFallsWithDistanceFromAWall) {

@@ -91,6 +91,11 @@ TEST(DistanceField, EmptyAndNonFiniteInput) {
   EXPECT_DOUBLE_EQ(field.clearance({0.0, 0.0}), 3.0);
   field.build({{std::nan(""), 0.0}, {1.0, 1.0}}, {0.0, 0.0});
   EXPECT_NEAR(field.clearance({0.0, 1.0}), 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(field.clearance({std::nan(""), 1.0}), 3.0);
+  EXPECT_DOUBLE_EQ(field.clearance({1e300, -1e300}), 3.0);
+  EXPECT_DOUBLE_EQ(field.clearance_refined({std::nan(""), 1.0}), 3.0);
+  Vec2 n;
+  EXPECT_FALSE(field.nearest_obstacle({std::nan(""), 0.0}, n));
 }
 
 TEST(DistanceField, RebuildFollowsTheRobot) {

@@ -93,6 +93,9 @@ TEST(OccupancyGrid, InvalidBeamsAreIgnoredAndBadGeometryThrows) {
   grid.integrate_scan(s, {});
   for (int y = 0; y < grid.height_cells(); ++y)
     for (int x = 0; x < grid.width_cells(); ++x) ASSERT_EQ(grid.log_odds(x, y), 0.0f);
+  const auto revision = grid.revision();
+  grid.integrate_scan(scan_of_cylinder({}, {2.0, 0.0}, 0.075), {std::nan(""), 0.0, 0.0});
+  EXPECT_EQ(grid.revision(), revision);  // a pose that cannot be placed changes nothing
   s.angle_increment = -1.0;
   EXPECT_THROW(grid.integrate_scan(s, {}), ScanError);
 }
