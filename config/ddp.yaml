@@ -139,6 +139,14 @@ slowdown:
   full_speed_clearance: 0.6  # m, [0, 10]
   min_speed_fraction: 0.4    # [0, 1]
 
+# The command planned now acts only after the actuation delay; until then the last command drives
+# the robot. Rollouts start from the state predicted over the delay (ours; the paper's code plans
+# from the measured state). Defaults match the plant (plant.yaml: 1 control period of latency,
+# 0.05 s velocity lag); on a robot, measure them.
+latency:
+  delay: 0.05                   # s, 0 = off, [0, 1]
+  velocity_time_constant: 0.05  # s, 0 = none, [0, 2]
+
 collision:
   # Footprint points are skipped when the whole-body circle already proves this clearance (m).
   exact_check_distance: 0.5  # [0, 10]

@@ -107,6 +107,34 @@ double DdpSystemPlanner::speed_cap(const ModeSetup& mode, double body_clearance)
   return mode.v_max * (s.min_speed_fraction + (1.0 - s.min_speed_fraction) * f);
 }
 
+DdpSystemPlanner::Start DdpSystemPlanner::predict_start(const Odometry& odom, const DistanceField& field) const {
+  Start s;
+  s.x = odom.pose.x;
+  s.y = odom.pose.y;
+  s.yaw = odom.pose.yaw;
+  s.v = odom.linear_velocity;
+  s.w = odom.angular_velocity;
+  const auto& lat = config_.latency;
+  if (lat.delay > 0.0) {
+    // The last command acts until this cycle's command arrives: first-order lag under the
+    // acceleration limits, integrated in small steps.
+    const VelocityLimits& lim = options_.robot.limits;
+    const int n = std::max(1, static_cast<int>(std::ceil(lat.delay / 0.01)));
+    const double h = lat.delay / n;
+    const double gain = lat.velocity_time_constant > 0.0 ? 1.0 - std::exp(-h / lat.velocity_time_constant) : 1.0;
+    for (int i = 0; i < n; ++i) {
+      s.v += std::clamp((last_command_.linear - s.v) * gain, -lim.max_linear_acceleration * h, lim.max_linear_acceleration * h);
+      s.w += std::clamp((last_command_.angular - s.w) * gain, -lim.max_angular_acceleration * h,
+                        lim.max_angular_acceleration * h);
+      s.yaw += s.w * h;
+      s.x += s.v * std::cos(s.yaw) * h;
+      s.y += s.v * std::sin(s.yaw) * h;
+    }
+  }
+  s.body_clearance = high_.checker->pose_clearance(field, s.x, s.y, s.yaw, high_.checker->footprint_points()).body;
+  return s;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Local path and obstacle memory
 
@@ -363,7 +391,7 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
     double goal_cost = 0.0, heading = 0.0;
     for (int t = last_quarter_begin_; t < K; ++t) {
       const double dx = goal.x - batch_.x(s, t), dy = goal.y - batch_.y(s, t);
-      const double d = std::hypot(dx, dy);
+      const double d = std::sqrt(dx * dx + dy * dy);
       goal_cost += d;
       // 1 - cos of the bearing error: monotone in |error| and free of atan2.
       if (d > 1e-3) heading += 0.5 * (1.0 - (batch_.cos_yaw(s, t) * dx + batch_.sin_yaw(s, t) * dy) / d);
@@ -644,16 +672,9 @@ VelocityCommand DdpSystemPlanner::plan(const PlanningRequest& request, PlanDiagn
   }
 
   const DistanceField& field = *request.distance_field;
-  Start start;
-  start.x = odom.pose.x;
-  start.y = odom.pose.y;
-  start.yaw = odom.pose.yaw;
-  start.v = odom.linear_velocity;
-  start.w = odom.angular_velocity;
-  start.body_clearance =
-      high_.checker->pose_clearance(field, start.x, start.y, start.yaw, high_.checker->footprint_points()).body;
+  Start start = predict_start(odom, field);
   update_memory(request, odom.pose);
-  start.memory_clearance = memory_clearance(odom.pose);
+  start.memory_clearance = memory_clearance({start.x, start.y, start.yaw});
   update_local_path(request, {start.x, start.y});
 
   Vec2 local_goal = request.local_goal;

@@ -64,6 +64,8 @@ class DdpSystemPlanner final : public Planner {
     Vec2 reverse_start;
   };
 
+  /// The state the new command will act from: the odometry advanced over the actuation delay.
+  Start predict_start(const Odometry& odom, const DistanceField& field) const;
   SampleOutcome sample_and_select(const ModeSetup& mode, const Start& start, Vec2 goal, const DistanceField& field,
                                   PlanDiagnostics& diagnostics);
   VelocityCommand run_recovery(const Start& start, Vec2 goal, const DistanceField& field, double dt,
