@@ -60,9 +60,17 @@ double Progress::seconds_left() const {
 
 std::string Progress::status_text() const {
   const double left = seconds_left();
-  return std::to_string(done_) + "/" + std::to_string(total_) + " (" + percent(done_, total_) + ")  success " +
-         percent(success_, done_) + "  elapsed " + format_duration(clock_() - start_) + "  left " +
-         (left < 0 ? std::string("?") : "~" + format_duration(left));
+  std::string s = std::to_string(done_) + "/" + std::to_string(total_);
+  s += " (" + percent(done_, total_) + ")  success " + percent(success_, done_);
+  s += "  elapsed " + format_duration(clock_() - start_);
+  s += "  left ";
+  if (left < 0) {
+    s += '?';
+  } else {
+    s += '~';
+    s += format_duration(left);
+  }
+  return s;
 }
 
 void Progress::episode_done(bool success) {

@@ -15,6 +15,7 @@ enum class ProgressMode {
   bar,
   lines,
   none,
+  off = none,  // the same: no output
 };
 
 /// "1h02m", "3m12s", "45s".

@@ -355,7 +355,9 @@ std::vector<std::string> find_swept_keys(std::vector<Group>& groups) {
   return swept;
 }
 
-bool is_exponent_key(const std::string& key) {
+// The paper's Table V varies the DDP system's integration-interval exponent p (ddp.yaml).
+bool is_ddp_exponent_key(const std::string& key) {
+  if (key.rfind("ddp.", 0) != 0) return false;
   const auto dot = key.rfind('.');
   const std::string last = dot == std::string::npos ? key : key.substr(dot + 1);
   return last.find("exponent") != std::string::npos || last == "p";
@@ -377,7 +379,7 @@ void table5(Document& d, std::vector<Group*> groups, const std::vector<std::stri
     std::stable_sort(groups.begin(), groups.end(), [&](const Group* a, const Group* b) {
       return a->swept.at(swept[0]).get<double>() < b->swept.at(swept[0]).get<double>();
     });
-  const bool paper_applies = swept.size() == 1 && numeric_single && is_exponent_key(swept[0]);
+  const bool paper_applies = swept.size() == 1 && numeric_single && is_ddp_exponent_key(swept[0]);
   if (paper_applies) paragraph(d, "The paper's Table V is the DDP system at 1.5 m/s; its figures appear on those rows.");
 
   // Compare like with like: only (planner, speed) cells that at least two configurations have,

@@ -494,4 +494,20 @@ int bench_main(SweepOptions options, const EpisodeFn& episode, const ConfigStore
   }
 }
 
+int merge_main(const std::vector<std::string>& inputs, const std::string& output, std::ostream& err) {
+  try {
+    const MergeSummary m = merge_sweep_files(inputs, output);
+    err << "merge: " << m.episodes << " episodes from " << m.files << " file(s) into " << output;
+    if (m.duplicates) err << " (" << m.duplicates << " repeated line(s) counted once)";
+    err << '\n';
+    return kExitOk;
+  } catch (const SweepFileError& e) {
+    err << "error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+}
+
 }  // namespace ddpnav

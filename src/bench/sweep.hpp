@@ -119,4 +119,8 @@ inline constexpr int kExitInterrupted = 130;
 /// one-line summary to `err`, maps errors to exit statuses (messages on `err`).
 int bench_main(SweepOptions options, const EpisodeFn& episode, const ConfigStore& config, std::ostream& err);
 
+/// The whole `ddpnav merge OUT IN...`: merge_sweep_files with a summary line, or exit status 2 and
+/// the reason on `err`.
+int merge_main(const std::vector<std::string>& inputs, const std::string& output, std::ostream& err);
+
 }  // namespace ddpnav
