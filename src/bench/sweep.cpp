@@ -467,7 +467,7 @@ int bench_main(SweepOptions options, const EpisodeFn& episode, const ConfigStore
          << " run now, " << s.already_done << " resumed), success "
          << (s.already_done + s.ran ? 100.0 * static_cast<double>(s.successes) / static_cast<double>(s.already_done + s.ran) : 0.0)
          << "%, " << format_duration(s.wall_s);
-    err << line.str() << '\n';
+    if (options.progress != ProgressMode::none) err << line.str() << '\n';
     if (s.interrupted) {
       err << "bench: interrupted; run the same command again to continue\n";
       return kExitInterrupted;
