@@ -26,6 +26,10 @@ find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports a false -Wrestrict inside libstdc++'s std::string concatenation (GCC bug 105651).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 # Where the default YAML configuration lives; the CLI's --config-dir overrides it.
 set(DDPNAV_CONFIG_DIR "${CMAKE_SOURCE_DIR}/config")
@@ -68,7 +72,7 @@ target_compile_definitions(ddpnav PRIVATE DDPNAV_VERSION="${PROJECT_VERSION}")
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/benchmarks/*.cpp)
 if(bench_sources)
   add_executable(ddpnav_benchmarks ${bench_sources})
-  target_link_libraries(ddpnav_benchmarks PRIVATE ddpnav_bench benchmark::benchmark)
+  target_link_libraries(ddpnav_benchmarks PRIVATE ddpnav_bench benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(ddpnav_benchmarks PRIVATE DDPNAV_BARN_DIR="${DDPNAV_BARN_DIR}")
 endif()
 

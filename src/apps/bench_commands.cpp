@@ -1,0 +1,50 @@
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "bench/report.hpp"
+#include "bench/sweep.hpp"
+#include "planning/planner.hpp"
+
+namespace ddpnav {
+
+void add_bench_options(CLI::App& command, BenchCliOptions& options) {
+  command.add_option("--worlds", options.worlds, "a directory, barn:0-299 (with --barn-dir), gen:1-500, or world specs")
+      ->required()
+      ->delimiter(' ');
+  command.add_option("--planners", options.planners, "comma-separated planner names")->required()->delimiter(',');
+  command.add_option("--speeds", options.speeds, "comma-separated maximum speeds (m/s)")->required()->delimiter(',');
+  command.add_option("--trials", options.trials, "trials per world x planner x speed")->default_val(1);
+  command.add_option("--jobs", options.jobs, "worker threads")->default_val(1);
+  command.add_option("--out", options.out_path, "output file (.jsonl); resumed when it exists")->required();
+  command.add_option("--shard", options.shard, "run shard K of N (K/N)")->default_val("1/1");
+  command.add_option("--seed", options.seed, "base seed")->default_val(1);
+  command.add_flag("--quiet", options.quiet, "no progress output");
+}
+
+int command_bench(const GlobalOptions& global, const BenchCliOptions& cli) {
+  const ConfigStore store = make_config_store(global);
+  SweepOptions options;
+  options.worlds = cli.worlds;
+  options.barn_dir = global.barn_dir;
+  options.planners = cli.planners;
+  options.speeds = cli.speeds;
+  options.trials = cli.trials;
+  options.seed = cli.seed;
+  options.jobs = cli.jobs;
+  options.out_path = cli.out_path;
+  options.shard = parse_shard(cli.shard);
+  options.program_version = DDPNAV_VERSION;
+  options.allowed_planners = planner_names();
+  if (cli.quiet) options.progress = ProgressMode::none;
+  const std::string barn_dir = global.barn_dir;
+  const EpisodeFn episode = with_config_per_thread(store, [barn_dir](const EpisodeJob& job, const ConfigStore& config) {
+    return run_episode_job(job, config, barn_dir);
+  });
+  return bench_main(options, episode, store, std::cerr);
+}
+
+int command_report(const GlobalOptions&, const ReportCliOptions& options) {
+  return report_main(options.files, options.markdown_path, options.html_path, std::cout, std::cerr);
+}
+
+}  // namespace ddpnav

@@ -1,0 +1,59 @@
+// The subcommands of the ddpnav program, each a thin layer over the library: parse, call, print.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "bench/episode_job.hpp"
+
+namespace ddpnav {
+
+struct GlobalOptions {
+  std::string barn_dir;
+  std::string config_dir;
+  std::vector<std::string> overrides;
+};
+
+struct WorldOptions {
+  std::string world;
+  bool list_cylinders = false;
+  std::string render_path;
+};
+
+struct RunOptions {
+  EpisodeJob job;
+  std::string render_path;
+  std::vector<int> render_cycles;
+  std::string trace_path;
+};
+
+struct BenchCliOptions {
+  std::vector<std::string> worlds;    // directory, barn:0-299, gen:1-500, or single specs
+  std::vector<std::string> planners;
+  std::vector<double> speeds;
+  int trials = 1;
+  int jobs = 1;
+  std::string out_path;
+  std::string shard = "1/1";          // K/N
+  std::uint64_t seed = 1;
+  bool quiet = false;
+};
+void add_bench_options(CLI::App& command, BenchCliOptions& options);
+
+struct ReportCliOptions {
+  std::vector<std::string> files;
+  std::string markdown_path;
+  std::string html_path;
+};
+
+int command_world(const GlobalOptions& global, const WorldOptions& options);
+int command_run(const GlobalOptions& global, const RunOptions& options);
+int command_bench(const GlobalOptions& global, const BenchCliOptions& options);
+int command_report(const GlobalOptions& global, const ReportCliOptions& options);
+
+/// The configuration store of the global options, overrides applied.
+ConfigStore make_config_store(const GlobalOptions& global);
+
+}  // namespace ddpnav

@@ -1,0 +1,53 @@
+#include <nlohmann/json.hpp>
+
+#include <iostream>
+
+#include "apps/commands.hpp"
+#include "render/renderer.hpp"
+#include "sim/world.hpp"
+
+namespace ddpnav {
+
+ConfigStore make_config_store(const GlobalOptions& global) {
+  ConfigStore store(global.config_dir);
+  for (const auto& o : global.overrides) store.add_override(o);
+  return store;
+}
+
+int command_world(const GlobalOptions& global, const WorldOptions& options) {
+  const World world = load_world(options.world, global.barn_dir);
+  nlohmann::json out = {
+      {"name", world.name},
+      {"cylinders", world.cylinders.size()},
+      {"path_length", world.path_length},
+      {"optimal_time", world.optimal_time},
+      {"start", {world.start.x, world.start.y, world.start.yaw}},
+      {"goal", {world.goal.x, world.goal.y}},
+      {"reference_path_points", world.reference_path.size()},
+  };
+  if (options.list_cylinders) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& c : world.cylinders) list.push_back({c.center.x, c.center.y, c.radius});
+    out["cylinder_list"] = list;
+  }
+  if (!options.render_path.empty()) {
+    RenderOptions render;
+    render.title = world.name;
+    render_world(world, render, options.render_path);
+  }
+  std::cout << out.dump() << '\n';
+  return 0;
+}
+
+int command_run(const GlobalOptions& global, const RunOptions& options) {
+  const ConfigStore store = make_config_store(global);
+  EpisodeArtifacts artifacts;
+  artifacts.render_path = options.render_path;
+  artifacts.render_rollout_cycles = options.render_cycles;
+  artifacts.trace_path = options.trace_path;
+  const nlohmann::json result = run_episode_job(options.job, store, global.barn_dir, &artifacts);
+  std::cout << result.dump() << '\n';
+  return 0;
+}
+
+}  // namespace ddpnav

@@ -1,0 +1,158 @@
+#include "bench/episode_job.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include "model/robot_spec.hpp"
+#include "navigation/navigator.hpp"
+#include "planning/planner.hpp"
+#include "render/renderer.hpp"
+#include "sim/simulation_config.hpp"
+
+namespace ddpnav {
+namespace {
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+std::string speed_text(double v) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(2) << v;
+  return s.str();
+}
+
+nlohmann::json pose_json(const Pose2& p) { return {p.x, p.y, p.yaw}; }
+
+}  // namespace
+
+std::string EpisodeJob::key() const {
+  return world + "|" + planner + "|" + speed_text(max_speed) + "|" + std::to_string(trial) + "|" + std::to_string(seed);
+}
+
+std::uint64_t episode_seed(const EpisodeJob& job) {
+  // The world and trial enter the seed so that trials differ and worlds do not share noise, while a
+  // job's result depends on its key alone (never on --jobs, sharding or order).
+  return splitmix64(job.seed ^ splitmix64(fnv1a(job.world) + 0x632be59bd9b4e019ull * static_cast<std::uint64_t>(job.trial + 1)));
+}
+
+nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config, const std::string& barn_dir,
+                               EpisodeArtifacts* artifacts) {
+  World world = load_world(job.world, barn_dir);
+  const RobotSpec robot = RobotSpec::from_config(config.get("robot"));
+  if (!std::isfinite(job.max_speed) || job.max_speed <= 0.0 || job.max_speed > robot.limits.max_linear_velocity) {
+    std::ostringstream s;
+    s << "max speed " << job.max_speed << " m/s outside the allowed range (0, " << robot.limits.max_linear_velocity
+      << "] (robot.yaml limits.max_linear_velocity)";
+    throw std::invalid_argument(s.str());
+  }
+  const std::uint64_t seed = episode_seed(job);
+
+  PlannerOptions options;
+  options.max_speed = job.max_speed;
+  options.seed = seed;
+  options.robot = robot;
+  const ConfigNode navigation_yaml = config.get("navigation");
+  Navigator navigator(make_planner(job.planner, config, options), robot, NavigatorConfig::from_config(navigation_yaml),
+                      navigation_yaml, job.max_speed);
+  const SimulationConfig simulation = SimulationConfig::from_config(config);
+
+  std::ofstream trace;
+  if (artifacts && !artifacts->trace_path.empty()) {
+    trace.open(artifacts->trace_path);
+    if (!trace) throw std::runtime_error(artifacts->trace_path + ": cannot open trace file for writing");
+  }
+  RenderOptions render_options;
+  const bool want_rollouts = artifacts && !artifacts->render_path.empty() && !artifacts->render_rollout_cycles.empty();
+  navigator.capture_rollouts(want_rollouts);
+
+  CycleObserver observer;
+  if (trace.is_open() || want_rollouts) {
+    observer = [&](int cycle, double sim_time, const Odometry& odom, const VelocityCommand& command) {
+      const CycleTrace& c = navigator.last_cycle();
+      if (trace.is_open()) {
+        nlohmann::json terms = nlohmann::json::object();
+        for (const auto& [term, value] : c.diagnostics.best_cost_terms) terms[term] = value;
+        nlohmann::json line = {
+            {"cycle", cycle},
+            {"time", sim_time},
+            {"pose", pose_json(odom.pose)},
+            {"velocity", {odom.linear_velocity, odom.angular_velocity}},
+            {"mode", c.diagnostics.mode},
+            {"command", {command.linear, command.angular}},
+            {"local_goal", {c.local_goal.x, c.local_goal.y}},
+            {"global_path_found", c.global_path_found},
+            {"samples", c.diagnostics.samples_evaluated},
+            {"valid_samples", c.diagnostics.samples_valid},
+            {"best_cost", c.diagnostics.best_cost},
+            {"best_cost_terms", terms},
+            {"fallback", c.diagnostics.fallback},
+            {"scan_valid", c.scan.valid},
+            {"scan_dropped", c.scan.dropped_nan + c.scan.dropped_negative + c.scan.dropped_below_min},
+        };
+        trace << line.dump() << '\n';
+      }
+      if (want_rollouts &&
+          std::find(artifacts->render_rollout_cycles.begin(), artifacts->render_rollout_cycles.end(), cycle) !=
+              artifacts->render_rollout_cycles.end()) {
+        RolloutSnapshot snapshot;
+        snapshot.cycle = cycle;
+        snapshot.pose = odom.pose;
+        if (c.diagnostics.rollouts) snapshot.samples = *c.diagnostics.rollouts;
+        snapshot.chosen = c.diagnostics.chosen;
+        snapshot.local_goal = c.local_goal;
+        render_options.rollouts.push_back(std::move(snapshot));
+      }
+    };
+  }
+
+  EpisodeResult result = run_episode(world, navigator, simulation, seed, observer);
+
+  nlohmann::json out = {
+      {"world", job.world},
+      {"planner", job.planner},
+      {"max_speed", job.max_speed},
+      {"seed", job.seed},
+      {"trial", job.trial},
+      {"status", to_string(result.status)},
+      {"time", result.time},
+      {"optimal_time", result.optimal_time},
+      {"score", result.score},
+      {"cycles", result.cycles},
+      {"plan_ms_median", result.plan_ms_median},
+      {"plan_ms_max", result.plan_ms_max},
+      {"distance", result.distance_travelled},
+      {"final_pose", pose_json(result.final_pose)},
+  };
+
+  if (artifacts) {
+    if (!artifacts->render_path.empty()) {
+      std::ostringstream title;
+      title << job.planner << " @ " << speed_text(job.max_speed) << " m/s, " << world.name << ", seed " << job.seed;
+      render_options.title = title.str();
+      render_options.global_path = navigator.global_path();
+      render_episode(world, result, render_options, artifacts->render_path);
+    }
+    artifacts->result = std::move(result);
+    artifacts->world = std::move(world);
+  }
+  return out;
+}
+
+}  // namespace ddpnav
