@@ -1,8 +1,9 @@
-// A uniform grid over a world's cylinders: exact ray casts (DDA march over the cells, exact
-// ray-circle roots) and exact body-rectangle contact, without a loop over every cylinder.
+// A uniform grid over a world's cylinders: exact ray casts (a DDA march over the cells with
+// empty-space skipping, or an angular sweep for a whole laser fan) and exact body-rectangle contact.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "geometry/geometry.hpp"
@@ -20,6 +21,14 @@ class CylinderIndex {
   /// +infinity when nothing is hit within `max_range`. 0 when `origin` is inside a cylinder.
   /// A tangent ray counts as a hit.
   double raycast(Vec2 origin, Vec2 direction, double max_range) const;
+
+  /// The same answers as raycast() for a fan of rays from one origin, bit for bit, computed by an
+  /// angular sweep: each cylinder within range is visited once (through the grid cells that can
+  /// reach the origin) and tested exactly against the few rays its angular extent covers. Ray i
+  /// has the unit direction (dir_x[i], dir_y[i]) at world angle first_angle + i * increment
+  /// (increment > 0, fan span at most 2 pi). For 720 beams this costs a fraction of 720 marches.
+  void raycast_fan(Vec2 origin, double first_angle, double increment, std::span<const double> dir_x,
+                   std::span<const double> dir_y, double max_range, std::span<double> out) const;
 
   /// True when the rectangle at `pose` overlaps or touches any cylinder; `which` (if given) gets the
   /// index of one such cylinder in the original list.
@@ -40,6 +49,7 @@ class CylinderIndex {
   struct Item {
     double x, y, r, r2;
     int index;
+    bool home;  // this entry sits in the cell holding the cylinder's centre (one per cylinder)
   };
   template <typename F>
   bool for_each_in_box(double xmin, double ymin, double xmax, double ymax, F&& f) const;
@@ -49,6 +59,10 @@ class CylinderIndex {
   std::size_t count_ = 0;
   std::vector<std::uint32_t> start_;  // CSR: cell k holds items_[start_[k] .. start_[k + 1])
   std::vector<Item> items_;
+  std::vector<Item> unique_;  // each cylinder once, in the original order
+  double max_radius_ = 0.0;
+  std::vector<float> clear_;  // per cell: distance from the cell to the nearest surface (m, lower bound)
+  float leap_min_ = 0.15f;    // leap only where that saves at least about a cell
 };
 
 }  // namespace ddpnav

@@ -45,6 +45,9 @@ Lidar::Lidar(const LidarConfig& config) : config_(config) {
     cos_[static_cast<std::size_t>(i)] = std::cos(a);
     sin_[static_cast<std::size_t>(i)] = std::sin(a);
   }
+  dir_x_.resize(cos_.size());
+  dir_y_.resize(cos_.size());
+  ranges_.resize(cos_.size());
 }
 
 void Lidar::prepare(LaserScan& scan) const {
@@ -65,8 +68,12 @@ void Lidar::scan(const CylinderIndex& index, const Pose2& base, double stamp, Ra
   const double sigma = noise ? config_.range_noise_stddev : 0.0;
   constexpr float kInf = std::numeric_limits<float>::infinity();
   for (std::size_t i = 0; i < cos_.size(); ++i) {
-    const Vec2 d{c * cos_[i] - s * sin_[i], s * cos_[i] + c * sin_[i]};
-    double r = index.raycast(origin, d, config_.range_max);
+    dir_x_[i] = c * cos_[i] - s * sin_[i];
+    dir_y_[i] = s * cos_[i] + c * sin_[i];
+  }
+  index.raycast_fan(origin, sensor.yaw + config_.angle_min, increment_, dir_x_, dir_y_, config_.range_max, ranges_);
+  for (std::size_t i = 0; i < cos_.size(); ++i) {
+    double r = ranges_[i];
     if (r >= config_.range_max) {
       out.ranges[i] = kInf;
     } else if (r <= config_.range_min) {

@@ -36,7 +36,9 @@ class Lidar {
 
   /// One scan from the base pose. Beams that hit nothing within range_max give +inf and returns
   /// closer than range_min give -inf (REP 117, as Gazebo's ray sensor does); others get Gaussian
-  /// noise (from `noise`, may be null for none) clamped to [range_min, range_max].
+  /// noise (from `noise`, may be null for none) clamped to [range_min, range_max]. The ranges are
+  /// exact ray-circle distances (CylinderIndex::raycast_fan). Uses scratch buffers of this
+  /// object: one Lidar must not scan from two threads at once.
   void scan(const CylinderIndex& index, const Pose2& base, double stamp, RandomStream* noise, LaserScan& out) const;
 
   const LidarConfig& config() const { return config_; }
@@ -46,6 +48,7 @@ class Lidar {
   LidarConfig config_;
   double increment_ = 0.0;
   std::vector<double> cos_, sin_;  // beam directions in the sensor frame
+  mutable std::vector<double> dir_x_, dir_y_, ranges_;  // per-scan scratch (world frame)
 };
 
 }  // namespace ddpnav

@@ -3,9 +3,12 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
+#include <vector>
 
 #include "sim/cylinder_index.hpp"
+#include "sim/fast_math.hpp"
 #include "sim/lidar.hpp"
 #include "sim/world.hpp"
 #include "test_util.hpp"
@@ -81,6 +84,63 @@ TEST(Raycast, GridMatchesBruteForceInBarnWorlds) {
       else EXPECT_NEAR(got, expected, 1e-9) << name << " o=(" << o.x << "," << o.y << ") a=" << a;
     }
   }
+}
+
+TEST(Raycast, FanSweepEqualsTheMarchBitForBit) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(-4.6, 0.1), uy(-1.0, 14.0), ua(-3.2, 3.2);
+  for (const char* name : {"barn:0", "barn:150", "barn:299", "gen:11"}) {
+    const World w = load_world(name, test::barn_dir());
+    const CylinderIndex index(w.cylinders);
+    for (int beams : {720, 9, 361}) {
+      // 720 x 270 degrees (the UST-10), a sparse fan, and a full circle whose ends coincide.
+      const double span = beams == 361 ? 2 * std::numbers::pi : 4.71238;
+      const double inc = span / (beams - 1);
+      std::vector<double> dx(beams), dy(beams), out(beams);
+      for (int k = 0; k < 300; ++k) {
+        const Vec2 o{ux(rng), uy(rng)};
+        const double first = ua(rng);
+        for (int i = 0; i < beams; ++i) {
+          dx[static_cast<std::size_t>(i)] = std::cos(first + inc * i);
+          dy[static_cast<std::size_t>(i)] = std::sin(first + inc * i);
+        }
+        const double range = k % 3 == 0 ? 2.0 : 30.0;  // short range leaves most beams empty
+        index.raycast_fan(o, first, inc, dx, dy, range, out);
+        for (int i = 0; i < beams; ++i) {
+          const std::size_t u = static_cast<std::size_t>(i);
+          ASSERT_EQ(out[u], index.raycast(o, {dx[u], dy[u]}, range))
+              << name << " o=(" << o.x << "," << o.y << ") beam " << i << " of " << beams;
+        }
+      }
+    }
+  }
+  // A far origin (the grid is only partly in reach) takes the cell path.
+  const World w = load_world("barn:0", test::barn_dir());
+  const CylinderIndex index(w.cylinders);
+  std::vector<double> dx(180), dy(180), out(180);
+  for (int i = 0; i < 180; ++i) dx[static_cast<std::size_t>(i)] = std::cos(-1.6 + 0.01 * i), dy[static_cast<std::size_t>(i)] = std::sin(-1.6 + 0.01 * i);
+  index.raycast_fan({-2.0, 14.0}, -1.6, 0.01, dx, dy, 6.0, out);
+  int hits = 0;
+  for (std::size_t i = 0; i < 180; ++i) {
+    EXPECT_EQ(out[i], index.raycast({-2.0, 14.0}, {dx[i], dy[i]}, 6.0)) << i;
+    hits += std::isfinite(out[i]);
+  }
+  EXPECT_GT(hits, 10);
+  EXPECT_THROW(index.raycast_fan({0, 0}, 0.0, 0.0, dx, dy, 6.0, out), std::invalid_argument);
+}
+
+TEST(FastMath, Atan2ErrorBound) {
+  double worst = 0.0;
+  for (int i = 0; i <= 200000; ++i) {
+    const double a = -std::numbers::pi + 2 * std::numbers::pi * i / 200000.0;
+    for (double scale : {1e-3, 1.0, 50.0}) {
+      const double y = scale * std::sin(a), x = scale * std::cos(a);
+      double e = std::abs(fast_atan2(y, x) - std::atan2(y, x));
+      worst = std::max(worst, std::min(e, 2 * std::numbers::pi - e));
+    }
+  }
+  EXPECT_LT(worst, 2e-6);
+  EXPECT_EQ(fast_atan2(0.0, 0.0), 0.0);
 }
 
 TEST(Raycast, AxisAlignedRaysAlongLatticeEdges) {

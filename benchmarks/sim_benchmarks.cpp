@@ -1,0 +1,169 @@
+// Simulator hot paths: one 720-beam scan (BARN world 0 and the dense world 299), one physics step
+// with its collision check, and one full 50 ms control period of simulation.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "sim/cylinder_index.hpp"
+#include "sim/episode.hpp"
+#include "sim/lidar.hpp"
+#include "sim/plant.hpp"
+#include "sim/simulation_config.hpp"
+#include "sim/world.hpp"
+
+namespace {
+
+using namespace ddpnav;
+
+World barn_or_skip(benchmark::State& state, int index) {
+  try {
+    return load_world("barn:" + std::to_string(index), DDPNAV_BARN_DIR);
+  } catch (const WorldError& e) {
+    state.SkipWithError(e.what());
+    return {};
+  }
+}
+
+/// Poses along the world's reference path (so scans see what a driving robot sees), looked at in turn.
+std::vector<Pose2> poses_along(const World& w) {
+  std::vector<Pose2> out{w.start};
+  for (std::size_t i = 1; i < w.reference_path.size(); ++i) {
+    const Vec2 a = w.reference_path[i - 1], b = w.reference_path[i];
+    const Vec2 d = b - a;
+    if (d.squared_norm() > 0) out.push_back({a.x + 0.15, a.y + 0.10, std::atan2(d.y, d.x)});  // lattice frame
+  }
+  return out;
+}
+
+void scan_benchmark(benchmark::State& state, int world_index, bool noise) {
+  const World w = barn_or_skip(state, world_index);
+  if (w.cylinders.empty()) return;
+  const CylinderIndex index(w.cylinders);
+  LidarConfig config;
+  if (!noise) config.range_noise_stddev = 0.0;
+  const Lidar lidar(config);
+  LaserScan scan;
+  lidar.prepare(scan);
+  RandomStream rng(1, 2);
+  const std::vector<Pose2> poses = poses_along(w);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    lidar.scan(index, poses[k], 0.0, noise ? &rng : nullptr, scan);
+    benchmark::DoNotOptimize(scan.ranges.data());
+    k = (k + 1) % poses.size();
+  }
+  state.SetItemsProcessed(state.iterations() * config.beams);
+}
+
+void BM_Scan720_World0(benchmark::State& s) { scan_benchmark(s, 0, false); }
+void BM_Scan720_World0_Noise(benchmark::State& s) { scan_benchmark(s, 0, true); }
+void BM_Scan720_World299(benchmark::State& s) { scan_benchmark(s, 299, false); }
+void BM_Scan720_World299_Noise(benchmark::State& s) { scan_benchmark(s, 299, true); }
+BENCHMARK(BM_Scan720_World0);
+BENCHMARK(BM_Scan720_World0_Noise);
+BENCHMARK(BM_Scan720_World299);
+BENCHMARK(BM_Scan720_World299_Noise);
+
+/// The same 720 rays as single DDA marches (CylinderIndex::raycast), for comparison with the sweep.
+void march_benchmark(benchmark::State& state, int world_index) {
+  const World w = barn_or_skip(state, world_index);
+  if (w.cylinders.empty()) return;
+  const CylinderIndex index(w.cylinders);
+  const Lidar lidar(LidarConfig{});
+  const std::vector<Pose2> poses = poses_along(w);
+  std::vector<double> ranges(720);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Pose2 sensor = poses[k].compose(LidarConfig{}.mount);
+    for (int i = 0; i < 720; ++i) {
+      const double a = sensor.yaw - 2.35619 + lidar.angle_increment() * i;
+      ranges[static_cast<std::size_t>(i)] = index.raycast(sensor.position(), {std::cos(a), std::sin(a)}, 30.0);
+    }
+    benchmark::DoNotOptimize(ranges.data());
+    k = (k + 1) % poses.size();
+  }
+}
+void BM_Scan720_World0_DdaMarch(benchmark::State& s) { march_benchmark(s, 0); }
+void BM_Scan720_World299_DdaMarch(benchmark::State& s) { march_benchmark(s, 299); }
+BENCHMARK(BM_Scan720_World0_DdaMarch);
+BENCHMARK(BM_Scan720_World299_DdaMarch);
+
+void BM_Scan720_StartPose_World0(benchmark::State& state) {
+  const World w = barn_or_skip(state, 0);
+  if (w.cylinders.empty()) return;
+  const CylinderIndex index(w.cylinders);
+  const Lidar lidar(LidarConfig{});
+  LaserScan scan;
+  lidar.prepare(scan);
+  for (auto _ : state) {
+    lidar.scan(index, w.start, 0.0, nullptr, scan);
+    benchmark::DoNotOptimize(scan.ranges.data());
+  }
+}
+BENCHMARK(BM_Scan720_StartPose_World0);
+
+void BM_PhysicsStep_World299(benchmark::State& state) {
+  const World w = barn_or_skip(state, 299);
+  if (w.cylinders.empty()) return;
+  const CylinderIndex index(w.cylinders);
+  const SimulationConfig config;
+  Plant plant(config.plant, 1);
+  plant.reset(w.start);
+  plant.set_target({0.3, 0.2});
+  const double dt = 1.0 / config.physics_rate;
+  int k = 0;
+  for (auto _ : state) {
+    plant.step(dt);
+    const bool hit = index.intersects_rectangle(plant.state().pose, config.collision_body);
+    benchmark::DoNotOptimize(hit);
+    if (++k == 2000) {  // stay near the start area, in reach of obstacles
+      plant.reset(w.start);
+      k = 0;
+    }
+  }
+}
+BENCHMARK(BM_PhysicsStep_World299);
+
+void BM_CollisionCheck_World299(benchmark::State& state) {
+  const World w = barn_or_skip(state, 299);
+  if (w.cylinders.empty()) return;
+  const CylinderIndex index(w.cylinders);
+  const std::vector<Pose2> poses = poses_along(w);
+  const RectangleFootprint body{0.458, 0.416};
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(index.intersects_rectangle(poses[k], body));
+    k = (k + 1) % poses.size();
+  }
+}
+BENCHMARK(BM_CollisionCheck_World299);
+
+/// A trivial controller: the cost measured is the simulator's alone.
+class Cruise : public Controller {
+ public:
+  void reset(Vec2) override {}
+  VelocityCommand compute_command(const LaserScan& scan, const Odometry&) override {
+    benchmark::DoNotOptimize(scan.ranges.data());
+    return {0.5, 0.0};
+  }
+};
+
+/// Simulated seconds per wall second, over whole episodes: each 50 ms control period is
+/// 10 physics steps, 2.5 scans and one controller call.
+void BM_ControlPeriod_World0(benchmark::State& state) {
+  const World w = barn_or_skip(state, 0);
+  if (w.cylinders.empty()) return;
+  SimulationConfig config;
+  config.timeout = 10.0;
+  Cruise cruise;
+  long long cycles = 0;
+  for (auto _ : state) {
+    const EpisodeResult r = run_episode(w, cruise, config, 1);
+    cycles += r.cycles;
+    benchmark::DoNotOptimize(r.sim_time);
+  }
+  state.SetItemsProcessed(cycles);  // items = control periods
+}
+BENCHMARK(BM_ControlPeriod_World0)->Unit(benchmark::kMillisecond);
+
+}  // namespace
