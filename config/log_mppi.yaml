@@ -11,13 +11,16 @@ limits:
 sampling:
   samples: 1000                # [2, 100000]; as mppi.yaml
   # log-MPPI_ros uses std [0.045, 0.047] and lambda 0.169 where its MPPI uses [0.152, 0.166] and
-  # 0.572. We keep those ratios against our mppi.yaml (0.25 / 0.6, lambda 0.2): the NLN factor
+  # 0.572. We keep those ratios against our mppi.yaml (0.25 / 0.6, lambda 0.1): the NLN factor
   # exp(mu + sigma z) with mu = exp(v/2), sigma = sqrt(exp(v)(exp(v) - 1)), v = mean std, then gives
   # an effective std of 0.25 / 0.57, i.e. MPPI's, with heavier tails.
   linear_std: 0.075            # m/s, [0, 10]
   angular_std: 0.17            # rad/s, [0, 20]
   noise: normal_log_normal     # gaussian | normal_log_normal
-  temperature: 0.06            # [1e-6, 1e6]: 0.2 x 0.169 / 0.572
+  # Correlation time of the perturbations along a sample (Ornstein-Uhlenbeck; 0 = white noise),
+  # as mppi.yaml.
+  noise_correlation_time: 0.5  # s, [0, 100]
+  temperature: 0.03            # [1e-6, 1e6]: 0.1 x 0.169 / 0.572
   averaging: all               # all | best_n
   best_n: 10                   # [1, 100000]
   rank_weighting: false

@@ -17,8 +17,13 @@ sampling:
   linear_std: 0.25             # m/s, [0, 10]
   angular_std: 0.6             # rad/s, [0, 20]
   noise: gaussian              # gaussian | normal_log_normal
+  # Correlation time of the perturbations along a sample (Ornstein-Uhlenbeck; 0 = white noise).
+  # Our choice: with white noise the first control barely correlates with a sample's cost (it is
+  # one step of twenty), so the mean creeps (0.66 m/s after 2 s from rest in free space, tests);
+  # 0.5 s lets whole-horizon speed and turn offsets be selected (0.95 m/s after 0.5 s).
+  noise_correlation_time: 0.5  # s, [0, 100]
   # lambda, in cost units (our costs are O(1): metres to the goal, 0..1 fractions). Nav2: 0.3.
-  temperature: 0.2             # [1e-6, 1e6]
+  temperature: 0.1             # [1e-6, 1e6]
   # all: Williams' average over every collision-free sample. best_n: the paper's code, only the N
   # lowest-cost collision-free samples (with rank_weighting, times ((N - k) / N)^2).
   averaging: all               # all | best_n

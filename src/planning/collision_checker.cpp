@@ -19,6 +19,33 @@ double path_bound(double ca, double cb, double D) {
   return std::max(ca - s, cb - (D - s));
 }
 
+// Perimeter coordinate of a boundary point, counter-clockwise from the front-right corner.
+double perimeter_position(Vec2 p, double hl, double hw) {
+  const double eps = 1e-9 * (hl + hw);
+  const double W = 2.0 * hw, L = 2.0 * hl;
+  if (std::abs(p.x - hl) < eps) return p.y + hw;
+  if (std::abs(p.y - hw) < eps) return W + (hl - p.x);
+  if (std::abs(p.x + hl) < eps) return W + L + (hw - p.y);
+  return 2.0 * W + L + (p.x + hl);
+}
+
+// Smallest distance from the segment b_i b_j (length s) to any point outside both disks
+// D(b_i, ci) and D(b_j, cj): a lower bound on the segment's clearance when neither end has an
+// obstacle nearer than its disk radius. Never above min(ci, cj).
+double edge_bound(double ci, double cj, double s) {
+  if (s <= 0.0) return std::min(ci, cj);
+  if (ci + cj <= s) return 0.5 * (ci + cj - s);  // the disks leave a gap on the segment
+  if (std::abs(ci - cj) >= s) return std::min(ci, cj);  // one disk holds the other end: bounded by it
+  // The circles cross at X, at x along the segment from b_i and height h off it; every point of
+  // the union's boundary near the segment is at least as far as X (the arcs' ends).
+  const double x = (s * s + ci * ci - cj * cj) / (2.0 * s);
+  if (x <= 0.0) return ci;
+  if (x >= s) return cj;
+  return std::min({std::sqrt(std::max(0.0, ci * ci - x * x)), ci, cj});
+}
+
+constexpr int kMaxPoints = 256;
+
 }  // namespace
 
 CollisionCheckConfig CollisionCheckConfig::from_config(const ConfigNode& section) {
@@ -32,8 +59,8 @@ CollisionCheckConfig CollisionCheckConfig::from_config(const ConfigNode& section
 FootprintCollisionChecker::FootprintCollisionChecker(const RectangleFootprint& footprint, int footprint_points,
                                                      const CollisionCheckConfig& config)
     : footprint_(footprint), config_(config) {
-  if (footprint_points < kCorners)
-    throw std::invalid_argument("FootprintCollisionChecker: footprint_points must be >= 4, got " +
+  if (footprint_points < kCorners || footprint_points > kMaxPoints)
+    throw std::invalid_argument("FootprintCollisionChecker: footprint_points must be in [4, 256], got " +
                                 std::to_string(footprint_points));
   if (!(config.margin >= 0.0) || !(config.exact_check_distance >= 0.0) || !(config.escape_tolerance >= 0.0))
     throw std::invalid_argument("FootprintCollisionChecker: margin, exact_check_distance and escape_tolerance must be >= 0");
@@ -42,6 +69,20 @@ FootprintCollisionChecker::FootprintCollisionChecker(const RectangleFootprint& f
   gaps_.assign(static_cast<std::size_t>(footprint_points) + 1, circumscribed_radius_);
   for (int k = kCorners; k <= footprint_points; ++k)
     gaps_[static_cast<std::size_t>(k)] = footprint_prefix_gap(footprint, points_, k);
+  // Perimeter neighbours of every prefix (the corners come first, so each pair shares an edge).
+  edges_.resize(static_cast<std::size_t>(footprint_points) + 1);
+  std::vector<std::pair<double, int>> order;
+  for (int k = kCorners; k <= footprint_points; ++k) {
+    order.clear();
+    for (int i = 0; i < k; ++i)
+      order.emplace_back(perimeter_position(points_[static_cast<std::size_t>(i)], footprint.half_length(), footprint.half_width()), i);
+    std::sort(order.begin(), order.end());
+    auto& e = edges_[static_cast<std::size_t>(k)];
+    for (int i = 0; i < k; ++i) {
+      const int a = order[static_cast<std::size_t>(i)].second, b = order[static_cast<std::size_t>((i + 1) % k)].second;
+      e.push_back({a, b, distance(points_[static_cast<std::size_t>(a)], points_[static_cast<std::size_t>(b)])});
+    }
+  }
 }
 
 double FootprintCollisionChecker::prefix_gap(int k) const {
@@ -63,14 +104,33 @@ PoseClearance FootprintCollisionChecker::pose_clearance_cs(const DistanceField& 
   r.body = circle;
   k = std::min(k, footprint_points());
   if (k < kCorners || circle >= config_.exact_check_distance) return r;
-  double nearest = r.centre + circumscribed_radius_;  // no checked point can be farther than this
+  double c[kMaxPoints];
   for (int i = 0; i < k; ++i) {
     const Vec2 p = points_[static_cast<std::size_t>(i)];
-    const Vec2 w{x + cos_yaw * p.x - sin_yaw * p.y, y + sin_yaw * p.x + cos_yaw * p.y};
-    nearest = std::min(nearest, field.clearance(w));
+    c[i] = field.clearance({x + cos_yaw * p.x - sin_yaw * p.y, y + sin_yaw * p.x + cos_yaw * p.y});
   }
   r.queries += k;
-  r.body = std::max(circle, nearest - gaps_[static_cast<std::size_t>(k)]);
+  double bound = c[0];
+  for (const Edge& e : edges_[static_cast<std::size_t>(k)]) bound = std::min(bound, edge_bound(c[e.a], c[e.b], e.length));
+  r.body = std::max(circle, bound);
+  return r;
+}
+
+PoseClearance FootprintCollisionChecker::exact_pose_clearance(const DistanceField& field, const Pose2& pose) const {
+  PoseClearance r;
+  r.centre = field.clearance(pose.position());
+  const double cap = field.config().max_distance;
+  const double hl = footprint_.half_length(), hw = footprint_.half_width();
+  double best = cap;
+  for (const Vec2& p : field.points()) {
+    const Vec2 q = pose.inverse_transform(p);
+    const double dx = std::abs(q.x) - hl, dy = std::abs(q.y) - hw;
+    // Outside: Euclidean distance to the rectangle; inside: minus the depth to its nearest side.
+    const double d = (dx > 0.0 || dy > 0.0) ? std::hypot(std::max(dx, 0.0), std::max(dy, 0.0)) : std::max(dx, dy);
+    best = std::min(best, d);
+  }
+  r.body = best;
+  r.queries = 1 + static_cast<int>(field.points().size());
   return r;
 }
 

@@ -38,9 +38,13 @@ class FootprintCollisionChecker {
   FootprintCollisionChecker(const RectangleFootprint& footprint, int footprint_points, const CollisionCheckConfig& config = {});
 
   /// Lower bound on the body's clearance at (x, y, yaw) from the centre and the first k ordered
-  /// points: min over the checked points of their clearance minus the prefix gap, and never less
-  /// than the centre clearance minus the circumscribed radius. k = 0 (or k < 4) is that circle
-  /// alone; k is capped at footprint_points().
+  /// points, and never less than the centre clearance minus the circumscribed radius. k = 0 (or
+  /// k < 4) is that circle alone; k is capped at footprint_points(). With k >= 4 the corners are
+  /// checked, so consecutive checked points (along the perimeter) share a straight edge; no obstacle
+  /// lies within c_i of point i or c_j of point j, so the edge between them is at least as far from
+  /// every obstacle as the nearest point outside both disks (exact for two disks). That is never
+  /// less than the plain rule "min over points of c_i minus the prefix gap", and much tighter when
+  /// the obstacle is near a checked point.
   PoseClearance pose_clearance(const DistanceField& field, double x, double y, double yaw, int k) const;
   /// The same with the heading given as cos/sin (rollouts have them already).
   PoseClearance pose_clearance_cs(const DistanceField& field, double x, double y, double cos_yaw, double sin_yaw, int k) const;
@@ -53,6 +57,11 @@ class FootprintCollisionChecker {
   /// a second bound from the centre clearances; the larger of the two is returned. A thin obstacle
   /// between two far-apart checked states therefore cannot hide between them.
   double segment_clearance(const PoseClearance& a, const PoseClearance& b, double translation, double rotation) const;
+
+  /// Exact clearance of the rectangle at `pose` to the points the field holds (negative: depth of
+  /// the deepest point inside the body), capped at the field's max_distance. O(points): used once
+  /// per cycle for the current pose, where a boundary check alone would miss points already inside.
+  PoseClearance exact_pose_clearance(const DistanceField& field, const Pose2& pose) const;
 
   /// The clearance a segment needs to be valid, given the robot's clearance now: the margin, or,
   /// when the robot is already inside the margin, its current clearance minus the escape tolerance.
@@ -71,6 +80,11 @@ class FootprintCollisionChecker {
   CollisionCheckConfig config_;
   std::vector<Vec2> points_;
   std::vector<double> gaps_;  // gaps_[k] for k = 0..n; below 4 the circle radius
+  struct Edge {
+    int a, b;       // indices into points_
+    double length;  // straight distance between them (they share a rectangle edge)
+  };
+  std::vector<std::vector<Edge>> edges_;  // edges_[k]: the perimeter neighbours among the first k points
   double circumscribed_radius_ = 0.0;
 };
 

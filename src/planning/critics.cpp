@@ -42,8 +42,9 @@ void LocalPath::update(const std::vector<Vec2>* path, Vec2 robot, double length)
   for (std::size_t i = nearest; i + 1 < p.size(); ++i) {
     const Vec2 a = p[i], b = p[i + 1];
     const double seg = distance(a, b);
-    while (next_emit <= travelled + seg && next_emit <= length && size_ < cap) {
-      push(a + (b - a) * ((next_emit - travelled) / seg));
+    // The tolerance keeps points that land on a vertex or on `length` despite rounding.
+    while (next_emit <= travelled + seg + 1e-9 && next_emit <= length + 1e-9 && size_ < cap) {
+      push(a + (b - a) * std::min(1.0, (next_emit - travelled) / seg));
       next_emit += spacing_;
     }
     travelled += seg;

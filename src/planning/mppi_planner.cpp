@@ -29,6 +29,7 @@ MppiSampling MppiSampling::from_config(const ConfigNode& section) {
   s.linear_std = section.get_double("linear_std", 0.0, 10.0);
   s.angular_std = section.get_double("angular_std", 0.0, 20.0);
   s.temperature = section.get_double("temperature", 1e-6, 1e6);
+  s.noise_correlation_time = section.get_double("noise_correlation_time", 0.0, 100.0);
   s.noise = section.get_string("noise", {"gaussian", "normal_log_normal"}) == "gaussian" ? NoiseKind::gaussian
                                                                                           : NoiseKind::normal_log_normal;
   s.averaging = section.get_string("averaging", {"all", "best_n"}) == "all" ? Averaging::all : Averaging::best_n;
@@ -63,6 +64,8 @@ MppiPlanner::MppiPlanner(std::string name, const ConfigNode& yaml, const std::st
   shifted_w_.setZero(K);
   weights_.setZero(sampling_.samples);
   lognormal_scratch_.setZero(sampling_.samples);
+  noise_v_.setZero(sampling_.samples);
+  noise_w_.setZero(sampling_.samples);
   order_.resize(static_cast<std::size_t>(sampling_.samples));
   mean_batch_.allocate(1, K);
 }
@@ -105,6 +108,9 @@ void MppiPlanner::sample_controls(int n) {
   const bool nln = sampling_.noise == NoiseKind::normal_log_normal;
   const float mu = static_cast<float>(log_normal_.mu), sigma = static_cast<float>(log_normal_.sigma);
   auto ln = lognormal_scratch_.head(n);
+  auto nv = noise_v_.head(n);
+  auto nw = noise_w_.head(n);
+  const double tau = sampling_.noise_correlation_time;
   for (int t = 0; t < K; ++t) {
     auto vc = batch_.v_cmd.col(t).head(n);
     auto wc = batch_.w_cmd.col(t).head(n);
@@ -115,6 +121,15 @@ void MppiPlanner::sample_controls(int n) {
       vc *= (mu + sigma * ln).exp();
       rng_.fill_normal(ln.data(), static_cast<std::size_t>(n));
       wc *= (mu + sigma * ln).exp();
+    }
+    if (tau > 0.0) {
+      // Ornstein-Uhlenbeck in time: the same correlation per second under any schedule.
+      const float a = t == 0 ? 0.0f : static_cast<float>(std::exp(-schedule().step(t).interval / tau));
+      const float b = std::sqrt(1.0f - a * a);
+      nv = a * nv + b * vc;
+      nw = a * nw + b * wc;
+      vc = nv;
+      wc = nw;
     }
     vc = (mean_v_[t] + static_cast<float>(sampling_.linear_std) * vc).max(v_lo).min(v_hi);
     wc = (mean_w_[t] + static_cast<float>(sampling_.angular_std) * wc).max(-w_hi).min(w_hi);

@@ -18,6 +18,10 @@ struct MppiSampling {
   double linear_std = 0.2;   // m/s: std of the normal factor of the per-step perturbation
   double angular_std = 0.5;  // rad/s
   double temperature = 0.3;  // lambda, in cost units
+  /// Correlation time (s) of the perturbations along a sample: each step's noise is an
+  /// Ornstein-Uhlenbeck draw, eps_t = a eps_{t-1} + sqrt(1 - a^2) z_t with a = exp(-dt_t / tau),
+  /// which keeps the per-step std and makes it schedule-agnostic. 0 = white noise (Williams 2016).
+  double noise_correlation_time = 0.0;
   NoiseKind noise = NoiseKind::gaussian;
   Averaging averaging = Averaging::all;
   int best_n = 10;
@@ -64,7 +68,7 @@ class MppiPlanner final : public SamplingPlanner {
   bool initialised_ = false;
   Eigen::ArrayXf mean_v_, mean_w_, shifted_v_, shifted_w_;
   Eigen::ArrayXf weights_;
-  Eigen::ArrayXf lognormal_scratch_;
+  Eigen::ArrayXf lognormal_scratch_, noise_v_, noise_w_;
   std::vector<int> order_;
   RolloutBatch mean_batch_;  // the averaged sequence, rolled out and checked before it is sent
 };

@@ -1,9 +1,10 @@
 // The planner registry: one table from name to factory. The baselines and their DDP variants are
 // the same class with a different schedule section; "ddp" (the standalone DDP system) is listed
-// and gets its factory from register_planner() (or a line in kTable once it lives in this module).
+// is a line of the same table; register_planner() can replace any factory (tests, experiments).
 #include <mutex>
 #include <stdexcept>
 
+#include "planning/ddp_system_planner.hpp"
 #include "planning/dwa_planner.hpp"
 #include "planning/mppi_planner.hpp"
 #include "planning/planner.hpp"
@@ -44,8 +45,10 @@ std::vector<Entry>& table() {
       {"mppi-ddp", family("mppi", "ddp", mppi)},
       {"log-mppi", family("log_mppi", "baseline", log_mppi)},
       {"log-mppi-ddp", family("log_mppi", "ddp", log_mppi)},
-      // The standalone DDP navigation system: installed with register_planner("ddp", ...).
-      {"ddp", {}},
+      // The standalone DDP navigation system (ddp.yaml).
+      {"ddp", [](const std::string&, const ConfigStore& config, const PlannerOptions& options) {
+         return make_ddp_system_planner(config, options);
+       }},
   };
   return entries;
 }

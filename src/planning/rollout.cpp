@@ -123,7 +123,8 @@ CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChec
                                                     const RolloutStart& start, RolloutBatch& b) const {
   CollisionStatistics stats;
   const int n = b.samples();
-  const PoseClearance at_start = checker.pose_clearance(field, start.x, start.y, start.yaw, checker.footprint_points());
+  // The current pose exactly: a boundary check alone cannot see a point already inside the body.
+  const PoseClearance at_start = checker.exact_pose_clearance(field, {start.x, start.y, start.yaw});
   stats.field_queries += at_start.queries;
   stats.start_clearance = at_start.body;
   const double required = checker.required_clearance(at_start.body);

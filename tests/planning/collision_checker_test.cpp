@@ -1,0 +1,220 @@
+#include "planning/collision_checker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "model/fidelity_schedule.hpp"
+#include "model/motion_model.hpp"
+#include "planning/rollout.hpp"
+#include "planning_test_util.hpp"
+
+namespace ddpnav {
+namespace {
+
+const RectangleFootprint kJackal{0.508, 0.430};
+
+DistanceField field_of(const std::vector<Vec2>& points, Vec2 centre = {0.0, 0.0}) {
+  DistanceField f;
+  f.build(points, centre);
+  return f;
+}
+
+TEST(CollisionChecker, ThinObstacleBetweenSparseStatesIsFlagged) {
+  // A single obstacle point halfway between two checked states 1 m apart: each state alone is
+  // 0.246 m clear of it, but the body sweeps right through it.
+  const std::vector<Vec2> obstacle{{0.5, 0.0}};
+  const DistanceField field = field_of(obstacle);
+  const FootprintCollisionChecker checker(kJackal, 16);
+  const PoseClearance a = checker.pose_clearance(field, 0.0, 0.0, 0.0, 16);
+  const PoseClearance b = checker.pose_clearance(field, 1.0, 0.0, 0.0, 16);
+  EXPECT_NEAR(a.body, 0.5 - 0.254, 0.01);
+  EXPECT_NEAR(b.body, 0.5 - 0.254, 0.01);
+  EXPECT_GT(a.body, checker.config().margin);  // each state passes on its own
+  const double seg = checker.segment_clearance(a, b, 1.0, 0.0);
+  EXPECT_LT(seg, checker.required_clearance(a.body));
+  EXPECT_LE(seg, 0.0);
+}
+
+TEST(CollisionChecker, ClearSweepPasses) {
+  // The same motion with the point 1 m to the side: true clearance over the sweep is 0.785 m.
+  const std::vector<Vec2> obstacle{{0.5, 1.0}};
+  const DistanceField field = field_of(obstacle);
+  CollisionCheckConfig cfg;
+  cfg.exact_check_distance = 10.0;  // query the points even this far out
+  const FootprintCollisionChecker checker(kJackal, 16, cfg);
+  const PoseClearance a = checker.pose_clearance(field, 0.0, 0.0, 0.0, 16);
+  const PoseClearance b = checker.pose_clearance(field, 1.0, 0.0, 0.0, 16);
+  const double seg = checker.segment_clearance(a, b, 1.0, 0.0);
+  EXPECT_GT(seg, checker.required_clearance(a.body));
+  EXPECT_LE(seg, 1.0 - 0.215 + 1e-9);  // never above the truth
+  // Analytically: both ends are sqrt(0.246^2 + 0.785^2) = 0.823 clear (the front-left corner is
+  // checked), the sweep is 1 m long: (0.823 + 0.823 - 1) / 2 = 0.323.
+  EXPECT_NEAR(a.body, 0.823, 0.005);
+  EXPECT_NEAR(seg, 0.323, 0.005);
+}
+
+TEST(CollisionChecker, RolloutThroughThinObstacleIsInvalid) {
+  // One 0.5 s step at 2 m/s: the start (x = 0) and the checked state (x = 1) lie either side of a
+  // single point, each clear of it on its own. Sample 1 stands still and stays valid.
+  const std::vector<Vec2> obstacle{{0.5, 0.05}};
+  const DistanceField field = field_of(obstacle);
+  const FootprintCollisionChecker checker(kJackal, 16);
+  VelocityLimits lim;
+  lim.max_linear_velocity = 2.0;
+  const DiffDriveModel model(lim);
+  const RolloutEngine engine(model, FidelitySchedule::uniform(0.5, 1, 16));
+  RolloutBatch batch;
+  batch.allocate(2, 1);
+  batch.set_samples(2);
+  batch.v_cmd << 2.0f, 0.0f;
+  batch.w_cmd.setZero();
+  const RolloutStart start{0.0, 0.0, 0.0, 2.0, 0.0};
+  engine.propagate(start, batch);
+  ASSERT_NEAR(batch.x(0, 0), 1.0, 1e-5);
+  ASSERT_NEAR(batch.x(1, 0), 0.0, 1e-6);  // 2 m/s to 0 within 0.5 s at 20 m/s^2: no drift
+  EXPECT_GT(checker.pose_clearance(field, 0.0, 0.0, 0.0, 16).body, 0.2);
+  EXPECT_GT(checker.pose_clearance(field, 1.0, 0.0, 0.0, 16).body, 0.2);
+  engine.check_collisions(checker, field, start, batch);
+  EXPECT_FALSE(batch.valid(0));
+  EXPECT_EQ(batch.first_invalid[0], 0);
+  EXPECT_TRUE(batch.valid(1));
+  EXPECT_EQ(batch.valid_count(), 1);
+}
+
+TEST(CollisionChecker, CircleCheckUsesCircumscribedRadius) {
+  const std::vector<Vec2> obstacle{{1.0, 0.0}};
+  const DistanceField field = field_of(obstacle);
+  const FootprintCollisionChecker checker(kJackal, 16);
+  const PoseClearance c = checker.pose_clearance(field, 0.0, 0.0, 0.0, 0);
+  EXPECT_NEAR(c.centre, 1.0, 1e-9);
+  EXPECT_NEAR(c.body, 1.0 - kJackal.circumscribed_radius(), 1e-9);
+  EXPECT_EQ(c.queries, 1);
+  // Fewer than the four corners cannot bound the body: the circle is used.
+  EXPECT_EQ(checker.pose_clearance(field, 0.0, 0.0, 0.0, 3).queries, 1);
+  EXPECT_DOUBLE_EQ(checker.prefix_gap(3), kJackal.circumscribed_radius());
+}
+
+TEST(CollisionChecker, FarFromObstaclesSkipsFootprintPoints) {
+  const std::vector<Vec2> obstacle{{3.0, 0.0}};
+  const DistanceField field = field_of(obstacle);
+  CollisionCheckConfig cfg;
+  cfg.exact_check_distance = 0.5;
+  const FootprintCollisionChecker checker(kJackal, 16, cfg);
+  EXPECT_EQ(checker.pose_clearance(field, 0.0, 0.0, 0.0, 16).queries, 1);
+  EXPECT_EQ(checker.pose_clearance(field, 2.5, 0.0, 0.0, 16).queries, 17);
+}
+
+TEST(CollisionChecker, PoseBoundIsConservativeAndTight) {
+  // Random obstacle points and poses: the bound never exceeds the exact rectangle distance (up to
+  // the field's own overestimate) and is at most the prefix gap (plus that) below it.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-2.0, 2.0), a(-3.2, 3.2);
+  CollisionCheckConfig cfg;
+  cfg.exact_check_distance = 10.0;  // always use the points
+  const FootprintCollisionChecker checker(kJackal, 16, cfg);
+  double worst_over = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Vec2> pts;
+    for (int i = 0; i < 20; ++i) pts.push_back({u(rng), u(rng)});
+    const DistanceField field = field_of(pts);
+    const Pose2 pose{0.3 * u(rng), 0.3 * u(rng), a(rng)};
+    const double truth = test::true_clearance(pts, pose, kJackal);
+    if (truth <= 0.0) continue;
+    for (int k : {4, 8, 16}) {
+      const double bound = checker.pose_clearance(field, pose.x, pose.y, pose.yaw, k).body;
+      worst_over = std::max(worst_over, bound - truth);
+      EXPECT_LE(bound, truth + field.max_overestimate()) << "k=" << k;
+      EXPECT_GE(bound, truth - checker.prefix_gap(k) - field.max_overestimate() - 1e-9) << "k=" << k;
+    }
+  }
+  EXPECT_LT(worst_over, 0.02);  // the field's overestimate is far below a cell diagonal in practice
+}
+
+TEST(CollisionChecker, SegmentBoundNeverExceedsSweptClearance) {
+  // Random motions (translation + rotation) near random points: the bound is below the exact
+  // minimum over a fine interpolation of the motion.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), a(-3.2, 3.2), d(-0.6, 0.6), r(-1.0, 1.0);
+  const FootprintCollisionChecker checker(kJackal, 16);
+  int tested = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<Vec2> pts;
+    for (int i = 0; i < 6; ++i) pts.push_back({u(rng), u(rng)});
+    const DistanceField field = field_of(pts);
+    const Pose2 p0{0.3 * u(rng), 0.3 * u(rng), a(rng)};
+    const Pose2 p1{p0.x + d(rng), p0.y + d(rng), p0.yaw + r(rng)};
+    const auto c0 = checker.pose_clearance(field, p0.x, p0.y, p0.yaw, 16);
+    const auto c1 = checker.pose_clearance(field, p1.x, p1.y, p1.yaw, 8);
+    const double bound = checker.segment_clearance(c0, c1, distance(p0.position(), p1.position()), p1.yaw - p0.yaw);
+    double truth = 1e9;
+    for (int i = 0; i <= 200; ++i) {
+      const double s = i / 200.0;
+      const Pose2 p{p0.x + s * (p1.x - p0.x), p0.y + s * (p1.y - p0.y), p0.yaw + s * (p1.yaw - p0.yaw)};
+      truth = std::min(truth, test::true_clearance(pts, p, kJackal));
+    }
+    if (truth <= 0.0) continue;
+    ++tested;
+    EXPECT_LE(bound, truth + field.max_overestimate()) << "trial " << trial;
+  }
+  EXPECT_GT(tested, 50);
+}
+
+TEST(CollisionChecker, EdgeBoundIsTightNearACheckedPoint) {
+  // A point 2 cm in front of the front edge's midpoint (a checked point): the bound is 2 cm, where
+  // "min clearance minus the prefix gap" would say -4.4 cm.
+  const std::vector<Vec2> obstacle{{0.274, 0.0}};
+  const DistanceField field = field_of(obstacle);
+  const FootprintCollisionChecker checker(kJackal, 16);
+  const double bound = checker.pose_clearance(field, 0.0, 0.0, 0.0, 16).body;
+  EXPECT_NEAR(bound, 0.02, 0.003);
+  EXPECT_GT(bound, 0.02 - checker.prefix_gap(16));
+  // Midway between two checked points the bound falls to the two-disk worst case.
+  const auto& pts = checker.points();
+  std::vector<Vec2> front;
+  for (const Vec2& p : pts)
+    if (std::abs(p.x - 0.254) < 1e-9) front.push_back(p);
+  ASSERT_GE(front.size(), 3u);
+}
+
+TEST(CollisionChecker, ExactStartClearanceSeesPointsInsideTheBody) {
+  // A point inside the footprint, 5 cm behind the front edge: every boundary point is clear of
+  // it, the exact start check is not.
+  const std::vector<Vec2> obstacle{{0.204, 0.0}};
+  const DistanceField field = field_of(obstacle);
+  const FootprintCollisionChecker checker(kJackal, 16);
+  EXPECT_NEAR(checker.exact_pose_clearance(field, {0.0, 0.0, 0.0}).body, -0.05, 1e-9);
+  const std::vector<Vec2> outside{{0.5, 0.3}};
+  const DistanceField f2 = field_of(outside);
+  EXPECT_NEAR(checker.exact_pose_clearance(f2, {0.1, 0.0, 0.2}).body,
+              distance_to_rectangle({0.5, 0.3}, {0.1, 0.0, 0.2}, kJackal), 1e-9);
+}
+
+TEST(CollisionChecker, EscapeRuleRelaxesOnlyInsideTheMargin) {
+  CollisionCheckConfig cfg;
+  cfg.margin = 0.05;
+  cfg.escape_tolerance = 0.02;
+  const FootprintCollisionChecker checker(kJackal, 16, cfg);
+  EXPECT_DOUBLE_EQ(checker.required_clearance(1.0), 0.05);
+  EXPECT_DOUBLE_EQ(checker.required_clearance(0.03), 0.01);
+  EXPECT_DOUBLE_EQ(checker.required_clearance(-0.01), -0.03);
+}
+
+TEST(CollisionChecker, RejectsBadArguments) {
+  EXPECT_THROW(FootprintCollisionChecker(kJackal, 3), std::invalid_argument);
+  CollisionCheckConfig bad;
+  bad.margin = -0.1;
+  EXPECT_THROW(FootprintCollisionChecker(kJackal, 8, bad), std::invalid_argument);
+  const auto node = ConfigNode::load_string("collision:\n  margin: 2.0\n  exact_check_distance: 0.5\n  escape_tolerance: 0.0\n",
+                                            "dwa.yaml");
+  try {
+    CollisionCheckConfig::from_config(node.child("collision"));
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("collision.margin"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace ddpnav

@@ -1,0 +1,381 @@
+// Behaviour of every planner on synthetic scenes built from obstacle points (no simulator).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "planning/dwa_planner.hpp"
+#include "planning/mppi_planner.hpp"
+#include "planning/planner.hpp"
+#include "planning/sampling_planner.hpp"
+#include "planning_test_util.hpp"
+
+namespace ddpnav {
+namespace {
+
+using test::built_planners;
+using test::IdealRobot;
+using test::Scene;
+
+std::unique_ptr<Planner> make(const std::string& name, double max_speed = 1.0, std::uint64_t seed = 1) {
+  return make_planner(name, test::shipped_config(), test::options(max_speed, seed));
+}
+
+void expect_within_limits(const VelocityCommand& c, double max_speed, const std::string& who) {
+  const RobotSpec robot = test::shipped_robot();
+  ASSERT_TRUE(std::isfinite(c.linear) && std::isfinite(c.angular)) << who;
+  EXPECT_LE(c.linear, max_speed + 1e-12) << who;
+  EXPECT_GE(c.linear, robot.limits.min_linear_velocity - 1e-12) << who;
+  EXPECT_LE(std::abs(c.angular), robot.limits.max_angular_velocity + 1e-12) << who;
+}
+
+/// Runs `cycles` closed-loop cycles on a static scene with an ideal robot; returns the robot.
+/// Fails the test if the robot breaks its planner's collision contract: the exact rectangle
+/// touching an obstacle point, or for Log-MPPI (which checks the centre cell on the costmap only,
+/// as the paper's baseline does) the centre coming nearer than the costmap's inscribed radius.
+IdealRobot drive(Planner& planner, Scene& scene, IdealRobot robot, int cycles, double max_speed) {
+  const bool centre_only = planner.name() == "log-mppi";
+  const RectangleFootprint fp = test::shipped_robot().footprint;
+  PlanDiagnostics diag;
+  for (int i = 0; i < cycles; ++i) {
+    scene.odometry = robot.odometry();
+    scene.build();
+    const VelocityCommand c = planner.plan(scene.request(), diag);
+    expect_within_limits(c, max_speed, planner.name());
+    robot.step(c);
+    if (!scene.points.empty() && centre_only) {
+      double centre = 1e9;
+      for (const Vec2& p : scene.points) centre = std::min(centre, distance(p, robot.pose.position()));
+      const auto& cm = scene.costmap.config();
+      EXPECT_GT(centre, cm.inscribed_radius - cm.resolution * std::sqrt(2.0)) << planner.name() << " cycle " << i;
+      if (centre <= cm.inscribed_radius - cm.resolution * std::sqrt(2.0)) break;
+    } else if (!scene.points.empty()) {
+      const double clearance = test::true_clearance(scene.points, robot.pose, fp);
+      EXPECT_GT(clearance, 0.0) << planner.name() << " collided at cycle " << i << " pose " << robot.pose.x << ","
+                                << robot.pose.y;
+      if (clearance <= 0.0) break;
+    }
+  }
+  return robot;
+}
+
+TEST(Registry, NamesAndFactories) {
+  const std::vector<std::string> expected{"dwa", "dwa-ddp", "mppi", "mppi-ddp", "log-mppi", "log-mppi-ddp", "ddp"};
+  EXPECT_EQ(planner_names(), expected);
+  for (const auto& name : built_planners()) {
+    auto p = make(name);
+    ASSERT_NE(p, nullptr);
+    EXPECT_EQ(p->name(), name);
+  }
+  EXPECT_THROW(make("teb"), std::invalid_argument);
+  EXPECT_THROW(register_planner("teb", {}), std::invalid_argument);
+}
+
+TEST(Registry, BaselineAndDdpDifferOnlyInTheSchedule) {
+  for (const std::string family : {"dwa", "mppi", "log-mppi"}) {
+    auto base = make(family);
+    auto ddp = make(family + "-ddp");
+    const auto& b = dynamic_cast<const SamplingPlanner&>(*base);
+    const auto& d = dynamic_cast<const SamplingPlanner&>(*ddp);
+    EXPECT_EQ(b.schedule().kind(), "uniform") << family;
+    EXPECT_EQ(d.schedule().kind(), "decremental") << family;
+    EXPECT_EQ(b.limits().max_angular_velocity, d.limits().max_angular_velocity);
+    EXPECT_EQ(b.costs().size(), d.costs().size());
+    EXPECT_EQ(b.batch().capacity(), d.batch().capacity());
+  }
+  // The paper's schedules.
+  auto dwa_ddp = make("dwa-ddp");
+  const auto& s = dynamic_cast<const SamplingPlanner&>(*dwa_ddp).schedule();
+  EXPECT_NEAR(s.horizon(), 1.8, 1e-9);
+  EXPECT_EQ(s.steps(), 20);
+  EXPECT_NEAR(s.step(0).interval, 0.0366, 5e-5);
+  auto mppi_ddp = make("mppi-ddp");
+  EXPECT_NEAR(dynamic_cast<const SamplingPlanner&>(*mppi_ddp).schedule().step(19).interval, 0.1670, 5e-5);
+  auto dwa = make("dwa");
+  EXPECT_NEAR(dynamic_cast<const SamplingPlanner&>(*dwa).schedule().horizon(), 1.0, 1e-9);
+}
+
+TEST(Registry, MaxSpeedIsAParameter) {
+  for (double v : {1.0, 1.5, 2.0}) {
+    auto p = make("mppi", v);
+    EXPECT_DOUBLE_EQ(dynamic_cast<const SamplingPlanner&>(*p).limits().max_linear_velocity, v);
+  }
+  EXPECT_THROW(make("dwa", -1.0), std::invalid_argument);
+}
+
+TEST(Registry, ConfigErrorsNameTheFileAndKey) {
+  ConfigStore store = test::shipped_config();
+  store.add_override("mppi.sampling.samples=0");
+  try {
+    make_planner("mppi", store, test::options());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("mppi.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sampling.samples"), std::string::npos) << e.what();
+  }
+  ConfigStore store2 = test::shipped_config();
+  store2.add_override("dwa.schedule.ddp.exponent=1.4");  // a valid override of the other variant
+  EXPECT_NO_THROW(make_planner("dwa", store2, test::options()));
+  auto p = make_planner("dwa-ddp", store2, test::options());
+  EXPECT_NEAR(dynamic_cast<const SamplingPlanner&>(*p).schedule().step(0).interval, 1.8 * std::pow(0.05, 1.4), 1e-9);
+}
+
+TEST(Planners, FreeSpaceDrivesTowardTheGoal) {
+  for (const auto& name : built_planners()) {
+    auto planner = make(name);
+    Scene scene;
+    scene.goal = {4.0, 1.0};
+    scene.straight_path();
+    IdealRobot robot;
+    const double start_distance = distance(robot.pose.position(), scene.goal);
+    robot = drive(*planner, scene, robot, 40, 1.0);  // 2 s
+    const double end_distance = distance(robot.pose.position(), scene.goal);
+    EXPECT_LT(end_distance, start_distance - 1.0) << name;  // at least 1 m of progress in 2 s
+    EXPECT_GT(robot.v, 0.3) << name;
+  }
+}
+
+TEST(Planners, WallAheadIsNotDrivenInto) {
+  // A wall across the robot's way 1.2 m ahead, the goal behind it, a gap only at y > 1.5.
+  for (const auto& name : built_planners()) {
+    auto planner = make(name);
+    Scene scene;
+    scene.add_segment({1.2, -3.0}, {1.2, 1.5});
+    scene.goal = {3.0, 0.0};
+    IdealRobot robot;
+    robot.v = 1.0;
+    drive(*planner, scene, robot, 60, 1.0);  // 3 s: the collision check is inside drive()
+  }
+}
+
+TEST(Planners, LogMppiDdpFootprintPointsProtectTheBumper) {
+  // Head-on toward a wall: Log-MPPI's centre-only check (inscribed radius 0.22 m < the 0.254 m
+  // half-length) lets the bumper reach it; the DDP variant's early footprint points do not.
+  double closest[2];
+  int i = 0;
+  for (const std::string name : {"log-mppi", "log-mppi-ddp"}) {
+    auto planner = make(name);
+    Scene scene;
+    scene.add_segment({1.2, -3.0}, {1.2, 3.0});
+    scene.goal = {3.0, 0.0};
+    IdealRobot robot;
+    robot.v = 1.0;
+    PlanDiagnostics diag;
+    double c = 1e9;
+    for (int k = 0; k < 60; ++k) {
+      scene.odometry = robot.odometry();
+      scene.build();
+      robot.step(planner->plan(scene.request(), diag));
+      c = std::min(c, test::true_clearance(scene.points, robot.pose, test::shipped_robot().footprint));
+    }
+    closest[i++] = c;
+  }
+  EXPECT_LE(closest[0], 0.0);
+  EXPECT_GT(closest[1], 0.0);
+}
+
+TEST(Planners, NoValidSampleGivesSafeStop) {
+  // At 2 m/s with a wall 1.6 cm ahead of the bumper every rollout collides, stop included.
+  for (const auto& name : built_planners()) {
+    auto planner = make(name, 2.0);
+    Scene scene;
+    scene.add_segment({0.27, -1.0}, {0.27, 1.0}, 0.01);
+    scene.odometry.linear_velocity = 2.0;
+    scene.goal = {3.0, 0.0};
+    scene.build();
+    PlanDiagnostics diag;
+    const VelocityCommand c = planner->plan(scene.request(), diag);
+    EXPECT_TRUE(diag.fallback) << name;
+    EXPECT_EQ(c, (VelocityCommand{0.0, 0.0})) << name;
+    EXPECT_EQ(diag.samples_valid, 0) << name;
+    EXPECT_GT(diag.samples_evaluated, 0) << name;
+  }
+}
+
+TEST(Planners, NonFiniteOdometryGivesSafeStop) {
+  for (const auto& name : built_planners()) {
+    auto planner = make(name);
+    Scene scene;
+    scene.build();
+    scene.odometry.pose.x = std::nan("");
+    PlanDiagnostics diag;
+    EXPECT_EQ(planner->plan(scene.request(), diag), (VelocityCommand{0.0, 0.0})) << name;
+    EXPECT_TRUE(diag.fallback);
+    // Non-finite velocities are read as zero, and planning goes on.
+    scene.odometry.pose.x = 0.0;
+    scene.odometry.linear_velocity = std::numeric_limits<double>::infinity();
+    const VelocityCommand c = planner->plan(scene.request(), diag);
+    expect_within_limits(c, 1.0, name);
+    EXPECT_FALSE(diag.fallback) << name;
+  }
+}
+
+TEST(Planners, MissingInputsAreClearErrors) {
+  auto dwa = make("dwa");
+  auto log_mppi = make("log-mppi");
+  Scene scene;
+  scene.build();
+  PlanningRequest r = scene.request();
+  PlanDiagnostics diag;
+  r.distance_field = nullptr;
+  EXPECT_THROW(dwa->plan(r, diag), std::invalid_argument);
+  EXPECT_NO_THROW(log_mppi->plan(r, diag));  // Log-MPPI needs only the costmap
+  r.costmap = nullptr;
+  EXPECT_THROW(log_mppi->plan(r, diag), std::invalid_argument);
+  r = scene.request();
+  r.odometry = nullptr;
+  EXPECT_THROW(dwa->plan(r, diag), std::invalid_argument);
+}
+
+TEST(Planners, CommandsFiniteAndWithinLimitsOverRandomScenes) {
+  // Property test: random clutter, states, goals and speed settings; every command is finite and
+  // inside the box, whatever the scene.
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), yaw(-3.2, 3.2), vel(-1.0, 2.5), turn(-4.0, 4.0);
+  std::vector<std::unique_ptr<Planner>> planners;
+  std::vector<double> speeds;
+  for (const auto& name : built_planners())
+    for (double v : {1.0, 2.0}) {
+      planners.push_back(make(name, v, 7));
+      speeds.push_back(v);
+    }
+  PlanDiagnostics diag;
+  for (int trial = 0; trial < 30; ++trial) {
+    Scene scene;
+    const int obstacles = static_cast<int>(rng() % 25);
+    for (int i = 0; i < obstacles; ++i) scene.add_circle({u(rng), u(rng)}, 0.075 + 0.2 * std::abs(u(rng)) / 3.0, 0.03);
+    scene.odometry.pose = {0.2 * u(rng), 0.2 * u(rng), yaw(rng)};
+    scene.odometry.linear_velocity = vel(rng);
+    scene.odometry.angular_velocity = turn(rng);
+    scene.goal = {u(rng) * 2.0, u(rng) * 2.0};
+    if (trial % 2) scene.straight_path();
+    scene.build();
+    for (std::size_t i = 0; i < planners.size(); ++i) {
+      const VelocityCommand c = planners[i]->plan(scene.request(), diag);
+      expect_within_limits(c, speeds[i], planners[i]->name());
+      EXPECT_LE(diag.samples_valid, diag.samples_evaluated);
+      if (!diag.fallback) {
+        EXPECT_TRUE(std::isfinite(diag.best_cost)) << planners[i]->name();
+        EXPECT_FALSE(diag.chosen.empty());
+      }
+    }
+  }
+}
+
+TEST(Planners, SameSeedSameCommands) {
+  for (const auto& name : built_planners()) {
+    auto a = make(name, 1.0, 99);
+    auto b = make(name, 1.0, 99);
+    Scene scene;
+    scene.add_circle({1.5, 0.2}, 0.3);
+    scene.add_circle({2.5, -0.6}, 0.2);
+    scene.goal = {4.0, 0.0};
+    scene.straight_path();
+    PlanDiagnostics da, db;
+    IdealRobot ra, rb;
+    for (int i = 0; i < 15; ++i) {
+      scene.odometry = ra.odometry();
+      scene.build();
+      const VelocityCommand ca = a->plan(scene.request(), da);
+      scene.odometry = rb.odometry();
+      scene.build();
+      const VelocityCommand cb = b->plan(scene.request(), db);
+      ASSERT_EQ(ca, cb) << name << " cycle " << i;
+      ra.step(ca);
+      rb.step(cb);
+    }
+    // reset() restores the seed: the same episode again gives the same first command.
+    a->reset();
+    auto c = make(name, 1.0, 99);
+    scene.odometry = IdealRobot{}.odometry();
+    scene.build();
+    EXPECT_EQ(a->plan(scene.request(), da), c->plan(scene.request(), db)) << name;
+  }
+}
+
+TEST(Planners, DiagnosticsExplainTheChoice) {
+  for (const auto& name : built_planners()) {
+    auto planner = make(name);
+    Scene scene;
+    scene.add_circle({1.5, 0.0}, 0.3);
+    scene.goal = {4.0, 0.0};
+    scene.straight_path();
+    scene.build();
+    std::vector<TrajectorySample> rollouts;
+    PlanDiagnostics diag;
+    diag.rollouts = &rollouts;
+    planner->plan(scene.request(), diag);
+    EXPECT_EQ(diag.mode, "normal");
+    EXPECT_GT(diag.samples_evaluated, 100) << name;
+    EXPECT_GT(diag.samples_valid, 0) << name;
+    EXPECT_FALSE(diag.best_cost_terms.empty()) << name;
+    double sum = 0.0;
+    for (const auto& [term, value] : diag.best_cost_terms) {
+      EXPECT_TRUE(std::isfinite(value)) << term;
+      sum += value;
+    }
+    EXPECT_NEAR(sum, diag.best_cost, 1e-4 * (1.0 + std::abs(diag.best_cost))) << name;
+    bool has_angular = false;
+    for (const auto& t : diag.best_cost_terms) has_angular = has_angular || t.first == "angular_velocity";
+    EXPECT_TRUE(has_angular) << name;
+    const auto& sp = dynamic_cast<const SamplingPlanner&>(*planner);
+    EXPECT_EQ(diag.chosen.size(), static_cast<std::size_t>(sp.schedule().steps() + 1));
+    ASSERT_FALSE(rollouts.empty());
+    EXPECT_LE(rollouts.size(), 64u);
+    for (const auto& r : rollouts) {
+      EXPECT_EQ(r.poses.size(), diag.chosen.size());
+      EXPECT_TRUE(std::isfinite(r.cost));
+    }
+    EXPECT_TRUE(rollouts[0].valid);  // the chosen sample comes first
+  }
+}
+
+TEST(Planners, NoHeapAllocationAfterTheFirstCycle) {
+  for (const auto& name : built_planners()) {
+    auto planner = make(name);
+    Scene scene;
+    scene.add_circle({1.5, 0.3}, 0.3);
+    scene.goal = {4.0, 0.0};
+    scene.straight_path();
+    scene.build();
+    std::vector<TrajectorySample> rollouts;
+    PlanDiagnostics diag;
+    diag.rollouts = &rollouts;
+    const PlanningRequest request = scene.request();
+    planner->plan(request, diag);  // warm-up: buffers reach their size
+    test::AllocationCounter counter;
+    for (int i = 0; i < 5; ++i) planner->plan(request, diag);
+    EXPECT_EQ(counter.count(), 0) << name;
+  }
+}
+
+TEST(Planners, MppiWarmStartShiftsByTheControlPeriod) {
+  auto p = make("mppi-ddp");
+  auto& mppi = dynamic_cast<MppiPlanner&>(*p);
+  Scene scene;
+  scene.goal = {4.0, 0.0};
+  scene.straight_path();
+  scene.build();
+  PlanDiagnostics diag;
+  mppi.plan(scene.request(), diag);
+  // The sequence is kept between cycles and has one control per schedule step.
+  EXPECT_EQ(mppi.mean_linear().size(), mppi.schedule().steps());
+  EXPECT_TRUE(mppi.mean_linear().allFinite());
+  EXPECT_GT(mppi.mean_linear()[0], 0.0f);
+}
+
+TEST(Planners, BestNAveragingOption) {
+  ConfigStore store = test::shipped_config();
+  store.add_override("mppi.sampling.averaging=best_n");
+  store.add_override("mppi.sampling.rank_weighting=true");
+  auto p = make_planner("mppi", store, test::options());
+  Scene scene;
+  scene.goal = {4.0, 0.0};
+  scene.straight_path();
+  IdealRobot robot;
+  robot = drive(*p, scene, robot, 30, 1.0);
+  EXPECT_GT(robot.pose.x, 0.8);
+}
+
+}  // namespace
+}  // namespace ddpnav

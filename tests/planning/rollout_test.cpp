@@ -1,0 +1,204 @@
+#include "planning/rollout.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "planning_test_util.hpp"
+
+namespace ddpnav {
+namespace {
+
+VelocityLimits jackal_limits() {
+  VelocityLimits l;
+  l.max_linear_velocity = 2.0;
+  l.min_linear_velocity = -0.5;
+  l.max_angular_velocity = 3.0;
+  l.max_linear_acceleration = 20.0;
+  l.max_angular_acceleration = 25.0;
+  return l;
+}
+
+std::vector<FidelitySchedule> schedules() {
+  return {FidelitySchedule::uniform(0.05, 20, 16), FidelitySchedule::decremental(2.0, 20, 1.7, 16),
+          FidelitySchedule::decremental(1.8, 20, 1.3, 16), FidelitySchedule::two_level(2.0, 20, 0.6, 16)};
+}
+
+TEST(RolloutEngine, StraightRolloutEndsWhereKinematicsSays) {
+  // At cruise speed a straight command covers v * T under every schedule.
+  const DiffDriveModel model(jackal_limits());
+  for (const auto& sched : schedules()) {
+    const RolloutEngine engine(model, sched);
+    RolloutBatch b;
+    b.allocate(8, engine.steps());
+    b.set_samples(8);
+    b.v_cmd.setConstant(1.5f);
+    b.w_cmd.setZero();
+    engine.propagate({1.0, -2.0, 0.5, 1.5, 0.0}, b);
+    const int last = engine.steps() - 1;
+    const double T = sched.horizon();
+    for (int s = 0; s < 8; ++s) {
+      EXPECT_NEAR(b.x(s, last), 1.0 + 1.5 * T * std::cos(0.5), 1e-4) << sched.kind();
+      EXPECT_NEAR(b.y(s, last), -2.0 + 1.5 * T * std::sin(0.5), 1e-4) << sched.kind();
+      EXPECT_NEAR(b.yaw(s, last), 0.5, 1e-6);
+    }
+  }
+}
+
+TEST(RolloutEngine, ConstantTurnStaysOnTheArc) {
+  // v = 1, w = 1 from cruise: heading w T exactly, the end point on the unit circle up to the
+  // integration error (semi-implicit Euler: O(dt)).
+  const DiffDriveModel model(jackal_limits());
+  for (const auto& sched : schedules()) {
+    const RolloutEngine engine(model, sched);
+    RolloutBatch b;
+    b.allocate(1, engine.steps());
+    b.set_samples(1);
+    b.v_cmd.setConstant(1.0f);
+    b.w_cmd.setConstant(1.0f);
+    engine.propagate({0.0, 0.0, 0.0, 1.0, 1.0}, b);
+    const int last = engine.steps() - 1;
+    const double T = sched.horizon();
+    EXPECT_NEAR(b.yaw(0, last), T, 1e-5);
+    // Centre of the turn at (0, 1), radius 1.
+    const double r = std::hypot(b.x(0, last), b.y(0, last) - 1.0);
+    EXPECT_NEAR(r, 1.0, 0.1) << sched.kind();
+    EXPECT_NEAR(std::atan2(b.y(0, last) - 1.0, b.x(0, last)), T - std::numbers::pi / 2, 0.1) << sched.kind();
+  }
+}
+
+TEST(RolloutEngine, AccelerationLimitFromRest) {
+  // From rest toward 1 m/s at 20 m/s^2 with 0.0123 s first step (p = 1.7): v = 0.246 after it.
+  const DiffDriveModel model(jackal_limits());
+  const RolloutEngine engine(model, FidelitySchedule::decremental(2.0, 20, 1.7, 16));
+  RolloutBatch b;
+  b.allocate(1, 20);
+  b.set_samples(1);
+  b.v_cmd.setConstant(1.0f);
+  b.w_cmd.setZero();
+  engine.propagate({}, b);
+  const double dt0 = engine.schedule().step(0).interval;
+  EXPECT_NEAR(b.v(0, 0), 20.0 * dt0, 1e-5);
+  EXPECT_NEAR(b.x(0, 0), 20.0 * dt0 * dt0, 1e-6);
+  EXPECT_NEAR(b.v(0, 19), 1.0, 1e-6);
+}
+
+TEST(RolloutEngine, BatchMatchesTheScalarModel) {
+  // The vectorised diff-drive path is DiffDriveModel::step, in float: random controls (some
+  // outside the limits) under every schedule, including point-mass steps.
+  const DiffDriveModel model(jackal_limits());
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> uv(-1.0, 2.5), uw(-4.0, 4.0);
+  for (const auto& sched : schedules()) {
+    const RolloutEngine engine(model, sched);
+    const int S = 37, K = engine.steps();
+    RolloutBatch b;
+    b.allocate(64, K);
+    b.set_samples(S);
+    for (int s = 0; s < S; ++s)
+      for (int t = 0; t < K; ++t) {
+        b.v_cmd(s, t) = static_cast<float>(uv(rng));
+        b.w_cmd(s, t) = static_cast<float>(uw(rng));
+      }
+    const RolloutStart start{0.3, -0.2, 1.0, 0.4, -0.5};
+    engine.propagate(start, b);
+    for (int s = 0; s < S; ++s) {
+      MotionState st;
+      st.x = start.x;
+      st.y = start.y;
+      st.yaw = start.yaw;
+      st.v = start.v;
+      st.w = start.w;
+      for (int t = 0; t < K; ++t) {
+        model.step(st, {b.v_cmd(s, t), b.w_cmd(s, t)}, sched.step(t).interval, sched.step(t).full_dynamics);
+        ASSERT_NEAR(b.x(s, t), st.x, 2e-4) << sched.kind() << " s=" << s << " t=" << t;
+        ASSERT_NEAR(b.y(s, t), st.y, 2e-4);
+        ASSERT_NEAR(b.yaw(s, t), st.yaw, 2e-5);
+        ASSERT_NEAR(b.v(s, t), st.v, 1e-5);
+        ASSERT_NEAR(b.w(s, t), st.w, 1e-5);
+        ASSERT_NEAR(b.cos_yaw(s, t), std::cos(st.yaw), 1e-5);
+      }
+    }
+  }
+}
+
+TEST(RolloutEngine, GenericModelPathForCarLikeRobots) {
+  BicycleLimits bl;
+  const BicycleModel model(bl);
+  const RolloutEngine engine(model, FidelitySchedule::decremental(2.0, 20, 1.7, 16));
+  RolloutBatch b;
+  b.allocate(4, 20);
+  b.set_samples(4);
+  b.v_cmd.setConstant(1.0f);
+  b.w_cmd.setConstant(0.2f);  // steering angle target
+  engine.propagate({0.0, 0.0, 0.0, 1.0, 0.0}, b);
+  MotionState st;
+  st.v = 1.0;
+  for (int t = 0; t < 20; ++t) model.step(st, {1.0, 0.2}, engine.schedule().step(t).interval, true);
+  EXPECT_NEAR(b.x(2, 19), st.x, 1e-5);
+  EXPECT_NEAR(b.yaw(2, 19), st.yaw, 1e-5);
+  EXPECT_GT(b.yaw(2, 19), 0.3);  // it turned left
+}
+
+TEST(RolloutEngine, DecrementalScheduleChecksFewerPoints) {
+  // Same horizon, same obstacles: the decremental schedule spends fewer field lookups.
+  test::Scene scene;
+  for (int i = 0; i < 6; ++i) scene.add_circle({1.0 + 0.5 * i, (i % 2 ? 0.6 : -0.6)}, 0.075);
+  scene.build();
+  const DiffDriveModel model(jackal_limits());
+  CollisionCheckConfig cfg;
+  cfg.exact_check_distance = 10.0;
+  const FootprintCollisionChecker checker({0.508, 0.430}, 16, cfg);
+  std::int64_t queries[2];
+  int i = 0;
+  for (const auto& sched : {FidelitySchedule::uniform(0.1, 20, 16), FidelitySchedule::decremental(2.0, 20, 1.7, 16)}) {
+    const RolloutEngine engine(model, sched);
+    RolloutBatch b;
+    b.allocate(50, 20);
+    b.set_samples(50);
+    for (int s = 0; s < 50; ++s) {
+      b.v_cmd.row(s).setConstant(0.5f);
+      b.w_cmd.row(s).setConstant(-1.0f + 0.04f * s);
+    }
+    engine.propagate({0.0, 0.0, 0.0, 0.5, 0.0}, b);
+    queries[i++] = engine.check_collisions(checker, scene.field, {0.0, 0.0, 0.0, 0.5, 0.0}, b).field_queries;
+  }
+  EXPECT_LT(queries[1], queries[0]);
+}
+
+TEST(RolloutEngine, CostmapCheckFlagsCentreInInscribedZone) {
+  test::Scene scene;
+  scene.add_segment({1.0, -2.0}, {1.0, 2.0});
+  scene.build();
+  const DiffDriveModel model(jackal_limits());
+  const RolloutEngine engine(model, FidelitySchedule::uniform(0.05, 20, 0));
+  const FootprintCollisionChecker checker({0.508, 0.430}, 8);
+  RolloutBatch b;
+  b.allocate(2, 20);
+  b.set_samples(2);
+  b.v_cmd.row(0).setConstant(1.0f);  // reaches x = 1.0: the wall
+  b.v_cmd.row(1).setConstant(0.5f);  // stops at x = 0.5: 0.5 m from it, free
+  b.w_cmd.setZero();
+  engine.propagate({0.0, 0.0, 0.0, 0.0, 0.0}, b);
+  engine.check_costmap(scene.costmap, checker, RollingCostmap::kLethal, b);
+  EXPECT_FALSE(b.valid(0));
+  EXPECT_TRUE(b.valid(1));
+  // The centre enters the inscribed zone (0.22 m) within a cell of x = 0.78.
+  const int t = b.first_invalid[0];
+  EXPECT_NEAR(b.x(0, t), 0.78, 0.06);
+}
+
+TEST(RolloutBatch, RejectsBadSizes) {
+  RolloutBatch b;
+  EXPECT_THROW(b.allocate(0, 5), std::invalid_argument);
+  b.allocate(4, 5);
+  EXPECT_THROW(b.set_samples(5), std::invalid_argument);
+  const DiffDriveModel model(jackal_limits());
+  const RolloutEngine engine(model, FidelitySchedule::uniform(0.05, 6, 16));
+  b.set_samples(4);
+  EXPECT_THROW(engine.propagate({}, b), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ddpnav

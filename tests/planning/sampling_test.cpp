@@ -1,0 +1,115 @@
+#include "planning/sampling.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "planning/mppi_planner.hpp"
+
+namespace ddpnav {
+namespace {
+
+// Standard normal CDF.
+double phi(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+void expect_standard_normal(const std::vector<double>& z) {
+  const double n = static_cast<double>(z.size());
+  double mean = 0.0, m2 = 0.0, m4 = 0.0;
+  for (double v : z) mean += v;
+  mean /= n;
+  for (double v : z) {
+    m2 += (v - mean) * (v - mean);
+    m4 += std::pow(v - mean, 4);
+  }
+  m2 /= n;
+  m4 /= n;
+  EXPECT_NEAR(mean, 0.0, 5.0 / std::sqrt(n));
+  EXPECT_NEAR(m2, 1.0, 0.01);
+  EXPECT_NEAR(m4 / (m2 * m2), 3.0, 0.05);  // kurtosis: the tails are right
+  // Empirical CDF at a few points, including the ziggurat's tail start (3.44).
+  for (double x : {-3.5, -2.0, -1.0, -0.3, 0.0, 0.5, 1.5, 2.5, 3.44}) {
+    double below = 0.0;
+    for (double v : z) below += v < x ? 1.0 : 0.0;
+    below /= n;
+    const double p = phi(x);
+    EXPECT_NEAR(below, p, 5.0 * std::sqrt(p * (1 - p) / n) + 1e-5) << "x=" << x;
+  }
+}
+
+TEST(NormalSampler, DoubleSamplesAreStandardNormal) {
+  NormalSampler s(42);
+  std::vector<double> z(400000);
+  for (auto& v : z) v = s.normal();
+  expect_standard_normal(z);
+}
+
+TEST(NormalSampler, FloatSamplesAreStandardNormal) {
+  NormalSampler s(43);
+  std::vector<float> f(400000);
+  s.fill_normal(f.data(), f.size());
+  expect_standard_normal(std::vector<double>(f.begin(), f.end()));
+}
+
+TEST(NormalSampler, UniformIsOpenInterval) {
+  NormalSampler s(5);
+  double lo = 1.0, hi = 0.0, mean = 0.0;
+  for (int i = 0; i < 100000; ++i) {
+    const double u = s.uniform();
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+    mean += u;
+  }
+  EXPECT_GT(lo, 0.0);
+  EXPECT_LT(hi, 1.0);
+  EXPECT_NEAR(mean / 100000, 0.5, 0.005);
+}
+
+TEST(NormalSampler, SameSeedSameSequence) {
+  NormalSampler a(9), b(9), c(10);
+  std::vector<float> fa(1000), fb(1000), fc(1000);
+  a.fill_normal(fa.data(), fa.size());
+  b.fill_normal(fb.data(), fb.size());
+  c.fill_normal(fc.data(), fc.size());
+  EXPECT_EQ(fa, fb);
+  EXPECT_NE(fa, fc);
+  a.seed(9);
+  std::vector<float> again(1000);
+  a.fill_normal(again.data(), again.size());
+  EXPECT_EQ(fa, again);
+}
+
+TEST(NormalSampler, FixedOutputForSeedOne) {
+  // mt19937_64's output is fixed by the standard (its 10000th value from the default seed is
+  // 9981545732273789042), and the ziggurat is ours: these values hold on every standard library.
+  std::mt19937_64 e;
+  e.discard(9999);
+  EXPECT_EQ(e(), 9981545732273789042ULL);
+  NormalSampler s(1);
+  const double first = s.normal();
+  NormalSampler t(1);
+  EXPECT_EQ(first, t.normal());
+  EXPECT_TRUE(std::isfinite(first));
+}
+
+TEST(LogNormalFactor, MatchesLogMppiRos) {
+  // log-MPPI_ros: std_n = [0.045, 0.047] gives mu_LN ~ 1.023, sigma_LN ~ 0.222 and an effective
+  // NLN std ~ [0.132, 0.137] (its "equal injected noise" MPPI setting is [0.13, 0.137]).
+  const LogNormalFactor f = LogNormalFactor::from_normal_std(0.045, 0.047);
+  EXPECT_NEAR(f.mu, 1.023, 0.001);
+  EXPECT_NEAR(f.sigma, 0.222, 0.001);
+  EXPECT_NEAR(f.effective_std(0.045), 0.132, 0.002);
+  EXPECT_NEAR(f.effective_std(0.047), 0.137, 0.002);
+  // And the sampled product has that std.
+  NormalSampler s(3);
+  double m2 = 0.0;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const double v = 0.045 * s.normal() * std::exp(f.mu + f.sigma * s.normal());
+    m2 += v * v;
+  }
+  EXPECT_NEAR(std::sqrt(m2 / n), f.effective_std(0.045), 0.002);
+}
+
+}  // namespace
+}  // namespace ddpnav
