@@ -83,7 +83,14 @@ foreach(module geometry msgs config model perception planning navigation sim ren
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${module}/*.cpp)
   if(test_sources)
     add_executable(test_${module} ${test_sources})
-    target_link_libraries(test_${module} PRIVATE ddpnav_bench GTest::gtest GTest::gtest_main GTest::gmock)
+    # A module's tests link only that module (and what it depends on), so a half-finished module
+    # elsewhere cannot stop them building; end-to-end tests link everything.
+    if(TARGET ddpnav_${module} AND NOT module STREQUAL "bench")
+      set(test_library ddpnav_${module})
+    else()
+      set(test_library ddpnav_bench)
+    endif()
+    target_link_libraries(test_${module} PRIVATE ${test_library} GTest::gtest GTest::gtest_main GTest::gmock)
     target_compile_definitions(test_${module} PRIVATE
       DDPNAV_BARN_DIR="${DDPNAV_BARN_DIR}" DDPNAV_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       DDPNAV_BINARY_DIR="${CMAKE_BINARY_DIR}")

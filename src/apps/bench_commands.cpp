@@ -1,3 +1,6 @@
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "apps/commands.hpp"
@@ -6,6 +9,20 @@
 #include "planning/planner.hpp"
 
 namespace ddpnav {
+namespace {
+
+/// A file name from a job's key: world specs contain ':' and '/', which file names should not.
+std::string picture_name(const EpisodeJob& job) {
+  std::string world = std::filesystem::path(job.world).stem().string();
+  if (job.world.find(':') != std::string::npos) world = job.world;
+  for (char& c : world)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  char speed[16];
+  std::snprintf(speed, sizeof speed, "%.2f", job.max_speed);
+  return world + "_" + job.planner + "_" + speed + "_t" + std::to_string(job.trial) + ".png";
+}
+
+}  // namespace
 
 void add_bench_options(CLI::App& command, BenchCliOptions& options) {
   command.add_option("--worlds", options.worlds, "a directory, barn:0-299 (with --barn-dir), gen:1-500, or world specs")
@@ -19,6 +36,8 @@ void add_bench_options(CLI::App& command, BenchCliOptions& options) {
   command.add_option("--shard", options.shard, "run shard K of N (K/N)")->default_val("1/1");
   command.add_option("--seed", options.seed, "base seed")->default_val(1);
   command.add_flag("--quiet", options.quiet, "no progress output");
+  command.add_option("--render-dir", options.render_dir, "draw every episode as DIR/<world>_<planner>_<speed>_t<trial>.png");
+  command.add_flag("--render-failures", options.render_failures_only, "with --render-dir: draw only collisions and timeouts");
 }
 
 int command_bench(const GlobalOptions& global, const BenchCliOptions& cli) {
@@ -37,8 +56,19 @@ int command_bench(const GlobalOptions& global, const BenchCliOptions& cli) {
   options.allowed_planners = planner_names();
   if (cli.quiet) options.progress = ProgressMode::none;
   const std::string barn_dir = global.barn_dir;
-  const EpisodeFn episode = with_config_per_thread(store, [barn_dir](const EpisodeJob& job, const ConfigStore& config) {
-    return run_episode_job(job, config, barn_dir);
+  if (!cli.render_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(cli.render_dir, ec);
+    if (ec) throw std::invalid_argument("--render-dir " + cli.render_dir + ": cannot create directory: " + ec.message());
+  }
+  const EpisodeFn episode = with_config_per_thread(store, [barn_dir, cli](const EpisodeJob& job, const ConfigStore& config) {
+    if (cli.render_dir.empty()) return run_episode_job(job, config, barn_dir);
+    EpisodeArtifacts artifacts;
+    artifacts.render_path = cli.render_dir + "/" + picture_name(job);
+    // Drawing costs tens of milliseconds, so failures-only keeps a large sweep cheap; the episode
+    // itself is identical either way (drawing happens after it ended).
+    artifacts.render_failures_only = cli.render_failures_only;
+    return run_episode_job(job, config, barn_dir, &artifacts);
   });
   return bench_main(options, episode, store, std::cerr);
 }

@@ -39,6 +39,8 @@ struct BenchCliOptions {
   std::string shard = "1/1";          // K/N
   std::uint64_t seed = 1;
   bool quiet = false;
+  std::string render_dir;             // when set, a picture per episode goes here
+  bool render_failures_only = false;  // ... or only for collisions and timeouts
 };
 void add_bench_options(CLI::App& command, BenchCliOptions& options);
 

@@ -142,7 +142,8 @@ nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config,
   };
 
   if (artifacts) {
-    if (!artifacts->render_path.empty()) {
+    if (!artifacts->render_path.empty() &&
+        !(artifacts->render_failures_only && result.status == EpisodeStatus::success)) {
       std::ostringstream title;
       title << job.planner << " @ " << speed_text(job.max_speed) << " m/s, " << world.name << ", seed " << job.seed;
       render_options.title = title.str();

@@ -28,6 +28,7 @@ struct EpisodeJob {
 /// Optional outputs beyond the JSON summary.
 struct EpisodeArtifacts {
   std::string render_path;        // when non-empty, draw the episode here (.png / .svg)
+  bool render_failures_only = false;       // draw only when the episode did not succeed
   std::vector<int> render_rollout_cycles;  // cycles whose rollouts to draw
   std::string trace_path;         // when non-empty, one JSON line per control cycle
   EpisodeResult result;           // filled: the full result with trajectory
