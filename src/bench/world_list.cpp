@@ -66,9 +66,10 @@ bool barn_world_exists(const std::string& barn_dir, int index) {
   if (barn_dir.empty() || index < 0) return false;
   const std::string n = std::to_string(index);
   const fs::path root(barn_dir);
-  for (const fs::path& p : {root / "worlds" / ("world_" + n + ".txt"), root / ("world_" + n + ".txt"),
-                            root / ("world_" + n + ".world"), root / "worlds" / "BARN" / ("world_" + n + ".world"),
-                            root / "jackal_helper" / "worlds" / "BARN" / ("world_" + n + ".world")}) {
+  // The same places, in the same order, as load_world's barn:N (src/sim/world.cpp).
+  for (const fs::path& p : {root / "worlds" / ("world_" + n + ".txt"), root / ("world_" + n + ".world"),
+                            root / "jackal_helper" / "worlds" / "BARN" / ("world_" + n + ".world"),
+                            root / "worlds" / "BARN" / ("world_" + n + ".world"), root / "gazebo" / ("world_" + n + ".world")}) {
     std::error_code ec;
     if (fs::is_regular_file(p, ec)) return true;
   }

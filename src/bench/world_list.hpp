@@ -20,8 +20,8 @@ class WorldSpecError : public std::invalid_argument {
 /// of the plain-text copy and of a BARN Challenge checkout.
 using BarnExistsFn = std::function<bool(int index)>;
 
-/// True when `barn_dir` holds world `index` as worlds/world_N.txt, world_N.txt, world_N.world,
-/// worlds/BARN/world_N.world or jackal_helper/worlds/BARN/world_N.world.
+/// True when `barn_dir` holds world `index` where load_world looks for barn:N: worlds/world_N.txt,
+/// world_N.world, jackal_helper/worlds/BARN/world_N.world, worlds/BARN/world_N.world or gazebo/world_N.world.
 bool barn_world_exists(const std::string& barn_dir, int index);
 
 struct WorldListOptions {

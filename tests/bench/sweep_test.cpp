@@ -496,3 +496,38 @@ TEST(Progress, BarRedrawsInPlaceOnATerminal) {
 
 }  // namespace
 }  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// The real episode runner through the sweep: per-thread configuration, same lines for 1 and 2 jobs.
+TEST(SweepRealEpisodes, SameResultsWithOneOrTwoJobs) {
+  testing::ScratchDir dir("real");
+  const ConfigStore store(ConfigStore::default_directory());
+  const std::string barn = DDPNAV_BARN_DIR;
+  const EpisodeFn episode = with_config_per_thread(
+      store, [barn](const EpisodeJob& job, const ConfigStore& config) { return run_episode_job(job, config, barn); });
+  SweepOptions options;
+  options.worlds = {"gen:1-2", "barn:0"};
+  options.barn_dir = barn;
+  options.planners = {"dwa"};
+  options.speeds = {2.0};
+  options.progress = ProgressMode::none;
+  options.program_version = "test";
+  SweepOptions two = options;
+  options.out_path = dir.file("one.jsonl");
+  two.out_path = dir.file("two.jsonl");
+  two.jobs = 2;
+  run_sweep(options, episode, store);
+  run_sweep(two, episode, store);
+  const auto a = testing::reproducible_lines(options.out_path);
+  EXPECT_EQ(a.size(), 3u);
+  EXPECT_EQ(a, testing::reproducible_lines(two.out_path));
+  for (const auto& e : read_sweep_file(options.out_path).episodes) {
+    EXPECT_TRUE(e["status"] == "success" || e["status"] == "collision" || e["status"] == "timeout") << e.dump();
+    EXPECT_TRUE(e.contains("optimal_time")) << e.dump();
+  }
+}
+
+}  // namespace
+}  // namespace ddpnav
