@@ -138,32 +138,43 @@ void BM_CollisionCheck_World299(benchmark::State& state) {
 }
 BENCHMARK(BM_CollisionCheck_World299);
 
-/// A trivial controller: the cost measured is the simulator's alone.
-class Cruise : public Controller {
+/// Turns in place: the centre never moves, so the episode runs its full 100 s (2000 control
+/// periods) while the scans sweep round the world. The cost measured is the simulator's alone.
+class TurnInPlace : public Controller {
  public:
   void reset(Vec2) override {}
   VelocityCommand compute_command(const LaserScan& scan, const Odometry&) override {
     benchmark::DoNotOptimize(scan.ranges.data());
-    return {0.5, 0.0};
+    return {0.0, 0.5};
   }
 };
 
-/// Simulated seconds per wall second, over whole episodes: each 50 ms control period is
-/// 10 physics steps, 2.5 scans and one controller call.
+/// One 50 ms control period (10 physics steps with collision checks, 2.5 scans, odometry, one
+/// controller call), default noisy plant and laser; episode setup amortised over 2000 periods.
 void BM_ControlPeriod_World0(benchmark::State& state) {
   const World w = barn_or_skip(state, 0);
   if (w.cylinders.empty()) return;
-  SimulationConfig config;
-  config.timeout = 10.0;
-  Cruise cruise;
+  const SimulationConfig config;
+  TurnInPlace turn;
   long long cycles = 0;
   for (auto _ : state) {
-    const EpisodeResult r = run_episode(w, cruise, config, 1);
+    const EpisodeResult r = run_episode(w, turn, config, 1);
     cycles += r.cycles;
     benchmark::DoNotOptimize(r.sim_time);
   }
   state.SetItemsProcessed(cycles);  // items = control periods
 }
 BENCHMARK(BM_ControlPeriod_World0)->Unit(benchmark::kMillisecond);
+
+/// Per-episode setup: the cylinder grid of a dense world.
+void BM_IndexBuild_World299(benchmark::State& state) {
+  const World w = barn_or_skip(state, 299);
+  if (w.cylinders.empty()) return;
+  for (auto _ : state) {
+    const CylinderIndex index(w.cylinders);
+    benchmark::DoNotOptimize(index.entries());
+  }
+}
+BENCHMARK(BM_IndexBuild_World299);
 
 }  // namespace

@@ -14,8 +14,6 @@ namespace ddpnav {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kMaxCells = std::size_t(1) << 22;
-// Above this many cell-cylinder pairs the per-cell clearance uses the cheaper Chebyshev bound.
-constexpr std::size_t kMaxClearancePairs = std::size_t(1) << 26;
 
 /// Cell index of a coordinate already scaled to cells, clamped into [0, n - 1]. The clamp comes
 /// first so that the conversion is always defined; truncation equals floor for the values left.
@@ -134,27 +132,8 @@ CylinderIndex::CylinderIndex(const std::vector<Circle>& cylinders, double cell_s
       relax(i, j, i, j + 1);
       relax(i, j, i - 1, j + 1);
     }
-  // The leap per empty cell: the exact distance from the cell to the nearest surface where that
-  // is affordable to compute, else the Chebyshev bound.
   clear_.resize(m.size());
-  const bool exact = m.size() * cylinders.size() <= kMaxClearancePairs;
-  for (int j = 0; j < ny_; ++j)
-    for (int i = 0; i < nx_; ++i) {
-      const std::size_t k = static_cast<std::size_t>(j) * nx_ + i;
-      double clear = std::max(0, m[k] - 1) * h_;
-      if (exact && m[k] > 0) {
-        const double cx0 = x0_ + i * h_, cy0 = y0_ + j * h_;
-        double best = kInf;
-        for (const Circle& c : cylinders) {
-          const double dx = std::max({cx0 - c.center.x, 0.0, c.center.x - (cx0 + h_)});
-          const double dy = std::max({cy0 - c.center.y, 0.0, c.center.y - (cy0 + h_)});
-          best = std::min(best, std::sqrt(dx * dx + dy * dy) - c.radius);
-        }
-        clear = std::max(clear, best);
-      }
-      // A hair less than the exact value, so that rounding never carries a leap onto a surface.
-      clear_[k] = m[k] == 0 ? 0.0f : static_cast<float>(std::max(0.0, clear * (1.0 - 1e-6) - 1e-9));
-    }
+  for (std::size_t k = 0; k < m.size(); ++k) clear_[k] = static_cast<float>(std::max(0, m[k] - 1) * h_ * (1.0 - 1e-6));
   leap_min_ = static_cast<float>(h_);
 }
 

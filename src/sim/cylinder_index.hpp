@@ -61,7 +61,7 @@ class CylinderIndex {
   std::vector<Item> items_;
   std::vector<Item> unique_;  // each cylinder once, in the original order
   double max_radius_ = 0.0;
-  std::vector<float> clear_;  // per cell: distance from the cell to the nearest surface (m, lower bound)
+  std::vector<float> clear_;  // per cell: a lower bound on the distance to any surface (m)
   float leap_min_ = 0.15f;    // leap only where that saves at least about a cell
 };
 

@@ -112,6 +112,7 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
         command = {};
         ++result.invalid_commands;
       }
+      result.min_clearance = std::min(result.min_clearance, index.clearance(s.pose, config.collision_body, 1.0));
       result.trajectory.push_back(s.pose);
       result.commands.push_back(command);
       pipeline[pipeline_head] = command;
@@ -131,6 +132,7 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
     if (index.intersects_rectangle(pose, config.collision_body, &hit)) {
       result.status = EpisodeStatus::collision;
       result.collision_cylinder = hit;
+      result.min_clearance = 0.0;
       result.sim_time = static_cast<double>(now) * dt;
       done = true;
       break;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ struct EpisodeResult {
   int collision_cylinder = -1; // index into World::cylinders of the cylinder hit
   int invalid_commands = 0;    // controller outputs with a NaN or inf, replaced by a stop
   int scans = 0;               // laser scans taken
+  /// Smallest gap between the collision body and any cylinder at the control cycles (m; 0 after a
+  /// collision; +inf if nothing came within 1 m). Informational, like the harness's clearance.
+  double min_clearance = std::numeric_limits<double>::infinity();
 };
 
 /// Harness score of one episode.

@@ -24,7 +24,6 @@ class RandomStream {
 
   void reseed(std::uint64_t seed, std::uint64_t stream_id = 0) {
     engine_.seed(splitmix64_mix(seed ^ splitmix64_mix(stream_id + 0x5851f42d4c957f2dull)));
-    has_spare_ = false;
   }
 
   /// Uniform in [0, 1): the top 53 bits of one engine output.
@@ -38,30 +37,62 @@ class RandomStream {
     return r % n;
   }
 
-  /// Standard normal by Marsaglia's polar method (no trigonometry; the spare is kept).
+  /// Standard normal by the ziggurat method (Marsaglia and Tsang 2000, 128 layers): one engine
+  /// draw and a table lookup for 98.8 % of samples. The layer index and the sample value come
+  /// from different bits of the draw (the original shares them, which correlates the two).
   double gaussian() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
+    const Ziggurat& z = ziggurat();
+    while (true) {
+      const std::uint64_t u = engine_();
+      const int iz = static_cast<int>(u & 127u);
+      const std::int64_t hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(u >> 32));
+      const double x = static_cast<double>(hz) * z.w[iz];
+      if (static_cast<std::uint64_t>(hz < 0 ? -hz : hz) < z.k[iz]) return x;
+      if (iz == 0) {  // the tail beyond r, by Marsaglia's exponential method
+        double t, e;
+        do {
+          t = -std::log(1.0 - uniform()) / Ziggurat::r;
+          e = -std::log(1.0 - uniform());
+        } while (e + e < t * t);
+        return hz > 0 ? Ziggurat::r + t : -Ziggurat::r - t;
+      }
+      if (z.f[iz] + uniform() * (z.f[iz - 1] - z.f[iz]) < std::exp(-0.5 * x * x)) return x;
     }
-    double u, v, s;
-    do {
-      u = 2.0 * uniform() - 1.0;
-      v = 2.0 * uniform() - 1.0;
-      s = u * u + v * v;
-    } while (s >= 1.0 || s == 0.0);
-    const double m = std::sqrt(-2.0 * std::log(s) / s);
-    spare_ = v * m;
-    has_spare_ = true;
-    return u * m;
   }
 
   std::mt19937_64& engine() { return engine_; }
 
  private:
+  struct Ziggurat {
+    static constexpr double r = 3.442619855899;        // start of the tail
+    static constexpr double v = 9.91256303526217e-3;   // area of each layer
+    std::uint64_t k[128];
+    double w[128], f[128];
+    Ziggurat() {
+      const double m = 2147483648.0;  // 2^31: |hz| < 2^31
+      double dn = r, tn = r;
+      const double q = v / std::exp(-0.5 * dn * dn);
+      k[0] = static_cast<std::uint64_t>((dn / q) * m);
+      k[1] = 0;
+      w[0] = q / m;
+      w[127] = dn / m;
+      f[0] = 1.0;
+      f[127] = std::exp(-0.5 * dn * dn);
+      for (int i = 126; i >= 1; --i) {
+        dn = std::sqrt(-2.0 * std::log(v / dn + std::exp(-0.5 * dn * dn)));
+        k[i + 1] = static_cast<std::uint64_t>((dn / tn) * m);
+        tn = dn;
+        f[i] = std::exp(-0.5 * dn * dn);
+        w[i] = dn / m;
+      }
+    }
+  };
+  static const Ziggurat& ziggurat() {
+    static const Ziggurat z;
+    return z;
+  }
+
   std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
 };
 
 }  // namespace ddpnav

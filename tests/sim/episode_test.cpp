@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 #include "sim/episode.hpp"
@@ -74,6 +75,8 @@ TEST(Episode, StraightOutOfAnEmptyWorldSucceedsOnTime) {
   EXPECT_EQ(polled.commands.size(), 123u);
   EXPECT_EQ(polled.commands[0], (VelocityCommand{1.5, 0.0}));
   EXPECT_DOUBLE_EQ(polled.trajectory[0].y, 3.0);
+  // Nearest approach: the side walls, 2.25 - 0.075 - 0.208 - 0.075 ... only within 1 m: none.
+  EXPECT_EQ(polled.min_clearance, std::numeric_limits<double>::infinity());
   EXPECT_EQ(drive2.beams, 720u);
   EXPECT_DOUBLE_EQ(drive2.mount_x, 0.055);
   EXPECT_LE(drive2.max_scan_age, 0.02 + 1e-9);  // latest 50 Hz scan
@@ -98,12 +101,23 @@ TEST(Episode, IntoAWallIsACollision) {
   const EpisodeResult r = run_episode(world, drive, exact_polling(0.1), 1);
   EXPECT_EQ(r.status, EpisodeStatus::collision);
   EXPECT_EQ(r.score, 0.0);
+  EXPECT_EQ(r.min_clearance, 0.0);
   ASSERT_GE(r.collision_cylinder, 0);
   EXPECT_NEAR(world.cylinders[static_cast<std::size_t>(r.collision_cylinder)].center.y, 6.0, 1e-12);
   // The front face (0.229 ahead) reached the wall surface (6 - 0.075) within one physics step.
   const double front = r.final_pose.y + 0.229;
   EXPECT_GE(front, 6.0 - 0.075 - 1e-6);
   EXPECT_LE(front, 6.0 - 0.075 + 2.0 * 0.005 + 1e-6);
+}
+
+TEST(Episode, MinClearanceIsTheNearestGap) {
+  // A cylinder 0.5 m to the side of the straight line: gap = 0.5 - 0.208 - 0.1.
+  const World world = make_world_from_cylinders({{{-2.25 + 0.5, 6.0}, 0.1}}, "post");
+  ScriptedController drive({1.0, 0.0});
+  const EpisodeResult r = run_episode(world, drive, exact_polling(0.0), 1);
+  EXPECT_EQ(r.status, EpisodeStatus::success);
+  // Heading 1.57 (not pi/2) drifts the robot 3 cos(1.57) = 2.4 mm toward the post over 3 m.
+  EXPECT_NEAR(r.min_clearance, 0.5 - 0.208 - 0.1 - 3.0 * std::cos(1.57), 5e-4);
 }
 
 TEST(Episode, StandingStillTimesOutAt100s) {
