@@ -138,6 +138,8 @@ nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config,
       {"plan_ms_median", result.plan_ms_median},
       {"plan_ms_max", result.plan_ms_max},
       {"distance", result.distance_travelled},
+      {"min_clearance", result.min_clearance},
+      {"invalid_commands", result.invalid_commands},
       {"final_pose", pose_json(result.final_pose)},
   };
 
