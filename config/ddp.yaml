@@ -37,6 +37,11 @@ costs:
   # paper's code used 4 - c + 1/c below 1 m and fixed penalties below 0.1 m).
   obstacle_influence: 1.0  # m, [0.01, 5]
   obstacle_floor: 0.02     # m: clearances below count as this, [0.001, 1]
+  # Goal term: the closest approach to the local goal over the horizon (ours; the paper's code
+  # averages the distance over the last quarter, which makes the robot brake for a near goal
+  # that it only needs to pass within 1 m). Heading term: the paper's last-quarter mean of the
+  # bearing error (as (1 - cos)/2), skipping poses nearer the goal than this:
+  heading_min_distance: 1.0  # m, [0, 10]
   # Min-max normalisation over the valid samples, as in the paper's code, but the range of each term
   # is never taken below these (ours): in open space a 1 mm spread in the obstacle term must not
   # weigh as much as a 1 m spread in goal distance.
@@ -135,9 +140,9 @@ recovery:
 # min_speed_fraction of the mode's max speed at min_speed_clearance (ours; the paper's code slows
 # through its low-speed mode only).
 slowdown:
-  min_speed_clearance: 0.1   # m, [0, 5]
-  full_speed_clearance: 0.6  # m, [0, 10]
-  min_speed_fraction: 0.4    # [0, 1]
+  min_speed_clearance: 0.05  # m, [0, 5]
+  full_speed_clearance: 0.3  # m, [0, 10]
+  min_speed_fraction: 0.6    # [0, 1]
 
 # The command planned now acts only after the actuation delay; until then the last command drives
 # the robot. Rollouts start from the state predicted over the delay (ours; the paper's code plans

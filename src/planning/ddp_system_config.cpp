@@ -53,6 +53,7 @@ DdpSystemConfig DdpSystemConfig::from_config(const ConfigNode& y) {
   const ConfigNode costs = y.child("costs");
   c.costs.obstacle_influence = costs.get_double("obstacle_influence", 0.01, 5.0);
   c.costs.obstacle_floor = costs.get_double("obstacle_floor", 0.001, 1.0);
+  c.costs.heading_min_distance = costs.get_double("heading_min_distance", 0.0, 10.0);
   c.costs.normalization_floor = read_terms(costs.child("normalization_floor"), 0.0, 1e6);
 
   const ConfigNode modes = y.child("modes");

@@ -48,6 +48,7 @@ struct DdpSamplingParameters {
 struct DdpCostParameters {
   double obstacle_influence = 1.0;  // m: body clearance beyond which the obstacle cost is zero
   double obstacle_floor = 0.02;     // m: clearances below this count as this (bounded cost)
+  double heading_min_distance = 1.0;  // m: poses nearer the goal than this carry no heading cost
   DdpCostVector normalization_floor{};  // per term: min-max range never taken below this
 };
 

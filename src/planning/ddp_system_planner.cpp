@@ -131,8 +131,13 @@ DdpSystemPlanner::Start DdpSystemPlanner::predict_start(const Odometry& odom, co
       s.y += s.v * std::sin(s.yaw) * h;
     }
   }
-  s.body_clearance = high_.checker->pose_clearance(field, s.x, s.y, s.yaw, high_.checker->footprint_points()).body;
+  s.body_clearance = pose_clearance(field, {s.x, s.y, s.yaw}).body;
   return s;
+}
+
+PoseClearance DdpSystemPlanner::pose_clearance(const DistanceField& field, const Pose2& pose) const {
+  const auto& checker = *high_.checker;
+  return checker.pose_clearance(field, pose.x, pose.y, pose.yaw, checker.footprint_points());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -254,11 +259,10 @@ double DdpSystemPlanner::memory_clearance(const Pose2& pose) const {
 
 bool DdpSystemPlanner::poses_clear(const DistanceField& field, const FootprintCollisionChecker& checker,
                                    const Pose2* poses, int count, double required) const {
-  const int n = checker.footprint_points();
-  PoseClearance prev = checker.pose_clearance(field, poses[0].x, poses[0].y, poses[0].yaw, n);
+  PoseClearance prev = pose_clearance(field, poses[0]);
   prev.body = std::min(prev.body, memory_clearance(poses[0]));
   for (int i = 1; i < count; ++i) {
-    PoseClearance here = checker.pose_clearance(field, poses[i].x, poses[i].y, poses[i].yaw, n);
+    PoseClearance here = pose_clearance(field, poses[i]);
     const double mem = memory_clearance(poses[i]);
     here.body = std::min(here.body, mem);
     // The circle bound would ignore remembered points; fold them into the centre clearance too.
@@ -376,6 +380,7 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
   const auto& cp = config_.costs;
   const double inv_influence = 1.0 / cp.obstacle_influence;
   const int quarter = K - last_quarter_begin_;
+  const double heading_skip2 = cp.heading_min_distance * cp.heading_min_distance;
   valid_index_.clear();
   for (int s = 0; s < S; ++s) {
     if (!batch_.valid(s)) continue;
@@ -388,14 +393,20 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
       if (c < cp.obstacle_influence) obstacle += 1.0 / c - inv_influence;
     }
     if (length < mode.params.min_length) continue;
-    double goal_cost = 0.0, heading = 0.0;
-    for (int t = last_quarter_begin_; t < K; ++t) {
+    // Goal proximity is the closest approach over the horizon, so that a rollout driving through a
+    // near goal is not beaten by one that stops on it; the heading term is the paper's mean over
+    // the last quarter, ignoring poses already close to the goal (the bearing flips there).
+    double goal_cost = std::numeric_limits<double>::max(), heading = 0.0;
+    for (int t = 0; t < K; ++t) {
       const double dx = goal.x - batch_.x(s, t), dy = goal.y - batch_.y(s, t);
-      const double d = std::sqrt(dx * dx + dy * dy);
-      goal_cost += d;
+      const double d2 = dx * dx + dy * dy;
+      goal_cost = std::min(goal_cost, d2);
+      if (t < last_quarter_begin_ || d2 < heading_skip2) continue;
+      const double d = std::sqrt(d2);
       // 1 - cos of the bearing error: monotone in |error| and free of atan2.
-      if (d > 1e-3) heading += 0.5 * (1.0 - (batch_.cos_yaw(s, t) * dx + batch_.sin_yaw(s, t) * dy) / d);
+      heading += 0.5 * (1.0 - (batch_.cos_yaw(s, t) * dx + batch_.sin_yaw(s, t) * dy) / d);
     }
+    goal_cost = std::sqrt(goal_cost);
     double path_cost = 0.0, progress = 0.0;
     if (path_valid_) {
       for (int t : checkpoints_) {
@@ -409,7 +420,7 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
     const double dv = (nominal_v_[static_cast<std::size_t>(s)] - last_command_.linear) / std::max(mode.v_max, 0.1);
     const double dw = (nominal_w_[static_cast<std::size_t>(s)] - last_command_.angular) / std::max(mode.w_max, 0.1);
     DdpCostVector& c = raw_cost_[static_cast<std::size_t>(s)];
-    c[static_cast<int>(DdpCostTerm::goal)] = goal_cost / quarter;
+    c[static_cast<int>(DdpCostTerm::goal)] = goal_cost;
     c[static_cast<int>(DdpCostTerm::obstacle)] = obstacle;
     c[static_cast<int>(DdpCostTerm::path)] = path_cost;
     c[static_cast<int>(DdpCostTerm::progress)] = progress;
@@ -725,15 +736,5 @@ std::unique_ptr<Planner> make_ddp_system_planner(const ConfigStore& config, cons
   return planner;
 }
 
-void register_ddp_system_planner() {
-  register_planner("ddp", [](const std::string&, const ConfigStore& config, const PlannerOptions& options) {
-    return make_ddp_system_planner(config, options);
-  });
-}
-
-namespace {
-// Installs "ddp" whenever this object file is linked in (it is, wherever the planner is used).
-const bool kRegistered = (register_ddp_system_planner(), true);
-}  // namespace
 
 }  // namespace ddpnav

@@ -66,6 +66,8 @@ class DdpSystemPlanner final : public Planner {
 
   /// The state the new command will act from: the odometry advanced over the actuation delay.
   Start predict_start(const Odometry& odom, const DistanceField& field) const;
+  /// Body clearance bound at a pose with every footprint point.
+  PoseClearance pose_clearance(const DistanceField& field, const Pose2& pose) const;
   SampleOutcome sample_and_select(const ModeSetup& mode, const Start& start, Vec2 goal, const DistanceField& field,
                                   PlanDiagnostics& diagnostics);
   VelocityCommand run_recovery(const Start& start, Vec2 goal, const DistanceField& field, double dt,
@@ -129,9 +131,5 @@ class DdpSystemPlanner final : public Planner {
 
 /// Builds the planner from ddp.yaml (the registry's "ddp" entry).
 std::unique_ptr<Planner> make_ddp_system_planner(const ConfigStore& config, const PlannerOptions& options);
-/// Installs make_ddp_system_planner as the registry's "ddp" factory (idempotent). A static
-/// initialiser calls it too, but a static library drops this object file from binaries that do
-/// not reference it: call this before make_planner("ddp") where that can be the case.
-void register_ddp_system_planner();
 
 }  // namespace ddpnav

@@ -126,7 +126,6 @@ TEST(DdpSystemConfig, BadValueNamesFileKeyAndRange) {
 }
 
 TEST(DdpSystemConfig, RegisteredAsDdpInTheRegistry) {
-  register_ddp_system_planner();
   ConfigStore store(std::string(DDPNAV_SOURCE_DIR) + "/config");
   auto planner = make_planner("ddp", store, options(1.5));
   ASSERT_NE(planner, nullptr);
