@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -299,6 +300,29 @@ SweepSummary run_sweep(const SweepOptions& options, const EpisodeFn& episode, co
   summary.total = plan.shard.size();
   summary.missing_worlds = plan.worlds.missing;
 
+  const nlohmann::json sweep = {
+      {"worlds", options.worlds},
+      {"world_count", plan.worlds.worlds.size()},
+      {"missing_worlds", plan.worlds.missing},
+      {"planners", options.planners},
+      {"speeds", options.speeds},
+      {"trials", options.trials},
+      {"seed", options.seed},
+      {"shard", options.shard.text()},
+      {"jobs", options.jobs},
+      {"barn_dir", options.barn_dir},
+      {"overrides", config.overrides()},
+      {"config_dir", config.directory()},
+      {"episodes", plan.all.size()},
+      {"started_unix", session},
+  };
+
+  const std::filesystem::path parent = std::filesystem::path(options.out_path).parent_path();
+  if (!parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    if (ec) throw SweepFileError(options.out_path + ": cannot create the directory " + parent.string() + ": " + ec.message());
+  }
   SweepWriter writer(options.out_path);
   const ExistingFile existing = inspect_existing(writer, options.out_path, summary.truncated_bytes);
   if (!existing.header.is_null()) {
@@ -313,23 +337,16 @@ SweepSummary run_sweep(const SweepOptions& options, const EpisodeFn& episode, co
       if (diffs.empty()) msg += "\n  (only the program version)";
       throw SweepFileError(msg);
     }
+    // Same configuration but another product (e.g. a wrong --shard in a job array): the episodes are
+    // still valid and merge correctly, but the file's header no longer describes them all. Say so.
+    const nlohmann::json old_sweep = existing.header.value("sweep", nlohmann::json::object());
+    std::string differing;
+    for (const char* k : {"worlds", "planners", "speeds", "trials", "seed", "shard"})
+      if (old_sweep.value(k, nlohmann::json()) != sweep[k]) differing += std::string(differing.empty() ? "" : ", ") + k;
+    if (!differing.empty())
+      err << "bench: warning: " << options.out_path << " was started with other sweep options (" << differing
+          << "); appending this run's episodes to it\n";
   } else {
-    nlohmann::json sweep = {
-        {"worlds", options.worlds},
-        {"world_count", plan.worlds.worlds.size()},
-        {"missing_worlds", plan.worlds.missing},
-        {"planners", options.planners},
-        {"speeds", options.speeds},
-        {"trials", options.trials},
-        {"seed", options.seed},
-        {"shard", options.shard.text()},
-        {"jobs", options.jobs},
-        {"barn_dir", options.barn_dir},
-        {"overrides", config.overrides()},
-        {"config_dir", config.directory()},
-        {"episodes", plan.all.size()},
-        {"started_unix", session},
-    };
     const nlohmann::json header = {{"type", "header"},      {"format", kSweepFileFormat}, {"version", options.program_version},
                                    {"config", configuration}, {"config_hash", hash},        {"sweep", sweep}};
     writer.write_line(header.dump() + "\n");

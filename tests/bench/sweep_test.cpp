@@ -297,6 +297,24 @@ TEST(Sweep, RefusesAFileOfAnotherConfiguration) {
   EXPECT_EQ(read_text(foreign.out_path), "{\"hello\": 1}\n");
 }
 
+TEST(Sweep, CreatesDirectoriesAndWarnsWhenResumedWithOtherOptions) {
+  ScratchDir dir("warn");
+  ConfigStore store(testing::make_config_dir(dir));
+  SweepOptions first = small_sweep(dir.file("results/deeper/a.jsonl"));
+  first.shard = {1, 2};
+  run_sweep(first, FakeEpisode{}, store);
+  SweepOptions wrong = first;
+  wrong.shard = {2, 2};
+  std::ostringstream err;
+  wrong.progress_stream = &err;
+  const SweepSummary s = run_sweep(wrong, FakeEpisode{}, store);
+  EXPECT_NE(err.str().find("warning: " + first.out_path + " was started with other sweep options (shard)"), std::string::npos)
+      << err.str();
+  // Both shards' episodes are now in the file, each once: still a valid (merged) sweep.
+  EXPECT_EQ(read_sweep_file(first.out_path).episodes.size(), 72u);
+  EXPECT_EQ(s.already_done, 0u);
+}
+
 TEST(Sweep, RefusesASecondWriterOfTheSameFile) {
   ScratchDir dir("lock");
   ConfigStore store(testing::make_config_dir(dir));
