@@ -12,13 +12,6 @@ namespace {
 
 constexpr int kCorners = 4;
 
-// min over s in [0, D] of max(ca - s, cb - (D - s)): the worst point of a path of length D whose
-// ends are known to be at least ca and cb from every obstacle (distance is 1-Lipschitz).
-double path_bound(double ca, double cb, double D) {
-  const double s = std::clamp(0.5 * (ca - cb + D), 0.0, D);
-  return std::max(ca - s, cb - (D - s));
-}
-
 // Perimeter coordinate of a boundary point, counter-clockwise from the front-right corner.
 double perimeter_position(Vec2 p, double hl, double hw) {
   const double eps = 1e-9 * (hl + hw);
@@ -66,6 +59,7 @@ FootprintCollisionChecker::FootprintCollisionChecker(const RectangleFootprint& f
     throw std::invalid_argument("FootprintCollisionChecker: margin, exact_check_distance and escape_tolerance must be >= 0");
   points_ = ordered_footprint_points(footprint, footprint_points);
   circumscribed_radius_ = footprint.circumscribed_radius();
+  for (const Vec2& p : points_) radii_.push_back(p.norm());
   gaps_.assign(static_cast<std::size_t>(footprint_points) + 1, circumscribed_radius_);
   for (int k = kCorners; k <= footprint_points; ++k)
     gaps_[static_cast<std::size_t>(k)] = footprint_prefix_gap(footprint, points_, k);
@@ -95,25 +89,30 @@ PoseClearance FootprintCollisionChecker::pose_clearance(const DistanceField& fie
   return pose_clearance_cs(field, x, y, std::cos(yaw), std::sin(yaw), k);
 }
 
-PoseClearance FootprintCollisionChecker::pose_clearance_cs(const DistanceField& field, double x, double y,
-                                                           double cos_yaw, double sin_yaw, int k) const {
-  PoseClearance r;
-  r.centre = field.clearance({x, y});
-  r.queries = 1;
-  const double circle = r.centre - circumscribed_radius_;
-  r.body = circle;
+double FootprintCollisionChecker::bound_from_points(const double* c, int k, double circle) const {
+  double bound = c[0];
+  for (int i = 1; i < k; ++i) bound = std::min(bound, c[i]);
+  // Each edge's bound lies between its Lipschitz bound (ca + cb - s) / 2 and min(ca, cb): only the
+  // edges whose cheap lower value could beat the running minimum need the two-disk formula.
+  for (const Edge& e : edges_[static_cast<std::size_t>(k)]) {
+    const double ca = c[e.a], cb = c[e.b];
+    if (0.5 * (ca + cb - e.length) >= bound) continue;
+    bound = std::min(bound, edge_bound(ca, cb, e.length));
+  }
+  return std::max(circle, bound);
+}
+
+void FootprintCollisionChecker::refine_with_points(const DistanceField& field, double x, double y, double cos_yaw,
+                                                   double sin_yaw, int k, PoseClearance& r) const {
   k = std::min(k, footprint_points());
-  if (k < kCorners || circle >= config_.exact_check_distance) return r;
+  if (k < kCorners) return;
   double c[kMaxPoints];
   for (int i = 0; i < k; ++i) {
     const Vec2 p = points_[static_cast<std::size_t>(i)];
     c[i] = field.clearance({x + cos_yaw * p.x - sin_yaw * p.y, y + sin_yaw * p.x + cos_yaw * p.y});
   }
   r.queries += k;
-  double bound = c[0];
-  for (const Edge& e : edges_[static_cast<std::size_t>(k)]) bound = std::min(bound, edge_bound(c[e.a], c[e.b], e.length));
-  r.body = std::max(circle, bound);
-  return r;
+  r.body = bound_from_points(c, k, r.body);
 }
 
 PoseClearance FootprintCollisionChecker::exact_pose_clearance(const DistanceField& field, const Pose2& pose) const {
@@ -132,14 +131,6 @@ PoseClearance FootprintCollisionChecker::exact_pose_clearance(const DistanceFiel
   r.body = best;
   r.queries = 1 + static_cast<int>(field.points().size());
   return r;
-}
-
-double FootprintCollisionChecker::segment_clearance(const PoseClearance& a, const PoseClearance& b, double translation,
-                                                    double rotation) const {
-  const double body_travel = translation + circumscribed_radius_ * std::abs(rotation);
-  const double by_points = path_bound(a.body, b.body, body_travel);
-  const double by_circle = path_bound(a.centre, b.centre, translation) - circumscribed_radius_;
-  return std::max(by_points, by_circle);
 }
 
 double FootprintCollisionChecker::required_clearance(double start_body_clearance) const {

@@ -2,6 +2,8 @@
 // at a pose from a prefix of the ordered boundary points, and over the sweep between two checked poses.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "config/config.hpp"
@@ -46,8 +48,16 @@ class FootprintCollisionChecker {
   /// less than the plain rule "min over points of c_i minus the prefix gap", and much tighter when
   /// the obstacle is near a checked point.
   PoseClearance pose_clearance(const DistanceField& field, double x, double y, double yaw, int k) const;
-  /// The same with the heading given as cos/sin (rollouts have them already).
-  PoseClearance pose_clearance_cs(const DistanceField& field, double x, double y, double cos_yaw, double sin_yaw, int k) const;
+  /// The same with the heading given as cos/sin (rollouts have them already). The centre lookup and
+  /// the whole-body-circle shortcut are inline; only the footprint points go out of line.
+  PoseClearance pose_clearance_cs(const DistanceField& field, double x, double y, double cos_yaw, double sin_yaw, int k) const {
+    PoseClearance r;
+    r.centre = field.clearance({x, y});
+    r.queries = 1;
+    r.body = r.centre - circumscribed_radius_;
+    if (k >= 4 && r.body < config_.exact_check_distance) refine_with_points(field, x, y, cos_yaw, sin_yaw, k, r);
+    return r;
+  }
 
   /// Lower bound on the body's clearance during the motion from pose a to pose b, where the centre
   /// moves `translation` (m) and the heading turns `rotation` (rad). Every boundary point travels at
@@ -56,7 +66,18 @@ class FootprintCollisionChecker {
   /// the minimum of that over s. The circumscribed circle does not care about rotation, which gives
   /// a second bound from the centre clearances; the larger of the two is returned. A thin obstacle
   /// between two far-apart checked states therefore cannot hide between them.
-  double segment_clearance(const PoseClearance& a, const PoseClearance& b, double translation, double rotation) const;
+  double segment_clearance(const PoseClearance& a, const PoseClearance& b, double translation, double rotation) const {
+    const double body_travel = translation + circumscribed_radius_ * std::abs(rotation);
+    const double by_points = path_bound(a.body, b.body, body_travel);
+    const double by_circle = path_bound(a.centre, b.centre, translation) - circumscribed_radius_;
+    return std::max(by_points, by_circle);
+  }
+  /// min over s in [0, D] of max(ca - s, cb - (D - s)): the worst point of a path of length D whose
+  /// ends are known to be at least ca and cb from every obstacle (distance is 1-Lipschitz).
+  static double path_bound(double ca, double cb, double D) {
+    const double s = std::clamp(0.5 * (ca - cb + D), 0.0, D);
+    return std::max(ca - s, cb - (D - s));
+  }
 
   /// Exact clearance of the rectangle at `pose` to the points the field holds (negative: depth of
   /// the deepest point inside the body), capped at the field's max_distance. O(points): used once
@@ -76,9 +97,17 @@ class FootprintCollisionChecker {
   const CollisionCheckConfig& config() const { return config_; }
 
  private:
+  /// Adds the first k footprint points to r (whose centre and circle bound are set).
+  void refine_with_points(const DistanceField& field, double x, double y, double cos_yaw, double sin_yaw, int k,
+                          PoseClearance& r) const;
+  /// Body bound from the point clearances c[0..k) (k >= 4, a prefix with its edge table) and the
+  /// circle bound.
+  double bound_from_points(const double* c, int k, double circle) const;
+
   RectangleFootprint footprint_;
   CollisionCheckConfig config_;
   std::vector<Vec2> points_;
+  std::vector<double> radii_;  // |point|: how far each point is from the centre
   std::vector<double> gaps_;  // gaps_[k] for k = 0..n; below 4 the circle radius
   struct Edge {
     int a, b;       // indices into points_

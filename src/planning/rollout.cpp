@@ -132,6 +132,8 @@ CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChec
   if (prev_centre_.size() < b.capacity()) {
     prev_centre_.resize(b.capacity());
     prev_body_.resize(b.capacity());
+    translation_.resize(b.capacity());
+    rotation_.resize(b.capacity());
   }
   prev_centre_.head(n).setConstant(static_cast<float>(at_start.centre));
   prev_body_.head(n).setConstant(static_cast<float>(at_start.body));
@@ -140,29 +142,29 @@ CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChec
   int alive = n;
   for (int t = 0; t < steps() && alive > 0; ++t) {
     const int k = schedule_.step(t).collision_points;
+    // How far the centre moves and the heading turns over the step, for the whole column at once.
+    auto tr = translation_.head(n);
+    auto rot = rotation_.head(n);
+    if (t == 0) {
+      tr = ((b.x.col(0).head(n) - static_cast<float>(start.x)).square() +
+            (b.y.col(0).head(n) - static_cast<float>(start.y)).square()).sqrt();
+      rot = (b.yaw.col(0).head(n) - static_cast<float>(start.yaw)).abs();
+    } else {
+      tr = ((b.x.col(t).head(n) - b.x.col(t - 1).head(n)).square() + (b.y.col(t).head(n) - b.y.col(t - 1).head(n)).square()).sqrt();
+      rot = (b.yaw.col(t).head(n) - b.yaw.col(t - 1).head(n)).abs();
+    }
     const float* xs = &b.x(0, t);
     const float* ys = &b.y(0, t);
-    const float* yaws = &b.yaw(0, t);
     const float* cs = &b.cos_yaw(0, t);
     const float* ss = &b.sin_yaw(0, t);
     float* clear = &b.clearance(0, t);
     for (int s = 0; s < n; ++s) {
       if (b.first_invalid[s] >= 0) continue;
-      double px, py, pyaw;
-      if (t == 0) {
-        px = start.x;
-        py = start.y;
-        pyaw = start.yaw;
-      } else {
-        px = b.x(s, t - 1);
-        py = b.y(s, t - 1);
-        pyaw = b.yaw(s, t - 1);
-      }
       const PoseClearance here = checker.pose_clearance_cs(field, xs[s], ys[s], cs[s], ss[s], k);
       stats.field_queries += here.queries;
       ++stats.states_checked;
       const PoseClearance before{prev_centre_[s], prev_body_[s], 0};
-      const double seg = checker.segment_clearance(before, here, std::hypot(xs[s] - px, ys[s] - py), yaws[s] - pyaw);
+      const double seg = checker.segment_clearance(before, here, tr[s], rot[s]);
       clear[s] = static_cast<float>(seg);
       b.min_clearance[s] = std::min(b.min_clearance[s], static_cast<float>(seg));
       prev_centre_[s] = static_cast<float>(here.centre);

@@ -94,7 +94,7 @@ class RolloutEngine {
   FidelitySchedule schedule_;
   Eigen::ArrayXf intervals_;
   // Per-sample scratch of the collision pass (sized with the batch on first use).
-  mutable Eigen::ArrayXf prev_centre_, prev_body_;
+  mutable Eigen::ArrayXf prev_centre_, prev_body_, translation_, rotation_;
 };
 
 }  // namespace ddpnav
