@@ -16,8 +16,9 @@ double steady_seconds() {
 }
 
 std::string percent(std::size_t part, std::size_t whole) {
+  if (whole == 0) return "-";  // nothing to take a share of yet
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f%%", whole ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0);
+  std::snprintf(buf, sizeof buf, "%.1f%%", 100.0 * static_cast<double>(part) / static_cast<double>(whole));
   return buf;
 }
 

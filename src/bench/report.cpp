@@ -288,7 +288,7 @@ void table2(Document& d, const Group& g, const ReportOptions& options) {
                     " over all their speeds and trials; ties are broken by the lower mean score, then by "
                     "world name. The paper selects its 25 \"most difficult BARN environments\" without saying how, so "
                     "its worlds need not be these.";
-  if (n < options.hardest_worlds) def += " These files hold only " + std::to_string(n) + " worlds, so all of them are used.";
+  if (n < options.hardest_worlds) def += " These files hold only " + std::to_string(n) + " world(s), so all of them are used.";
   paragraph(d, def);
   if (n == 0) return;
   std::string list;
