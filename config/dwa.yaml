@@ -52,8 +52,13 @@ critics:
   # paper's DWA gains (goal 0.7, obs 0.7, path 0.7, aw 0.2 that it forgot to add) adapted to
   # unnormalised terms, where the goal term is metres to the local goal.
   goal:                        # m from the rollout's end to the local goal
-    weight: 1.0                # [0, 1e6]
+    weight: 0.5                # [0, 1e6]
     power: 1                   # [0.5, 4]
+  # Our addition: m of local path left beyond the rollout end's projection on it. The straight-
+  # line goal term alone stops a 1 s DWA in front of a blob that the path goes around.
+  progress:
+    weight: 1.0
+    power: 1
   obstacle:                    # ((d - min clearance) / d)+, d = influence_distance
     weight: 1.0
     power: 2

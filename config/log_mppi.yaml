@@ -61,6 +61,9 @@ critics:
   # As mppi.yaml, without the distance-field obstacle term: Log-MPPI's obstacle cost is binary.
   # The optional costmap term (time-mean inflation cost / 253) is off, as in log-MPPI_ros.
   goal:
+    weight: 0.5
+    power: 1
+  progress:                    # m of local path left beyond the rollout's end (see dwa.yaml)
     weight: 1.0
     power: 1
   path:

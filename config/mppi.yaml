@@ -59,6 +59,9 @@ critics:
   # Weights after the paper's MPPI gains (goal 0.8, obs 0.5, path 0.7, speed 0.1, aw 0.8 that it
   # forgot to add), for our unnormalised terms (see dwa.yaml for each term's meaning).
   goal:
+    weight: 0.5
+    power: 1
+  progress:                    # m of local path left beyond the rollout's end (see dwa.yaml)
     weight: 1.0
     power: 1
   obstacle:

@@ -15,6 +15,7 @@ LocalPath::LocalPath(int max_points, double spacing) : spacing_(spacing) {
   if (max_points < 2 || !(spacing > 0.0)) throw std::invalid_argument("LocalPath: need max_points >= 2 and spacing > 0");
   x_.setZero(max_points);
   y_.setZero(max_points);
+  s_.setZero(max_points);
 }
 
 void LocalPath::update(const std::vector<Vec2>* path, Vec2 robot, double length) {
@@ -34,6 +35,7 @@ void LocalPath::update(const std::vector<Vec2>* path, Vec2 robot, double length)
   auto push = [&](Vec2 q) {
     x_[size_] = static_cast<float>(q.x);
     y_[size_] = static_cast<float>(q.y);
+    s_[size_] = size_ == 0 ? 0.0f : s_[size_ - 1] + static_cast<float>(std::hypot(q.x - x_[size_ - 1], q.y - y_[size_ - 1]));
     ++size_;
   };
   push(p[nearest]);
@@ -150,6 +152,48 @@ class PathCritic final : public Critic {
   Eigen::ArrayXf best_;
 };
 
+/// Progress along the local path: the arc length (m) left between the projection of the rollout's
+/// end onto the local path and the path's end. Unlike the straight-line goal distance it rewards
+/// going around an obstacle the way the global path does, which keeps short-horizon planners out of
+/// the local minimum in front of it. No path: 0.
+class ProgressCritic final : public Critic {
+ public:
+  using Critic::Critic;
+  void allocate(int capacity) override {
+    best_.setZero(capacity);
+    arc_.setZero(capacity);
+  }
+  void score(const CostContext& c, Raw raw) override {
+    raw.setZero();
+    const LocalPath* path = c.path;
+    if (path == nullptr || path->size() < 2) return;
+    const auto& b = *c.batch;
+    const int n = b.samples(), last = b.steps() - 1;
+    const auto px = b.x.col(last).head(n);
+    const auto py = b.y.col(last).head(n);
+    auto best = best_.head(n);
+    auto arc = arc_.head(n);
+    best.setConstant(std::numeric_limits<float>::max());
+    arc.setZero();
+    for (int j = 0; j + 1 < path->size(); ++j) {
+      const float ax = path->xs()[j], ay = path->ys()[j];
+      const float abx = path->xs()[j + 1] - ax, aby = path->ys()[j + 1] - ay;
+      const float len2 = abx * abx + aby * aby;
+      if (len2 <= 0.0f) continue;
+      const float s0 = path->arc()[j], len = std::sqrt(len2);
+      const auto u = (((px - ax) * abx + (py - ay) * aby) / len2).max(0.0f).min(1.0f);
+      const auto d2 = (px - ax - u * abx).square() + (py - ay - u * aby).square();
+      const auto closer = d2 < best;
+      arc = closer.select(s0 + u * len, arc);
+      best = closer.select(d2, best);
+    }
+    raw = static_cast<float>(path->length()) - arc;
+  }
+
+ private:
+  Eigen::ArrayXf best_, arc_;
+};
+
 /// Heading error at the end of the rollout to the bearing of the local goal, over pi (0 .. 1).
 /// Within `min_distance` of the goal the bearing is meaningless and the term is 0.
 class HeadingCritic final : public Critic {
@@ -245,7 +289,7 @@ class CostmapCritic final : public Critic {
 }  // namespace
 
 const std::vector<std::string>& critic_names() {
-  static const std::vector<std::string> names{"goal",       "obstacle",         "path", "heading",
+  static const std::vector<std::string> names{"goal",  "progress",         "obstacle",   "path",  "heading",
                                               "angular_velocity", "smoothness", "speed", "costmap"};
   return names;
 }
@@ -270,6 +314,8 @@ std::vector<std::unique_ptr<Critic>> make_critics(const ConfigNode& section, con
     const double power = c.get_double_or("power", 1.0, 0.5, 4.0);
     if (name == "goal") {
       out.push_back(std::make_unique<GoalCritic>(name, weight, power));
+    } else if (name == "progress") {
+      out.push_back(std::make_unique<ProgressCritic>(name, weight, power));
     } else if (name == "obstacle") {
       out.push_back(std::make_unique<ObstacleCritic>(name, weight, power, c.get_double("influence_distance", 0.01, 5.0)));
     } else if (name == "path") {

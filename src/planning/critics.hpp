@@ -29,12 +29,16 @@ class LocalPath {
   bool empty() const { return size_ == 0; }
   const Eigen::ArrayXf& xs() const { return x_; }
   const Eigen::ArrayXf& ys() const { return y_; }
+  /// Arc length from the first point to point i (m).
+  const Eigen::ArrayXf& arc() const { return s_; }
+  /// Arc length of the whole local path (m).
+  double length() const { return size_ > 0 ? s_[size_ - 1] : 0.0; }
   double spacing() const { return spacing_; }
 
  private:
   int size_ = 0;
   double spacing_;
-  Eigen::ArrayXf x_, y_;
+  Eigen::ArrayXf x_, y_, s_;
 };
 
 /// What every critic may read in one cycle.

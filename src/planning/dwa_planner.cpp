@@ -7,7 +7,7 @@ namespace ddpnav {
 namespace {
 
 const std::vector<std::string>& dwa_critics() {
-  static const std::vector<std::string> names{"goal", "obstacle", "path", "heading", "angular_velocity", "smoothness", "speed", "costmap"};
+  static const std::vector<std::string> names{"goal", "progress", "obstacle", "path", "heading", "angular_velocity", "smoothness", "speed", "costmap"};
   return names;
 }
 
