@@ -11,11 +11,13 @@ mkdir -p "$out"
 if [ -n "${BARN_DIR:-}" ]; then
   worlds="barn:0-299"
   barn=(--barn-dir "$BARN_DIR")
+  skip=(--skip-missing-worlds)
 else
   worlds="gen:1-20"
   barn=()
+  skip=()
 fi
-./build/ddpnav bench "${barn[@]}" --worlds "$worlds" --planners ddp,dwa --speeds 1.5 --jobs "$(nproc)" \
+./build/ddpnav bench "${barn[@]}" --worlds "$worlds" "${skip[@]}" --planners ddp,dwa --speeds 1.5 --jobs "$(nproc)" \
   --out "$out/episodes.jsonl" --render-dir "$out/pictures" --render-failures
 ./build/ddpnav run "${barn[@]}" --world "${worlds%%-*}" --planner ddp --max-speed 1.5 --seed 1 \
   --render "$out/ddp_first_world.png" --render-cycles 20,60 > "$out/ddp_first_world.json"

@@ -6,6 +6,7 @@
 #include "apps/commands.hpp"
 #include "bench/report.hpp"
 #include "bench/sweep.hpp"
+#include "bench/sweep_file.hpp"
 #include "planning/planner.hpp"
 
 namespace ddpnav {
@@ -36,6 +37,8 @@ void add_bench_options(CLI::App& command, BenchCliOptions& options) {
   command.add_option("--shard", options.shard, "run shard K of N (K/N)")->default_val("1/1");
   command.add_option("--seed", options.seed, "base seed")->default_val(1);
   command.add_flag("--quiet", options.quiet, "no progress output");
+  command.add_flag("--skip-missing-worlds", options.skip_missing_worlds,
+                   "leave out (and list) barn:N absent from --barn-dir instead of failing");
   command.add_option("--render-dir", options.render_dir, "draw every episode as DIR/<world>_<planner>_<speed>_t<trial>.png");
   command.add_flag("--render-failures", options.render_failures_only, "with --render-dir: draw only collisions and timeouts");
 }
@@ -49,6 +52,7 @@ int command_bench(const GlobalOptions& global, const BenchCliOptions& cli) {
   options.speeds = cli.speeds;
   options.trials = cli.trials;
   options.seed = cli.seed;
+  options.skip_missing_worlds = cli.skip_missing_worlds;
   options.jobs = cli.jobs;
   options.out_path = cli.out_path;
   options.shard = parse_shard(cli.shard);
@@ -72,6 +76,8 @@ int command_bench(const GlobalOptions& global, const BenchCliOptions& cli) {
   });
   return bench_main(options, episode, store, std::cerr);
 }
+
+int command_merge(const MergeOptions& options) { return merge_main(options.inputs, options.out_path, std::cerr); }
 
 int command_report(const GlobalOptions&, const ReportCliOptions& options) {
   return report_main(options.files, options.markdown_path, options.html_path, std::cout, std::cerr);

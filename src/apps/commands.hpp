@@ -39,6 +39,7 @@ struct BenchCliOptions {
   std::string shard = "1/1";          // K/N
   std::uint64_t seed = 1;
   bool quiet = false;
+  bool skip_missing_worlds = false;   // barn:N absent from the barn dir: leave out (listed) instead of failing
   std::string render_dir;             // when set, a picture per episode goes here
   bool render_failures_only = false;  // ... or only for collisions and timeouts
 };
@@ -53,6 +54,11 @@ struct ReportCliOptions {
 int command_world(const GlobalOptions& global, const WorldOptions& options);
 int command_run(const GlobalOptions& global, const RunOptions& options);
 int command_bench(const GlobalOptions& global, const BenchCliOptions& options);
+struct MergeOptions {
+  std::string out_path;
+  std::vector<std::string> inputs;
+};
+int command_merge(const MergeOptions& options);
 int command_report(const GlobalOptions& global, const ReportCliOptions& options);
 
 /// The configuration store of the global options, overrides applied.

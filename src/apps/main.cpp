@@ -61,6 +61,11 @@ int main(int argc, char** argv) {
   auto* bench_cmd = app.add_subcommand("bench", "run a sweep of episodes into a JSON-lines file");
   add_bench_options(*bench_cmd, bench_options);
 
+  MergeOptions merge_options;
+  auto* merge_cmd = app.add_subcommand("merge", "merge the shard files of one sweep into one file");
+  merge_cmd->add_option("out", merge_options.out_path, "merged output (.jsonl)")->required();
+  merge_cmd->add_option("inputs", merge_options.inputs, "shard files")->required()->check(CLI::ExistingFile);
+
   ReportCliOptions report_options;
   auto* report_cmd = app.add_subcommand("report", "tables (Markdown) and an HTML page from sweep files");
   report_cmd->add_option("files", report_options.files, "sweep files (.jsonl)")->required()->check(CLI::ExistingFile);
@@ -82,6 +87,7 @@ int main(int argc, char** argv) {
     if (*world_cmd) return command_world(global, world_options);
     if (*run_cmd) return command_run(global, run_options);
     if (*bench_cmd) return command_bench(global, bench_options);
+    if (*merge_cmd) return command_merge(merge_options);
     if (*report_cmd) return command_report(global, report_options);
   } catch (const WorldError& e) {
     std::cerr << "ddpnav: world error: " << e.what() << '\n';
