@@ -6,10 +6,15 @@ navigator:
   # ahead of the robot: 2 v_max + 1 m is the paper's code (Jackal.cpp, NORMAL mode: 4.0 m at 1.5 m/s).
   local_goal_base: 1.0          # m, [0, 20]
   local_goal_speed_gain: 2.0    # s, [0, 20]
-  # A* over the whole 24 x 24 m map takes ~1 ms (benchmarks/perception_benchmarks.cpp,
-  # BM_GlobalPlanBarn), small against the 50 ms cycle, so we replan every cycle as navfn does at
-  # planner_frequency 20 Hz in the paper's move_base setup.
-  replan_every_cycles: 1        # cycles, [1, 1000]
+  # The global path is recomputed at least every replan_every_cycles cycles (0.5 s), and at once
+  # when a cell within the A* inflation (plus a cell) of the path turns into an obstacle, when the
+  # robot is more than replan_deviation from the path, or, while the path does not reach the goal,
+  # whenever the map changes. Replanning every cycle as navfn at 20 Hz (the paper's move_base
+  # setup) costs ~0.4 ms a cycle on the 24 x 24 m map for paths that rarely change; these triggers
+  # replan on what could change the path (ours). 1 = every cycle.
+  replan_every_cycles: 10       # cycles, [1, 1000]
+  # About one footprint length: planners cut corners of the 0.1 m-cell path by less than this.
+  replan_deviation: 0.5         # m, [0.05, 100]
   # Scan returns farther than this are left out of the local products (distance field, costmap).
   # The paper's code keeps returns within 2 v + 1 m (4 m at 1.5 m/s); 6 m covers the 2 s rollout
   # at 2 m/s plus the footprint, and matches the distance field's half extent.
@@ -19,6 +24,18 @@ navigator:
   # A partial global path (goal unreachable on the map) shorter than this gives no direction;
   # then the local goal is the global goal itself. Our choice: about one robot length.
   min_partial_path: 0.3         # m, [0, 10]
+  # The distance field and costmap cover local_reach_time * v_max + local_reach_margin around the
+  # robot (at most their half_extent below): the farthest a rollout can reach. 2.1 s = the longest
+  # shipped rollout horizon (2.0 s: mppi.yaml, log_mppi.yaml and ddp.yaml) plus the DDP system's
+  # 0.05 s actuation delay and slack; 0.5 m = the footprint's half diagonal (0.33 m, robot.yaml)
+  # plus slack. At 1.0 / 1.5 / 2.0 m/s: 2.6 / 3.65 / 4.7 m, i.e. 104 / 146 / 188 cells a side
+  # instead of 240 (tests/navigation/navigator_test.cpp checks every planner's rollouts stay inside).
+  # Raise local_reach_time with any planner horizon.
+  local_reach_time: 2.1         # s, [0.1, 60]
+  local_reach_margin: 0.5       # m, [0, 10]
+  # The rolling costmap is Log-MPPI's collision input and costs as much as the distance field:
+  # auto builds it only for planners that read it (log-mppi*), always / never force it.
+  costmap: auto                 # auto | always | never
 
 global_planner:
   # Cells whose centre is nearer than this to an occupied cell are blocked for A*: the planner
@@ -40,14 +57,15 @@ distance_field:
   # robot. 5 cm cells: a clearance overestimates by at most a cell diagonal (7 cm), by < 2 mm for
   # 99 % of queries near obstacles with clearance_refined (tests/perception/distance_field_test.cpp).
   resolution: 0.05              # m, [0.005, 1]
-  half_extent: 6.0              # m, [0.5, 50]: 2 s at 2 m/s plus the footprint fits with margin
+  half_extent: 6.0              # m, [0.5, 50]: at most; the navigator sizes it to the rollout reach
   max_distance: 3.0             # m, [0.05, 50]: no cost term looks farther (the paper's obs cost ends at 1 m)
   point_capacity: 4096          # [16, 1048576]: reserved points (a Jackal scan has 720)
 
 costmap:
   # Log-MPPI's collision input (Mohamed et al.: 240 x 240 cells at 0.05 m, footprint radius 0.22 m,
   # log-MPPI_ros mppi_params_sim.yaml). Inflation as costmap_2d's defaults (inflation_radius 0.55,
-  # cost_scaling_factor 10).
+  # cost_scaling_factor 10). Cells beyond the rollout reach are never read, so the navigator sizes
+  # the window to that reach (navigator.local_reach_time) within this half extent.
   resolution: 0.05              # m, [0.005, 1]
   half_extent: 6.0              # m, [0.5, 50]
   inscribed_radius: 0.22        # m, [0, 5]

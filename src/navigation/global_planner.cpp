@@ -26,8 +26,11 @@ GlobalPlanner::GlobalPlanner(const GlobalPlannerConfig& config) : config_(config
 }
 
 void GlobalPlanner::reserve(std::size_t cells) {
-  step_factor_.resize(cells);
-  dist2_.resize(cells);
+  // Cells outside the obstacle window are never written by compute_costs: they start far and free.
+  step_factor_.assign(cells, 1.0f);
+  dist2_.assign(cells, kFarCells2);
+  window_ = {};
+  costs_stamp_ = 0;
   g_.resize(cells);
   parent_.resize(cells);
   if (visit_.size() < cells) {
@@ -40,38 +43,75 @@ void GlobalPlanner::reserve(std::size_t cells) {
 }
 
 void GlobalPlanner::compute_costs(const OccupancyGrid& grid) {
+  // The same obstacles as last time (the stamp names them): the costs still hold.
+  if (grid.occupancy_stamp() == costs_stamp_) return;
+  costs_stamp_ = grid.occupancy_stamp();
+  const int nx = grid.width_cells(), ny = grid.height_cells();
+  const double h = grid.resolution();
+  const double far = config_.inflation_radius + config_.cost_range;
+  // Features are cell centres, so a squared distance is an integer number of squared cells: the
+  // step factor comes from a table instead of an exp() per cell.
+  const std::size_t table_size = static_cast<std::size_t>(std::ceil(far * far / (h * h))) + 2;
+  if (factor_table_.size() != table_size || table_resolution_ != h) {
+    factor_table_.resize(table_size);
+    table_resolution_ = h;
+    for (std::size_t k = 0; k < table_size; ++k) {
+      const double d = std::sqrt(static_cast<double>(k)) * h;
+      factor_table_[k] = d < config_.inflation_radius - 1e-9 ? -1.0f
+                         : d < far ? static_cast<float>(1.0 + config_.cost_weight *
+                                                                    std::exp(-config_.cost_decay * (d - config_.inflation_radius)))
+                                   : 1.0f;
+    }
+  }
+  // Only cells within reach of an occupied cell can cost more than free space; the window is the
+  // box of every cell occupied so far, grown by that reach, and the rest of the grid stays free.
+  Window w;
+  int bx0, by0, bx1, by1;
+  if (grid.occupied_bounds(bx0, by0, bx1, by1)) {
+    const int reach = static_cast<int>(std::ceil(far / h)) + 1;
+    w = {std::max(bx0 - reach, 0), std::max(by0 - reach, 0), std::min(bx1 + reach, nx - 1), std::min(by1 + reach, ny - 1)};
+  }
+  const bool covers = window_.empty() || (!w.empty() && w.x0 <= window_.x0 && w.y0 <= window_.y0 && w.x1 >= window_.x1 &&
+                                          w.y1 >= window_.y1);
+  if (!covers) {  // the obstacles shrank (a cleared map): reset what the old window wrote
+    std::fill(step_factor_.begin(), step_factor_.end(), 1.0f);
+    std::fill(dist2_.begin(), dist2_.end(), kFarCells2);
+  }
+  window_ = w;
+  if (w.empty()) return;
+
   // Exact squared Euclidean distance (in cells) to the nearest occupied cell by the separable
   // transform of Felzenszwalb and Huttenlocher: a column sweep, then per row the lower envelope of
-  // parabolas. Distances beyond the cost range are not needed, but the exact transform is cheaper
-  // than any bounded one here.
-  const int nx = grid.width_cells(), ny = grid.height_cells();
-  constexpr float kFar = 1e20f;
-  for (int ix = 0; ix < nx; ++ix) {
+  // parabolas. Every occupied cell lies inside the window, so inside it the distances are exact.
+  const std::size_t row = static_cast<std::size_t>(nx);
+  auto at = [&](int ix, int iy) { return static_cast<std::size_t>(iy) * row + static_cast<std::size_t>(ix); };
+  for (int ix = w.x0; ix <= w.x1; ++ix) {
     int last = -1;
-    for (int iy = 0; iy < ny; ++iy) {
-      if (grid.occupied(ix, iy)) last = iy;
-      const float d = last < 0 ? kFar : static_cast<float>(iy - last);
-      dist2_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix)] = d;
+    for (int iy = w.y0; iy <= w.y1; ++iy) {
+      const std::size_t c = at(ix, iy);
+      if (grid.occupied_cell(c)) last = iy;
+      dist2_[c] = last < 0 ? kFarCells2 : static_cast<float>(iy - last);
     }
     last = -1;
-    for (int iy = ny - 1; iy >= 0; --iy) {
-      const std::size_t c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix);
+    for (int iy = w.y1; iy >= w.y0; --iy) {
+      const std::size_t c = at(ix, iy);
       if (dist2_[c] == 0.0f) last = iy;
       float d = dist2_[c];
       if (last >= 0) d = std::min(d, static_cast<float>(last - iy));
-      dist2_[c] = d >= kFar ? kFar : d * d;
+      dist2_[c] = d >= kFarCells2 ? kFarCells2 : d * d;
     }
   }
+  const int wn = w.x1 - w.x0 + 1;
   envelope_vertex_.resize(static_cast<std::size_t>(nx));
   envelope_bound_.resize(static_cast<std::size_t>(nx) + 1);
   row_.resize(static_cast<std::size_t>(nx));
-  for (int iy = 0; iy < ny; ++iy) {
-    float* out = dist2_.data() + static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx);
-    std::copy(out, out + nx, row_.begin());
+  for (int iy = w.y0; iy <= w.y1; ++iy) {
+    float* out = dist2_.data() + at(w.x0, iy);  // window-local column q is grid column w.x0 + q
+    std::copy(out, out + wn, row_.begin());
     int k = -1;
-    for (int q = 0; q < nx; ++q) {
+    for (int q = 0; q < wn; ++q) {
       const float fq = row_[static_cast<std::size_t>(q)];
-      if (fq >= kFar) continue;
+      if (fq >= kFarCells2) continue;
       float s = -std::numeric_limits<float>::infinity();
       while (k >= 0) {
         const int v = envelope_vertex_[static_cast<std::size_t>(k)];
@@ -85,35 +125,21 @@ void GlobalPlanner::compute_costs(const OccupancyGrid& grid) {
       envelope_bound_[static_cast<std::size_t>(k)] = k == 0 ? -std::numeric_limits<float>::infinity() : s;
       envelope_bound_[static_cast<std::size_t>(k) + 1] = std::numeric_limits<float>::infinity();
     }
-    if (k < 0) continue;  // nothing occupied in any column's reach: the row stays kFar
+    if (k < 0) continue;  // nothing occupied in any column's reach: the row stays far
     int j = 0;
-    for (int x = 0; x < nx; ++x) {
+    for (int x = 0; x < wn; ++x) {
       while (envelope_bound_[static_cast<std::size_t>(j) + 1] < static_cast<float>(x)) ++j;
       const int v = envelope_vertex_[static_cast<std::size_t>(j)];
       const float dx = static_cast<float>(x - v);
       out[x] = dx * dx + row_[static_cast<std::size_t>(v)];
     }
   }
-  // Features are cell centres, so a squared distance is an integer number of squared cells: the
-  // step factor comes from a table instead of an exp() per cell.
-  const double h = grid.resolution();
-  const double far = config_.inflation_radius + config_.cost_range;
-  const std::size_t table_size = static_cast<std::size_t>(std::ceil(far * far / (h * h))) + 2;
-  if (factor_table_.size() != table_size || table_resolution_ != h) {
-    factor_table_.resize(table_size);
-    table_resolution_ = h;
-    for (std::size_t k = 0; k < table_size; ++k) {
-      const double d = std::sqrt(static_cast<double>(k)) * h;
-      factor_table_[k] = d < config_.inflation_radius - 1e-9 ? -1.0f
-                         : d < far ? static_cast<float>(1.0 + config_.cost_weight *
-                                                                    std::exp(-config_.cost_decay * (d - config_.inflation_radius)))
-                                   : 1.0f;
-    }
-  }
   const float last = static_cast<float>(table_size - 1);
-  for (std::size_t c = 0; c < step_factor_.size(); ++c) {
-    const float k = dist2_[c];
-    step_factor_[c] = k >= last ? 1.0f : factor_table_[static_cast<std::size_t>(k + 0.5f)];
+  for (int iy = w.y0; iy <= w.y1; ++iy) {
+    for (std::size_t c = at(w.x0, iy), end = at(w.x1, iy) + 1; c < end; ++c) {
+      const float k = dist2_[c];
+      step_factor_[c] = k >= last ? 1.0f : factor_table_[static_cast<std::size_t>(k + 0.5f)];
+    }
   }
 }
 
@@ -240,6 +266,14 @@ double path_length(const std::vector<Vec2>& path) {
   double len = 0.0;
   for (std::size_t i = 1; i < path.size(); ++i) len += distance(path[i - 1], path[i]);
   return len;
+}
+
+double distance_to_path(const std::vector<Vec2>& path, Vec2 p) {
+  if (path.empty()) return std::numeric_limits<double>::infinity();
+  double best2 = (path.front() - p).squared_norm();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    best2 = std::min(best2, (closest_point_on_segment(p, path[i], path[i + 1]) - p).squared_norm());
+  return std::sqrt(best2);
 }
 
 Vec2 point_ahead_on_path(const std::vector<Vec2>& path, Vec2 robot, double lookahead, int* nearest_segment) {

@@ -43,7 +43,9 @@ class GlobalPlanner {
 
   const GlobalPlannerConfig& config() const { return config_; }
   /// Squared obstacle distance of each cell in the last plan, in cells^2 (multiply by the grid's
-  /// resolution squared for m^2), row-major; 1e20 where no cell is occupied. For drawing and tests.
+  /// resolution squared for m^2), row-major; exact within inflation_radius + cost_range of an
+  /// occupied cell, and 1e20 where no cell is occupied or (possibly) beyond that reach. For drawing
+  /// and tests.
   const std::vector<float>& obstacle_distance_squared() const { return dist2_; }
 
  private:
@@ -52,6 +54,14 @@ class GlobalPlanner {
     float h;
     std::int32_t cell;
   };
+  /// Inclusive cell box; empty when x1 < x0.
+  struct Window {
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+    bool empty() const { return x1 < x0 || y1 < y0; }
+  };
+  static constexpr float kFarCells2 = 1e20f;
+  /// Recomputes obstacle distances and step factors, unless the grid's obstacles are those of the
+  /// last call (same occupancy stamp).
   void compute_costs(const OccupancyGrid& grid);
 
   GlobalPlannerConfig config_;
@@ -69,12 +79,18 @@ class GlobalPlanner {
   std::vector<HeapEntry> heap_;
   std::vector<std::int32_t> reverse_;    // path reconstruction scratch
   std::uint32_t search_id_ = 0;
+  std::uint64_t costs_stamp_ = 0;        // occupancy stamp the costs were computed for (0: none)
+  Window window_;                        // cells the last cost computation wrote
 };
 
 /// The point at arc length `lookahead` along `path`, measured from the point of the path nearest
 /// to `robot` (projected onto the segments). If the path is shorter, its last point. Empty path:
 /// `robot`. `nearest_segment` (optional) receives the segment index of the projection.
 Vec2 point_ahead_on_path(const std::vector<Vec2>& path, Vec2 robot, double lookahead, int* nearest_segment = nullptr);
+
+/// Distance from p to the nearest point of the polyline (a single point: to it); infinity for an
+/// empty path.
+double distance_to_path(const std::vector<Vec2>& path, Vec2 p);
 
 /// Length of a polyline.
 double path_length(const std::vector<Vec2>& path);

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace ddpnav {
 
@@ -12,21 +15,59 @@ NavigatorConfig NavigatorConfig::from_config(const ConfigNode& yaml) {
   c.local_goal_base = nav.get_double("local_goal_base", 0.0, 20.0);
   c.local_goal_speed_gain = nav.get_double("local_goal_speed_gain", 0.0, 20.0);
   c.replan_every_cycles = nav.get_int("replan_every_cycles", 1, 1000);
+  c.replan_deviation = nav.get_double("replan_deviation", 0.05, 100.0);
   c.obstacle_range = nav.get_double("obstacle_range", 0.5, 100.0);
   c.control_period = nav.get_double("control_period", 0.001, 1.0);
   c.min_partial_path = nav.get_double("min_partial_path", 0.0, 10.0);
+  c.local_reach_time = nav.get_double("local_reach_time", 0.1, 60.0);
+  c.local_reach_margin = nav.get_double("local_reach_margin", 0.0, 10.0);
+  const std::string policy = nav.get_string("costmap", {"auto", "always", "never"});
+  c.costmap = policy == "always" ? CostmapPolicy::always : policy == "never" ? CostmapPolicy::never : CostmapPolicy::automatic;
   c.global_planner = GlobalPlannerConfig::from_config(yaml.child("global_planner"));
   c.global_inflation_radius = c.global_planner.inflation_radius;
   return c;
 }
 
+const char* to_string(ReplanReason reason) {
+  switch (reason) {
+    case ReplanReason::none: return "none";
+    case ReplanReason::no_path: return "no_path";
+    case ReplanReason::periodic: return "periodic";
+    case ReplanReason::partial: return "partial";
+    case ReplanReason::blocked: return "blocked";
+    case ReplanReason::deviated: return "deviated";
+  }
+  return "unknown";
+}
+
 namespace {
 
-DistanceFieldConfig field_config(const ConfigNode& yaml) {
-  return yaml.has("distance_field") ? DistanceFieldConfig::from_config(yaml.child("distance_field")) : DistanceFieldConfig{};
+// Rollouts never leave local_reach_time * v_max + margin around the robot, and the products answer
+// "free" outside their window: a larger window costs build time (cells) and buys nothing.
+double local_half_extent(const NavigatorConfig& c, double max_speed, double configured) {
+  return std::min(configured, c.local_reach_time * max_speed + c.local_reach_margin);
 }
-CostmapConfig costmap_config(const ConfigNode& yaml) {
-  return yaml.has("costmap") ? CostmapConfig::from_config(yaml.child("costmap")) : CostmapConfig{};
+DistanceFieldConfig field_config(const ConfigNode& yaml, const NavigatorConfig& c, double max_speed) {
+  DistanceFieldConfig f = yaml.has("distance_field") ? DistanceFieldConfig::from_config(yaml.child("distance_field")) : DistanceFieldConfig{};
+  f.half_extent = std::max(local_half_extent(c, max_speed, f.half_extent), f.resolution);
+  return f;
+}
+CostmapConfig costmap_config(const ConfigNode& yaml, const NavigatorConfig& c, double max_speed) {
+  CostmapConfig m = yaml.has("costmap") ? CostmapConfig::from_config(yaml.child("costmap")) : CostmapConfig{};
+  m.half_extent = std::max(local_half_extent(c, max_speed, m.half_extent), m.resolution);
+  return m;
+}
+
+// Whether a planner reads PlanningRequest::costmap. If the Planner interface declares
+// `bool uses_costmap() const`, the planner says so itself; until then, by its registry name:
+// Log-MPPI (log-mppi, log-mppi-ddp) checks collisions on the costmap, the others on the distance
+// field. A planner that needs a costmap it did not get fails loudly (a null costmap), not silently.
+template <class P>
+bool planner_uses_costmap(const P& planner) {
+  if constexpr (requires { { planner.uses_costmap() } -> std::convertible_to<bool>; })
+    return planner.uses_costmap();
+  else
+    return planner.name().rfind("log-mppi", 0) == 0;
 }
 OccupancyGridConfig grid_config(const ConfigNode& yaml) {
   return yaml.has("occupancy_grid") ? OccupancyGridConfig::from_config(yaml.child("occupancy_grid")) : OccupancyGridConfig{};
@@ -43,11 +84,52 @@ bool finite_pose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.
 
 struct Navigator::Impl {
   Impl(const RobotSpec& r, const NavigatorConfig& c, const ConfigNode& yaml, double speed)
-      : robot(r), config(c), max_speed(speed), field(field_config(yaml)), costmap(costmap_config(yaml)),
+      : robot(r), config(c), max_speed(speed), field(field_config(yaml, c, speed)), costmap(costmap_config(yaml, c, speed)),
         grid(grid_config(yaml)), global(global_config(c)) {
     points.reserve(4096);
     path.reserve(static_cast<std::size_t>(grid.width_cells() + grid.height_cells()) * 4);
-    global.reserve(static_cast<std::size_t>(grid.width_cells()) * static_cast<std::size_t>(grid.height_cells()));
+    const std::size_t cells = static_cast<std::size_t>(grid.width_cells()) * static_cast<std::size_t>(grid.height_cells());
+    global.reserve(cells);
+    corridor.assign(cells, 0);
+  }
+
+  /// Replanning is due when the path is missing or old, or when this cycle's map changes or the
+  /// robot's position make it doubtful.
+  ReplanReason replan_reason(Vec2 position) const {
+    if (path.empty()) return ReplanReason::no_path;
+    if (cycles_since_plan >= config.replan_every_cycles) return ReplanReason::periodic;
+    if (!last_plan.reached_goal) {
+      if (grid.occupancy_stamp() != plan_stamp) return ReplanReason::partial;
+    } else if (grid.changed_cells_overflowed()) {
+      return ReplanReason::blocked;
+    } else {
+      for (const std::int32_t c : grid.changed_cells())
+        if (corridor[static_cast<std::size_t>(c)] == corridor_id && grid.occupied_cell(static_cast<std::size_t>(c)))
+          return ReplanReason::blocked;
+    }
+    if (distance_to_path(path, position) > config.replan_deviation) return ReplanReason::deviated;
+    return ReplanReason::none;
+  }
+
+  /// Marks the cells whose centre lies within the A* inflation (plus a cell) of a path point: a
+  /// cell there turning into an obstacle may block the path.
+  void mark_corridor() {
+    if (++corridor_id == 0) {
+      std::fill(corridor.begin(), corridor.end(), 0u);
+      corridor_id = 1;
+    }
+    const double h = grid.resolution();
+    const double radius = config.global_inflation_radius + h;
+    const int r = static_cast<int>(std::ceil(radius / h));
+    const int nx = grid.width_cells(), ny = grid.height_cells();
+    for (const Vec2& p : path) {
+      int px, py;
+      if (!grid.to_cell(p, px, py)) continue;
+      for (int y = std::max(py - r, 0); y <= std::min(py + r, ny - 1); ++y)
+        for (int x = std::max(px - r, 0); x <= std::min(px + r, nx - 1); ++x)
+          if ((grid.cell_center(x, y) - p).squared_norm() <= radius * radius)
+            corridor[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x)] = corridor_id;
+    }
   }
 
   RobotSpec robot;
@@ -61,6 +143,11 @@ struct Navigator::Impl {
   std::vector<Vec2> path;
   std::vector<TrajectorySample> rollouts;
   GlobalPlanResult last_plan;
+  std::uint64_t plan_stamp = 0;           // the grid's occupancy stamp when the path was planned
+  int cycles_since_plan = 0;
+  std::vector<std::uint32_t> corridor;    // per grid cell: corridor_id when near the current path
+  std::uint32_t corridor_id = 0;
+  bool use_costmap = false;
   Vec2 goal;
   bool have_goal = false;
   bool grid_placed = false;
@@ -75,7 +162,11 @@ Navigator::Navigator(std::unique_ptr<Planner> planner, const RobotSpec& robot, c
   if (!std::isfinite(max_speed) || max_speed <= 0.0)
     throw std::invalid_argument("Navigator: max_speed must be finite and > 0, got " + std::to_string(max_speed));
   if (config.replan_every_cycles < 1) throw std::invalid_argument("Navigator: replan_every_cycles must be >= 1");
+  if (!(config.local_reach_time > 0.0) || !(config.local_reach_margin >= 0.0) || !(config.replan_deviation > 0.0))
+    throw std::invalid_argument("Navigator: local_reach_time and replan_deviation must be > 0, local_reach_margin >= 0");
   impl_ = std::make_unique<Impl>(robot, config, navigation_yaml, max_speed);
+  impl_->use_costmap = config.costmap == CostmapPolicy::always ||
+                       (config.costmap == CostmapPolicy::automatic && planner_uses_costmap(*planner_));
 }
 
 Navigator::~Navigator() = default;
@@ -86,6 +177,7 @@ void Navigator::reset(Vec2 goal_in_odom) {
   impl_->grid_placed = false;
   impl_->path.clear();
   impl_->last_plan = {};
+  impl_->cycles_since_plan = 0;
   impl_->cycle = 0;
   trace_ = CycleTrace{};
   planner_->reset();
@@ -95,6 +187,7 @@ void Navigator::capture_rollouts(bool on) { impl_->capture = on; }
 const std::vector<Vec2>& Navigator::global_path() const { return impl_->path; }
 const DistanceField& Navigator::distance_field() const { return impl_->field; }
 const RollingCostmap& Navigator::costmap() const { return impl_->costmap; }
+bool Navigator::builds_costmap() const { return impl_->use_costmap; }
 const OccupancyGrid& Navigator::occupancy_grid() const { return impl_->grid; }
 const std::vector<Vec2>& Navigator::obstacle_points() const { return impl_->points; }
 
@@ -103,6 +196,7 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   validate_scan_fields(scan);  // the one thing that throws: a scan whose geometry is unusable
   trace_.stamp = odom.stamp;
   trace_.replanned = false;
+  trace_.replan_reason = ReplanReason::none;
   trace_.command_sanitized = false;
   PlanDiagnostics& diag = trace_.diagnostics;
   diag.samples_evaluated = diag.samples_valid = 0;
@@ -132,13 +226,19 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
 
   trace_.scan = scan_to_points(scan, pose, m.config.obstacle_range, m.points);
   m.field.build(m.points, position);
-  m.costmap.update(m.points, position);
+  if (m.use_costmap) m.costmap.update(m.points, position);
   m.grid.integrate_scan(scan, pose);
 
-  if (m.cycle % m.config.replan_every_cycles == 0 || m.path.empty()) {
+  const ReplanReason reason = m.replan_reason(position);
+  if (reason != ReplanReason::none) {
     m.last_plan = m.global.plan(m.grid, position, m.goal, m.path);
+    m.plan_stamp = m.grid.occupancy_stamp();
+    m.cycles_since_plan = 0;
+    m.mark_corridor();
     trace_.replanned = true;
+    trace_.replan_reason = reason;
   }
+  ++m.cycles_since_plan;
   trace_.global_path_found = m.last_plan.reached_goal;
   trace_.global_path_partial = m.last_plan.partial;
   trace_.global_expansions = m.last_plan.expansions;
@@ -155,7 +255,7 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   PlanningRequest request;
   request.odometry = &odom;
   request.distance_field = &m.field;
-  request.costmap = &m.costmap;
+  request.costmap = m.use_costmap ? &m.costmap : nullptr;
   request.obstacle_points = &m.points;
   request.local_goal = local_goal;
   request.global_goal = m.goal;

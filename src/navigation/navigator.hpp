@@ -18,14 +18,34 @@
 
 namespace ddpnav {
 
+/// When the navigator builds the rolling costmap (Log-MPPI's input, costly and unused by the others).
+enum class CostmapPolicy {
+  automatic,  // when the planner reads it (see Navigator::builds_costmap())
+  always,
+  never,      // PlanningRequest::costmap is null; a planner that needs it reports so
+};
+
+/// Why the global path was recomputed in a cycle.
+enum class ReplanReason { none, no_path, periodic, partial, blocked, deviated };
+const char* to_string(ReplanReason reason);
+
 struct NavigatorConfig {
   double local_goal_base = 1.0;        // m: local goal at arc length local_goal_speed_gain * v_max + base
   double local_goal_speed_gain = 2.0;  // s
-  int replan_every_cycles = 1;         // global path replanning period (cycles)
+  // The global path is recomputed at least every replan_every_cycles cycles, and at once when a cell
+  // on its way became an obstacle, the robot is more than replan_deviation from it, or it does
+  // not reach the goal and the map changed.
+  int replan_every_cycles = 1;         // cycles
+  double replan_deviation = 0.5;       // m
   double obstacle_range = 6.0;         // m: scan returns farther than this are ignored for local planning
   double global_inflation_radius = 0.30;  // m: C-space inflation of the occupancy grid for A*
   double control_period = 0.05;        // s: the cycle the planner is told it runs at (20 Hz)
   double min_partial_path = 0.3;       // m: a partial path shorter than this is ignored (aim at the goal)
+  // The distance field and costmap cover what a rollout can reach: half extent
+  // local_reach_time * max_speed + local_reach_margin (at most their configured half_extent).
+  double local_reach_time = 2.1;       // s (the longest rollout horizon and the actuation delay)
+  double local_reach_margin = 0.5;     // m (the footprint's half diagonal and some slack)
+  CostmapPolicy costmap = CostmapPolicy::automatic;
   GlobalPlannerConfig global_planner;  // A* costs; its inflation_radius is global_inflation_radius
   /// Reads navigation.yaml: the `navigator` and `global_planner` sections. Perception grids take
   /// their own sections of the same file (distance_field, costmap, occupancy_grid).
@@ -40,6 +60,7 @@ struct CycleTrace {
   bool global_path_found = false;   // the global path reaches the goal
   bool global_path_partial = false; // the goal is unreachable on the map: best partial path used
   bool replanned = false;           // the global path was recomputed this cycle
+  ReplanReason replan_reason = ReplanReason::none;
   int global_expansions = 0;        // A* expansions of the last plan
   bool command_sanitized = false;   // the planner's command was non-finite or outside the limits
   ScanStatistics scan;
@@ -66,7 +87,12 @@ class Navigator final : public Controller {
   Planner& planner() { return *planner_; }
   /// This cycle's perception products (odometry frame), for drawing and tests.
   const DistanceField& distance_field() const;
+  /// The costmap of the last cycle that built one (see builds_costmap()).
   const RollingCostmap& costmap() const;
+  /// Whether each cycle builds the costmap: CostmapPolicy::always, or automatic and the planner
+  /// reads it. A planner answers through `bool uses_costmap() const` when the Planner interface
+  /// declares one; until then Log-MPPI (the planners named log-mppi*) is the one that does.
+  bool builds_costmap() const;
   const OccupancyGrid& occupancy_grid() const;
   const std::vector<Vec2>& obstacle_points() const;
 

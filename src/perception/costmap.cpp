@@ -39,6 +39,7 @@ RollingCostmap::RollingCostmap(const CostmapConfig& config) : config_(config) {
   points_.reserve(static_cast<std::size_t>(std::max(config.point_capacity, 16)));
   local_.reserve(points_.capacity());
   origin_ = {-config.half_extent, -config.half_extent};
+  tiles_.resize(detail::GridFrame{size_, size_, config.resolution, origin_});
 }
 
 void RollingCostmap::update(const std::vector<Vec2>& points, Vec2 center) {
@@ -64,7 +65,11 @@ void RollingCostmap::update(const std::vector<Vec2>& points, Vec2 center) {
                                distance_scratch_);
   }
   if (points_.empty()) return;
-  detail::propagate_features(g, local_.data(), nearest_, distance_scratch_);
+  // Beyond inflation_radius a cell is free whichever point is nearest: propagate only within it
+  // (plus the slack of DistanceField: a chain's cells are no farther than its target, give or
+  // take the seed block).
+  tiles_.mark(g, local_.data(), local_.size(), config_.inflation_radius + 3.0 * h);
+  detail::propagate_features(g, local_.data(), nearest_, distance_scratch_, &tiles_);
   const double inscribed2 = config_.inscribed_radius * config_.inscribed_radius;
   const double inflation2 = config_.inflation_radius * config_.inflation_radius;
   for (std::size_t c = 0; c < cells_.size(); ++c) {

@@ -64,6 +64,7 @@ class RollingCostmap {
   std::vector<std::int32_t> nearest_;    // per cell: index into points_
   std::vector<Vec2> points_;
   std::vector<detail::LocalFeature> local_;  // points_ relative to origin_, for the propagation
+  detail::ActiveTiles tiles_;                // where the propagation runs: within inflation_radius
 };
 
 }  // namespace ddpnav

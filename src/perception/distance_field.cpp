@@ -11,6 +11,10 @@ namespace {
 // Cells around each point that it competes for (see seed_feature_block): with 2, the nearest point
 // is found for all but ~7 % of cell centres near cylinder faces, and those are off by < 3 mm.
 constexpr int kSeedRadius = 2;
+// Propagation chains toward a cell run through cells no farther from the feature than the cell
+// itself, give or take the seed block: a tile reach of max_distance plus this many cells loses
+// nothing within max_distance.
+constexpr double kReachSlackCells = 3.0;
 }  // namespace
 
 DistanceFieldConfig DistanceFieldConfig::from_config(const ConfigNode& section) {
@@ -35,6 +39,7 @@ DistanceField::DistanceField(const DistanceFieldConfig& config) : config_(config
   points_.reserve(static_cast<std::size_t>(std::max(config.point_capacity, 16)));
   local_.reserve(points_.capacity());
   origin_ = {-config.half_extent, -config.half_extent};
+  tiles_.resize(detail::GridFrame{size_, size_, config.resolution, origin_});
 }
 
 void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
@@ -59,7 +64,9 @@ void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
     detail::seed_feature_block(g, ix, iy, p, static_cast<std::int32_t>(points_.size() - 1), kSeedRadius, nearest_index_, dist2_);
   }
   point_count_ = points_.size();
-  if (point_count_ > 0) detail::propagate_features(g, local_.data(), nearest_index_, dist2_);
+  if (point_count_ == 0) return;
+  tiles_.mark(g, local_.data(), local_.size(), config_.max_distance + kReachSlackCells * h);
+  detail::propagate_features(g, local_.data(), nearest_index_, dist2_, &tiles_);
 }
 
 double DistanceField::clearance_refined(Vec2 p) const {

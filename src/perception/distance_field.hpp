@@ -78,6 +78,7 @@ class DistanceField {
   std::vector<detail::LocalFeature> local_;  // points_ relative to origin_, for the propagation
   std::vector<std::int32_t> scratch_;  // unused; kept for layout compatibility of the declared header
   std::vector<float> dist2_;           // per cell: squared distance from its centre to its feature
+  detail::ActiveTiles tiles_;          // where the propagation runs: within max_distance of a point
 };
 
 }  // namespace ddpnav

@@ -23,15 +23,19 @@ void seed_feature_block(const GridFrame& g, int ix, int iy, Vec2 p, std::int32_t
   iy = std::clamp(iy, 0, g.ny - 1);
   const int x0 = std::max(ix - radius, 0), x1 = std::min(ix + radius, g.nx - 1);
   const int y0 = std::max(iy - radius, 0), y1 = std::min(iy + radius, g.ny - 1);
+  // In float grid-local coordinates, as the propagation compares them.
+  const float h = static_cast<float>(g.resolution);
+  const float px = static_cast<float>(p.x - g.origin.x), py = static_cast<float>(p.y - g.origin.y);
   for (int y = y0; y <= y1; ++y) {
-    const double dy = g.origin.y + (y + 0.5) * g.resolution - p.y;
+    const float dy = (static_cast<float>(y) + 0.5f) * h - py;
+    float* d2_row = dist2.data() + g.index(0, y);
+    std::int32_t* f_row = nearest.data() + g.index(0, y);
     for (int x = x0; x <= x1; ++x) {
-      const double dx = g.origin.x + (x + 0.5) * g.resolution - p.x;
-      const std::size_t c = g.index(x, y);
-      const float d2 = static_cast<float>(dx * dx + dy * dy);
-      if (d2 < dist2[c]) {
-        dist2[c] = d2;
-        nearest[c] = index;
+      const float dx = (static_cast<float>(x) + 0.5f) * h - px;
+      const float d2 = dx * dx + dy * dy;
+      if (d2 < d2_row[x]) {
+        d2_row[x] = d2;
+        f_row[x] = index;
       }
     }
   }
@@ -54,51 +58,120 @@ inline void relax(std::size_t c, std::size_t n, float cx, float cy, const LocalF
 
 }  // namespace
 
+void ActiveTiles::resize(const GridFrame& g) {
+  tiles_x_ = (g.nx + kTile - 1) / kTile;
+  tiles_y_ = (g.ny + kTile - 1) / kTile;
+  const std::size_t tiles = static_cast<std::size_t>(tiles_x_) * static_cast<std::size_t>(tiles_y_);
+  active_.assign(tiles, 1);
+  seed_row_gap_.assign(tiles, 0);
+}
+
+void ActiveTiles::mark_all() { std::fill(active_.begin(), active_.end(), std::uint8_t{1}); }
+
+void ActiveTiles::mark(const GridFrame& g, const LocalFeature* features, std::size_t n, double reach) {
+  constexpr std::int32_t kNone = std::numeric_limits<std::int32_t>::max() / 4;
+  const std::size_t tx_n = static_cast<std::size_t>(tiles_x_);
+  // Seed tiles (marked 0 in the gap array).
+  std::fill(seed_row_gap_.begin(), seed_row_gap_.end(), kNone);
+  const float inv = static_cast<float>(1.0 / g.resolution);
+  for (std::size_t i = 0; i < n; ++i) {
+    // Clamped into the grid as the seeding clamps: the border cell nearest to an outside point is
+    // no farther from any cell than the point itself.
+    const int ix = std::clamp(static_cast<int>(std::floor(features[i].x * inv)), 0, g.nx - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor(features[i].y * inv)), 0, g.ny - 1);
+    seed_row_gap_[static_cast<std::size_t>(iy / kTile) * tx_n + static_cast<std::size_t>(ix / kTile)] = 0;
+  }
+  // Per column of tiles: the distance in tile rows to the nearest seed tile of that column.
+  for (int tx = 0; tx < tiles_x_; ++tx) {
+    std::int32_t run = kNone;
+    for (int ty = 0; ty < tiles_y_; ++ty) {
+      std::int32_t& v = seed_row_gap_[static_cast<std::size_t>(ty) * tx_n + static_cast<std::size_t>(tx)];
+      run = v == 0 ? 0 : std::min(run + 1, kNone);
+      v = run;
+    }
+    run = kNone;
+    for (int ty = tiles_y_ - 1; ty >= 0; --ty) {
+      std::int32_t& v = seed_row_gap_[static_cast<std::size_t>(ty) * tx_n + static_cast<std::size_t>(tx)];
+      run = v == 0 ? 0 : std::min(run + 1, kNone);
+      v = std::min(v, run);
+    }
+  }
+  // Tiles a and b tiles apart have cells max(a - 1, 0) and max(b - 1, 0) tile widths apart at
+  // least; a tile is active when that gap to some seed tile is within reach.
+  const double tile_m = kTile * g.resolution;
+  const double reach_tiles = reach / tile_m;
+  const double reach2 = reach_tiles * reach_tiles;
+  const int span = static_cast<int>(std::ceil(reach_tiles)) + 1;
+  auto gap = [](std::int32_t k) { return static_cast<double>(std::max(k - 1, 0)); };
+  for (int ty = 0; ty < tiles_y_; ++ty) {
+    for (int tx = 0; tx < tiles_x_; ++tx) {
+      bool on = false;
+      for (int c = std::max(tx - span, 0); c <= std::min(tx + span, tiles_x_ - 1) && !on; ++c) {
+        const std::int32_t rows = seed_row_gap_[static_cast<std::size_t>(ty) * tx_n + static_cast<std::size_t>(c)];
+        if (rows >= kNone) continue;
+        const double gx = gap(std::abs(c - tx)), gy = gap(rows);
+        on = gx * gx + gy * gy <= reach2;
+      }
+      active_[static_cast<std::size_t>(ty) * tx_n + static_cast<std::size_t>(tx)] = on ? 1 : 0;
+    }
+  }
+}
+
 void propagate_features(const GridFrame& g, const LocalFeature* features, std::vector<std::int32_t>& nearest_v,
-                        std::vector<float>& dist2_v) {
+                        std::vector<float>& dist2_v, const ActiveTiles* tiles) {
   const int nx = g.nx, ny = g.ny;
   const std::size_t row = static_cast<std::size_t>(nx);
   std::int32_t* nearest = nearest_v.data();
   float* dist2 = dist2_v.data();
   const float h = static_cast<float>(g.resolution);
+  // Cells outside the spans hold no feature, so the spans need no special borders: a neighbour
+  // there offers nothing.
+  auto spans = [&](int iy, auto&& f) {
+    if (tiles == nullptr) f(0, nx);
+    else tiles->for_each_span(nx, iy, f);
+  };
   // Forward: rows bottom to top; each cell looks at its left, lower-left, lower and lower-right
   // neighbours, then the row is swept back looking right.
   for (int iy = 0; iy < ny; ++iy) {
     const float cy = (static_cast<float>(iy) + 0.5f) * h;
     const std::size_t base = static_cast<std::size_t>(iy) * row;
-    for (int ix = 0; ix < nx; ++ix) {
-      const std::size_t c = base + static_cast<std::size_t>(ix);
-      const float cx = (static_cast<float>(ix) + 0.5f) * h;
-      if (ix > 0) relax(c, c - 1, cx, cy, features, nearest, dist2);
-      if (iy > 0) {
-        if (ix > 0) relax(c, c - row - 1, cx, cy, features, nearest, dist2);
-        relax(c, c - row, cx, cy, features, nearest, dist2);
-        if (ix + 1 < nx) relax(c, c - row + 1, cx, cy, features, nearest, dist2);
+    spans(iy, [&](int first, int end) {
+      for (int ix = first; ix < end; ++ix) {
+        const std::size_t c = base + static_cast<std::size_t>(ix);
+        const float cx = (static_cast<float>(ix) + 0.5f) * h;
+        if (ix > first) relax(c, c - 1, cx, cy, features, nearest, dist2);
+        if (iy > 0) {
+          if (ix > 0) relax(c, c - row - 1, cx, cy, features, nearest, dist2);
+          relax(c, c - row, cx, cy, features, nearest, dist2);
+          if (ix + 1 < nx) relax(c, c - row + 1, cx, cy, features, nearest, dist2);
+        }
       }
-    }
-    for (int ix = nx - 2; ix >= 0; --ix) {
-      const std::size_t c = base + static_cast<std::size_t>(ix);
-      relax(c, c + 1, (static_cast<float>(ix) + 0.5f) * h, cy, features, nearest, dist2);
-    }
+      for (int ix = end - 2; ix >= first; --ix) {
+        const std::size_t c = base + static_cast<std::size_t>(ix);
+        relax(c, c + 1, (static_cast<float>(ix) + 0.5f) * h, cy, features, nearest, dist2);
+      }
+    });
   }
   // Backward: rows top to bottom, mirrored.
   for (int iy = ny - 1; iy >= 0; --iy) {
     const float cy = (static_cast<float>(iy) + 0.5f) * h;
     const std::size_t base = static_cast<std::size_t>(iy) * row;
-    for (int ix = nx - 1; ix >= 0; --ix) {
-      const std::size_t c = base + static_cast<std::size_t>(ix);
-      const float cx = (static_cast<float>(ix) + 0.5f) * h;
-      if (ix + 1 < nx) relax(c, c + 1, cx, cy, features, nearest, dist2);
-      if (iy + 1 < ny) {
-        if (ix + 1 < nx) relax(c, c + row + 1, cx, cy, features, nearest, dist2);
-        relax(c, c + row, cx, cy, features, nearest, dist2);
-        if (ix > 0) relax(c, c + row - 1, cx, cy, features, nearest, dist2);
+    spans(iy, [&](int first, int end) {
+      for (int ix = end - 1; ix >= first; --ix) {
+        const std::size_t c = base + static_cast<std::size_t>(ix);
+        const float cx = (static_cast<float>(ix) + 0.5f) * h;
+        if (ix + 1 < end) relax(c, c + 1, cx, cy, features, nearest, dist2);
+        if (iy + 1 < ny) {
+          if (ix + 1 < nx) relax(c, c + row + 1, cx, cy, features, nearest, dist2);
+          relax(c, c + row, cx, cy, features, nearest, dist2);
+          if (ix > 0) relax(c, c + row - 1, cx, cy, features, nearest, dist2);
+        }
       }
-    }
-    for (int ix = 1; ix < nx; ++ix) {
-      const std::size_t c = base + static_cast<std::size_t>(ix);
-      relax(c, c - 1, (static_cast<float>(ix) + 0.5f) * h, cy, features, nearest, dist2);
-    }
+      for (int ix = first + 1; ix < end; ++ix) {
+        const std::size_t c = base + static_cast<std::size_t>(ix);
+        relax(c, c - 1, (static_cast<float>(ix) + 0.5f) * h, cy, features, nearest, dist2);
+      }
+    });
   }
 }
 

@@ -2,6 +2,7 @@
 // every cell learns which obstacle point is nearest to its centre (a Euclidean feature transform).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -52,11 +53,51 @@ bool seed_feature(const GridFrame& g, int ix, int iy, Vec2 p, std::int32_t index
 void seed_feature_block(const GridFrame& g, int ix, int iy, Vec2 p, std::int32_t index, int radius,
                         std::vector<std::int32_t>& nearest, std::vector<float>& dist2);
 
+/// The tiles (kTile x kTile cells) that lie within some reach of a feature: the propagation
+/// leaves the others alone, since no cell there needs a feature (its distance is capped anyway).
+/// In an obstacle field seen by a laser, most of a window several metres wide is far from every
+/// return, behind walls or in open space.
+class ActiveTiles {
+ public:
+  static constexpr int kTile = 8;
+  /// Sizes the tile grid for g (allocates; call once per grid size).
+  void resize(const GridFrame& g);
+  /// Marks the tiles whose cells may lie within `reach` (m) of one of the n features (grid-local
+  /// coordinates; features outside the grid count from the border cell nearest to them). A tile
+  /// is kept when the distance from its rectangle to the feature's tile is at most `reach`.
+  /// Allocation-free.
+  void mark(const GridFrame& g, const LocalFeature* features, std::size_t n, double reach);
+  /// Marks every tile (no skipping).
+  void mark_all();
+  bool active(int tx, int ty) const { return active_[static_cast<std::size_t>(ty) * static_cast<std::size_t>(tiles_x_) + static_cast<std::size_t>(tx)] != 0; }
+  int tiles_x() const { return tiles_x_; }
+  int tiles_y() const { return tiles_y_; }
+  /// The cell spans [first, last) of row iy that lie in active tiles, in ascending order.
+  template <class F>
+  void for_each_span(int nx, int iy, F&& f) const {
+    const int ty = iy / kTile;
+    int tx = 0;
+    while (tx < tiles_x_) {
+      while (tx < tiles_x_ && !active(tx, ty)) ++tx;
+      if (tx == tiles_x_) break;
+      const int begin = tx;
+      while (tx < tiles_x_ && active(tx, ty)) ++tx;
+      f(begin * kTile, std::min(tx * kTile, nx));
+    }
+  }
+
+ private:
+  int tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<std::uint8_t> active_;
+  std::vector<std::int32_t> seed_row_gap_;  // per tile: vertical gap (tiles) to the nearest seed tile in its column
+};
+
 /// Two raster passes (forward, then backward, each with a return sweep along the row: the 8SSEDT
 /// mask) that hand each cell its neighbours' features when they are nearer to its centre, with the
 /// real feature coordinates. Exact for isolated features; elsewhere the rare misses of 8SSEDT
-/// cost well under a cell. O(cells), allocation-free.
+/// cost well under a cell. O(cells), allocation-free. With `tiles`, only cells of active tiles
+/// are visited (the others keep what they hold, normally nothing).
 void propagate_features(const GridFrame& g, const LocalFeature* features, std::vector<std::int32_t>& nearest,
-                        std::vector<float>& dist2);
+                        std::vector<float>& dist2, const ActiveTiles* tiles = nullptr);
 
 }  // namespace ddpnav::detail

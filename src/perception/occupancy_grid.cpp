@@ -1,13 +1,26 @@
 #include "perception/occupancy_grid.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 
 #include "perception/scan_processing.hpp"
 
 namespace ddpnav {
+namespace {
+
+// Every grid takes its occupancy stamps from one counter, so that a stamp names one state of one
+// grid (copies share the state they copied, and so may share its stamp).
+std::atomic<std::uint64_t> g_next_stamp{1};
+
+// Flipped cells kept per scan: a 720-beam scan flips a few dozen once the map has settled, a few
+// hundred on its first look at a dense obstacle field.
+constexpr std::size_t kChangedCapacity = 4096;
+
+}  // namespace
 
 OccupancyGridConfig OccupancyGridConfig::from_config(const ConfigNode& section) {
   OccupancyGridConfig c;
@@ -37,26 +50,69 @@ OccupancyGrid::OccupancyGrid(const OccupancyGridConfig& config) : config_(config
   if (static_cast<double>(nx_) * ny_ > 64e6) throw std::invalid_argument("OccupancyGrid: grid too large");
   const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   log_odds_.assign(cells, 0.0f);
-  hit_stamp_.assign(cells, 0);
-  miss_stamp_.assign(cells, 0);
+  visit_.assign(cells, 0);
   beam_cells_.reserve(2048);
+  changed_.reserve(kChangedCapacity);
+  // The largest float not above the threshold: for the float cells, log_odds > threshold_ then
+  // says exactly what log_odds > occupied_threshold says in double.
+  threshold_ = static_cast<float>(config.occupied_threshold);
+  if (static_cast<double>(threshold_) > config.occupied_threshold)
+    threshold_ = std::nextafter(threshold_, -std::numeric_limits<float>::infinity());
+  new_stamp();
+}
+
+void OccupancyGrid::new_stamp() { occupancy_stamp_ = g_next_stamp.fetch_add(1, std::memory_order_relaxed); }
+
+void OccupancyGrid::note_flip(std::size_t cell) {
+  if (changed_.size() < changed_.capacity()) changed_.push_back(static_cast<std::int32_t>(cell));
+  else changed_overflow_ = true;
+}
+
+void OccupancyGrid::grow_bounds(std::size_t cell) {
+  const int x = static_cast<int>(cell % static_cast<std::size_t>(nx_)), y = static_cast<int>(cell / static_cast<std::size_t>(nx_));
+  if (bound_x1_ < bound_x0_) {
+    bound_x0_ = bound_x1_ = x;
+    bound_y0_ = bound_y1_ = y;
+    return;
+  }
+  bound_x0_ = std::min(bound_x0_, x);
+  bound_x1_ = std::max(bound_x1_, x);
+  bound_y0_ = std::min(bound_y0_, y);
+  bound_y1_ = std::max(bound_y1_, y);
+}
+
+bool OccupancyGrid::occupied_bounds(int& x0, int& y0, int& x1, int& y1) const {
+  if (bound_x1_ < bound_x0_) return false;
+  x0 = bound_x0_;
+  y0 = bound_y0_;
+  x1 = bound_x1_;
+  y1 = bound_y1_;
+  return true;
+}
+
+void OccupancyGrid::set_log_odds(int ix, int iy, float value) {
+  const std::size_t c = index(ix, iy);
+  log_odds_[c] = value;
+  if (value > threshold_) grow_bounds(c);
+  ++revision_;
+  new_stamp();
 }
 
 void OccupancyGrid::clear() {
   std::fill(log_odds_.begin(), log_odds_.end(), 0.0f);
-  std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
-  std::fill(miss_stamp_.begin(), miss_stamp_.end(), 0u);
+  std::fill(visit_.begin(), visit_.end(), 0u);
   scan_id_ = 0;
   ++revision_;
+  changed_.clear();
+  changed_overflow_ = false;
+  bound_x0_ = bound_y0_ = 0;
+  bound_x1_ = bound_y1_ = -1;
+  new_stamp();
 }
 
 void OccupancyGrid::recenter(Vec2 center) {
   config_.origin = {center.x - 0.5 * nx_ * config_.resolution, center.y - 0.5 * ny_ * config_.resolution};
   clear();
-}
-
-bool OccupancyGrid::occupied(int ix, int iy) const {
-  return in_bounds(ix, iy) && log_odds_[index(ix, iy)] > config_.occupied_threshold;
 }
 
 bool OccupancyGrid::to_cell(Vec2 p, int& ix, int& iy) const {
@@ -73,25 +129,44 @@ Vec2 OccupancyGrid::cell_center(int ix, int iy) const {
 }
 
 void OccupancyGrid::trace_ray(int x0, int y0, int x1, int y1, bool skip_last) {
-  // Bresenham over cells; cells outside the grid are stepped over, not stopped at, so a laser
-  // that has left the grid still clears where its rays come back in.
+  // Bresenham over cells (8-connected: max(|dx|, |dy|) + 1 of them); cells outside the grid are
+  // stepped over, not stopped at, so a laser that has left the grid still clears where its rays
+  // come back in.
   const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
   const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
-  int err = dx + dy;
-  int x = x0, y = y0;
   const float miss = static_cast<float>(config_.miss_log_odds);
   const float lo = static_cast<float>(config_.min_log_odds);
-  while (true) {
-    const bool last = x == x1 && y == y1;
-    if (last && skip_last) break;
-    if (in_bounds(x, y)) {
-      const std::size_t c = index(x, y);
-      if (hit_stamp_[c] != scan_id_ && miss_stamp_[c] != scan_id_) {
-        miss_stamp_[c] = scan_id_;
-        log_odds_[c] = std::max(lo, log_odds_[c] + miss);
+  const std::uint32_t untouched_below = hit_mark(), done = done_mark();
+  const int cells = std::max(dx, -dy) + (skip_last ? 0 : 1);
+  auto miss_cell = [&](std::size_t c) {
+    if (visit_[c] >= untouched_below) return;  // hit by this scan, or already missed
+    visit_[c] = done;
+    const float before = log_odds_[c];
+    log_odds_[c] = std::max(lo, before + miss);
+    if (before > threshold_ && !(log_odds_[c] > threshold_)) note_flip(c);
+  };
+  int err = dx + dy;
+  if (in_bounds(x0, y0) && in_bounds(x1, y1)) {
+    // The whole line lies in the (convex) grid: no bounds checks, the index moves by strides.
+    const std::ptrdiff_t stride_x = sx, stride_y = static_cast<std::ptrdiff_t>(sy) * nx_;
+    std::ptrdiff_t c = static_cast<std::ptrdiff_t>(index(x0, y0));
+    for (int i = 0; i < cells; ++i) {
+      miss_cell(static_cast<std::size_t>(c));
+      const int e2 = 2 * err;
+      if (e2 >= dy) {
+        err += dy;
+        c += stride_x;
+      }
+      if (e2 <= dx) {
+        err += dx;
+        c += stride_y;
       }
     }
-    if (last) break;
+    return;
+  }
+  int x = x0, y = y0;
+  for (int i = 0; i < cells; ++i) {
+    if (in_bounds(x, y)) miss_cell(index(x, y));
     const int e2 = 2 * err;
     if (e2 >= dy) {
       err += dy;
@@ -106,9 +181,8 @@ void OccupancyGrid::trace_ray(int x0, int y0, int x1, int y1, bool skip_last) {
 
 void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose) {
   validate_scan_fields(scan);
-  if (++scan_id_ == 0) {  // wrapped: stale stamps could collide with new ids
-    std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0u);
-    std::fill(miss_stamp_.begin(), miss_stamp_.end(), 0u);
+  if (++scan_id_ >= (1u << 31)) {  // the marks would wrap and collide with stale ones
+    std::fill(visit_.begin(), visit_.end(), 0u);
     scan_id_ = 1;
   }
   const Pose2 laser = base_pose.compose(scan.mount);
@@ -118,6 +192,8 @@ void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose
   if (!(std::abs(laser.x - config_.origin.x) < far && std::abs(laser.y - config_.origin.y) < far && std::isfinite(laser.yaw)))
     return;
   ++revision_;
+  changed_.clear();
+  changed_overflow_ = false;
   const double inv = 1.0 / config_.resolution;
   auto cell_of = [&](double x, double y, int& ix, int& iy) {
     ix = static_cast<int>(std::floor((x - config_.origin.x) * inv));
@@ -158,18 +234,31 @@ void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose
   }
   // Hits first, so that this scan's own rays cannot clear a cell it also saw as an obstacle.
   for (const BeamCell& b : beam_cells_)
-    if (b.kind == 2 && in_bounds(b.x, b.y)) hit_stamp_[index(b.x, b.y)] = scan_id_;
-  for (const BeamCell& b : beam_cells_)
-    if (b.kind != 0) trace_ray(lx, ly, b.x, b.y, b.kind == 2);
+    if (b.kind == 2 && in_bounds(b.x, b.y)) visit_[index(b.x, b.y)] = hit_mark();
+  // Neighbouring beams often end in the same cell (0.375 degrees apart is 5 cm at 8 m): the same
+  // line again would find every cell already missed.
+  const BeamCell* previous = nullptr;
+  for (const BeamCell& b : beam_cells_) {
+    if (b.kind == 0) continue;
+    if (previous == nullptr || b.x != previous->x || b.y != previous->y || b.kind != previous->kind)
+      trace_ray(lx, ly, b.x, b.y, b.kind == 2);
+    previous = &b;
+  }
   const float hit_lo = static_cast<float>(config_.hit_log_odds);
   const float hi = static_cast<float>(config_.max_log_odds);
   for (const BeamCell& b : beam_cells_) {
     if (b.kind != 2 || !in_bounds(b.x, b.y)) continue;
     const std::size_t c = index(b.x, b.y);
-    if (hit_stamp_[c] != scan_id_) continue;  // already applied for this scan
-    hit_stamp_[c] = 0;
-    log_odds_[c] = std::min(hi, log_odds_[c] + hit_lo);
+    if (visit_[c] != hit_mark()) continue;  // already applied for this scan
+    visit_[c] = done_mark();
+    const float before = log_odds_[c];
+    log_odds_[c] = std::min(hi, before + hit_lo);
+    if (!(before > threshold_) && log_odds_[c] > threshold_) {
+      note_flip(c);
+      grow_bounds(c);
+    }
   }
+  if (!changed_.empty() || changed_overflow_) new_stamp();
 }
 
 }  // namespace ddpnav

@@ -45,26 +45,45 @@ class OccupancyGrid {
   double resolution() const { return config_.resolution; }
   Vec2 origin() const { return config_.origin; }
   bool in_bounds(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < nx_ && iy < ny_; }
-  bool occupied(int ix, int iy) const;
+  bool occupied(int ix, int iy) const { return in_bounds(ix, iy) && log_odds_[index(ix, iy)] > threshold_; }
+  /// occupied() by row-major cell index (iy * width_cells() + ix), which must be in the grid.
+  bool occupied_cell(std::size_t cell) const { return log_odds_[cell] > threshold_; }
   /// Cell index of a point; false if outside the grid.
   bool to_cell(Vec2 p, int& ix, int& iy) const;
   Vec2 cell_center(int ix, int iy) const;
   const OccupancyGridConfig& config() const { return config_; }
   float log_odds(int ix, int iy) const { return log_odds_[index(ix, iy)]; }
   /// Sets a cell's log-odds directly (tests, and maps loaded from elsewhere).
-  void set_log_odds(int ix, int iy, float value) { log_odds_[index(ix, iy)] = value; }
+  void set_log_odds(int ix, int iy, float value);
   /// Incremented by every change of the cells, so that users can tell when to recompute.
   std::uint64_t revision() const { return revision_; }
+  /// Changes whenever occupied() may have changed for some cell (or the grid moved), and never
+  /// repeats across grids in the process: equal stamps mean equal obstacles, so a planner may keep
+  /// what it derived from them. Log-odds changes that flip no cell keep the stamp.
+  std::uint64_t occupancy_stamp() const { return occupancy_stamp_; }
+  /// Cells (row-major index) whose occupied() state flipped in the last integrate_scan(), either
+  /// way. Bounded: when more flipped than were kept, changed_cells_overflowed() is true.
+  const std::vector<std::int32_t>& changed_cells() const { return changed_; }
+  bool changed_cells_overflowed() const { return changed_overflow_; }
+  /// The smallest cell box holding every cell occupied since the last clear() (a superset of the
+  /// cells occupied now); false when there has been none. Obstacle-distance work can stop there.
+  bool occupied_bounds(int& x0, int& y0, int& x1, int& y1) const;
 
  private:
   std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix); }
   void trace_ray(int x0, int y0, int x1, int y1, bool skip_last);
+  void note_flip(std::size_t cell);
+  void grow_bounds(std::size_t cell);
+  void new_stamp();
 
   OccupancyGridConfig config_;
   int nx_ = 0, ny_ = 0;
   std::vector<float> log_odds_;
-  std::vector<std::uint32_t> hit_stamp_;   // scan id of the last hit on each cell (0 = applied)
-  std::vector<std::uint32_t> miss_stamp_;  // scan id of the last miss on each cell
+  // Per cell, what the current scan did to it: hit_mark() = a hit beam ends there (not applied
+  // yet), done_mark() = updated (missed, or hit applied); anything smaller = untouched so far.
+  std::vector<std::uint32_t> visit_;
+  std::uint32_t hit_mark() const { return 2 * scan_id_; }
+  std::uint32_t done_mark() const { return 2 * scan_id_ + 1; }
   struct BeamCell {
     int x = 0, y = 0;
     int kind = 0;
@@ -72,6 +91,11 @@ class OccupancyGrid {
   std::vector<BeamCell> beam_cells_;
   std::uint32_t scan_id_ = 0;
   std::uint64_t revision_ = 0;
+  float threshold_ = 0.0f;  // config_.occupied_threshold as the cells store it
+  std::uint64_t occupancy_stamp_ = 0;
+  std::vector<std::int32_t> changed_;  // capacity fixed at construction: filling it never allocates
+  bool changed_overflow_ = false;
+  int bound_x0_ = 0, bound_y0_ = 0, bound_x1_ = -1, bound_y1_ = -1;  // empty when x1 < x0
 };
 
 }  // namespace ddpnav

@@ -60,7 +60,9 @@ class SeekPlanner final : public Planner {
 
 TEST(NavigatorAllocation, NoHeapAllocationAfterWarmUp) {
   const ConfigNode yaml = ConfigNode::load_file(std::string(DDPNAV_SOURCE_DIR) + "/config/navigation.yaml");
-  Navigator nav(std::make_unique<SeekPlanner>(), RobotSpec{}, NavigatorConfig::from_config(yaml), yaml, 1.5);
+  NavigatorConfig config = NavigatorConfig::from_config(yaml);
+  config.costmap = CostmapPolicy::always;  // the seek planner reads it, so every product is built
+  Navigator nav(std::make_unique<SeekPlanner>(), RobotSpec{}, config, yaml, 1.5);
   const auto cylinders = testing::load_barn_cylinders(0);
   ASSERT_FALSE(cylinders.empty());
   LaserScan scan = testing::make_jackal_scan();

@@ -82,7 +82,13 @@ TEST(NavigatorConfig, ShippedFileIsReadCompletely) {
   Navigator nav(std::make_unique<SeekPlanner>(1.0), RobotSpec{}, c, yaml, 1.5);
   EXPECT_TRUE(yaml.unused_keys().empty()) << yaml.unused_keys().front();
   EXPECT_EQ(nav.occupancy_grid().width_cells(), 240);
-  EXPECT_EQ(nav.distance_field().cells_per_side(), 240);
+  // The field covers the rollout reach, 2.1 s x 1.5 m/s + 0.5 m = 3.65 m: 146 cells of 0.05 m a
+  // side (not the 240 of its configured 6 m upper bound).
+  EXPECT_EQ(c.replan_every_cycles, 10);
+  EXPECT_DOUBLE_EQ(c.local_reach_time, 2.1);
+  EXPECT_DOUBLE_EQ(c.local_reach_margin, 0.5);
+  EXPECT_EQ(nav.distance_field().cells_per_side(), 146);
+  EXPECT_FALSE(nav.builds_costmap());  // a seek planner: no costmap
 }
 
 TEST(NavigatorConfig, BadValueNamesTheKey) {
