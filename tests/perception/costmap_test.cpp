@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
 
 namespace ddpnav {
 namespace {
@@ -65,6 +69,57 @@ TEST(RollingCostmap, BadConfig) {
                    "resolution: 0.05\nhalf_extent: 5\ninscribed_radius: 0.3\ninflation_radius: 0.2\ncost_scaling: 10\n",
                    "navigation.yaml")),
                ConfigError);
+}
+
+}  // namespace
+}  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// Every cell against costmap_2d's rule applied to the brute-force nearest point. The propagation
+// (which skips tiles beyond the inflation radius) finds each cell's nearest point or one a few mm
+// farther: the collision classes (lethal, inscribed) agree except within a hair of the inscribed
+// radius, and inflation costs by a few units.
+TEST(RollingCostmap, EveryCellFollowsTheInflationRule) {
+  CostmapConfig c{0.05, 3.0, 0.22, 0.55, 10.0};
+  RollingCostmap map(c);
+  std::vector<Vec2> pts;
+  for (int k = 0; k < 24; ++k) {
+    const double a = k * 3.14159265358979 / 12.0;
+    pts.push_back({1.0 + 0.075 * std::cos(a), 0.3 + 0.075 * std::sin(a)});
+    pts.push_back({-1.7 + 0.075 * std::cos(a), -1.1 + 0.075 * std::sin(a)});
+  }
+  map.update(pts, {0.0, 0.0});
+  int mismatches = 0, inflated = 0, worst = 0;
+  for (int iy = 0; iy < map.cells_per_side(); ++iy) {
+    for (int ix = 0; ix < map.cells_per_side(); ++ix) {
+      const Vec2 q{map.origin().x + (ix + 0.5) * c.resolution, map.origin().y + (iy + 0.5) * c.resolution};
+      double d = 1e9;
+      bool holds_point = false;
+      for (const Vec2& p : pts) {
+        d = std::min(d, distance(p, q));
+        holds_point |= std::floor((p.x - map.origin().x) / c.resolution) == ix && std::floor((p.y - map.origin().y) / c.resolution) == iy;
+      }
+      const std::uint8_t want = holds_point ? RollingCostmap::kLethal
+                                : d <= c.inscribed_radius ? RollingCostmap::kInscribed
+                                : d < c.inflation_radius ? static_cast<std::uint8_t>(252.0 * std::exp(-10.0 * (d - 0.22)))
+                                                         : RollingCostmap::kFree;
+      const std::uint8_t got = map.cell(ix, iy);
+      inflated += want != RollingCostmap::kFree;
+      if (std::abs(d - c.inscribed_radius) > 0.005) {
+        EXPECT_EQ(got >= RollingCostmap::kInscribed, want >= RollingCostmap::kInscribed) << ix << " " << iy;
+      }
+      if (got != want) {
+        ++mismatches;
+        worst = std::max(worst, std::abs(got - want));
+      }
+    }
+  }
+  std::printf("costmap vs brute force: %d of %d inflated cells differ, by at most %d\n", mismatches, inflated, worst);
+  EXPECT_GT(inflated, 500);
+  EXPECT_LT(mismatches, inflated / 5);
+  EXPECT_LE(worst, 5);
 }
 
 }  // namespace

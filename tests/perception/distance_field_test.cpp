@@ -169,3 +169,49 @@ TEST(DistanceField, CylinderSurfacesNearObstaclesAreAccurate) {
 
 }  // namespace
 }  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// The propagation skips tiles farther than max_distance from every point; within the cap that
+// must change nothing: the same clearance as a field whose cap reaches everywhere.
+TEST(DistanceField, SkippingFarTilesLosesNothingWithinTheCap) {
+  std::vector<Vec2> pts;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int c = 0; c < 25; ++c) {  // a cluster of cylinders on one side of the window, a wall far off
+    const Vec2 centre{2.0 + u(rng), u(rng)};
+    for (int k = 0; k < 12; ++k) {
+      const double a = k * std::numbers::pi / 6.0;
+      pts.push_back({centre.x + 0.075 * std::cos(a), centre.y + 0.075 * std::sin(a)});
+    }
+  }
+  for (int i = 0; i < 80; ++i) pts.push_back({-4.0, -2.0 + 0.05 * i});
+  for (const double cap : {0.3, 1.0, 2.0}) {
+    DistanceFieldConfig near_config;
+    near_config.half_extent = 4.7;
+    near_config.max_distance = cap;
+    DistanceFieldConfig everywhere = near_config;
+    everywhere.max_distance = 30.0;
+    DistanceField capped(near_config), full(everywhere);
+    capped.build(pts, {0.0, 0.0});
+    full.build(pts, {0.0, 0.0});
+    const Vec2 o = capped.origin();
+    int within = 0;
+    for (int iy = 0; iy < capped.cells_per_side(); ++iy) {
+      for (int ix = 0; ix < capped.cells_per_side(); ++ix) {
+        for (const Vec2 offset : {Vec2{0.5, 0.5}, Vec2{0.1, 0.9}}) {
+          const Vec2 q{o.x + (ix + offset.x) * 0.05, o.y + (iy + offset.y) * 0.05};
+          const double want = std::min(full.clearance(q), cap);
+          ASSERT_EQ(capped.clearance(q), want) << "cap " << cap << " at " << q.x << " " << q.y;
+          ASSERT_EQ(capped.clearance_refined(q), std::min(full.clearance_refined(q), cap));
+          within += want < cap;
+        }
+      }
+    }
+    EXPECT_GT(within, 1000) << "cap " << cap;
+  }
+}
+
+}  // namespace
+}  // namespace ddpnav
