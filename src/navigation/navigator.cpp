@@ -218,8 +218,14 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   int ix, iy;
   if (!m.grid_placed || !m.grid.to_cell(position, ix, iy)) {
     // The map is laid around start and goal; if the robot ever leaves it, it is laid again around
-    // where the robot is now (losing the old map beats planning on no map).
-    m.grid.recenter((position + m.goal) * 0.5);
+    // where the robot is now (losing the old map beats planning on no map). A goal farther than
+    // the map reaches pulls the centre only so far that the robot keeps a metre inside.
+    Vec2 centre = (position + m.goal) * 0.5;
+    const double hx = std::max(0.5 * m.grid.width_cells() * m.grid.resolution() - 1.0, 0.0);
+    const double hy = std::max(0.5 * m.grid.height_cells() * m.grid.resolution() - 1.0, 0.0);
+    centre.x = std::clamp(centre.x, position.x - hx, position.x + hx);
+    centre.y = std::clamp(centre.y, position.y - hy, position.y + hy);
+    m.grid.recenter(centre);
     m.grid_placed = true;
     m.path.clear();
   }

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <vector>
 
 namespace ddpnav {
 namespace {
@@ -134,6 +136,64 @@ TEST(GlobalPlanner, ExpansionBoundStopsTheSearch) {
   EXPECT_TRUE(r.partial);
   EXPECT_GE(path.size(), 2u);  // heads toward the goal
   EXPECT_LT(distance(path.back(), {5.0, 5.0}), distance({-5.0, -5.0}, {5.0, 5.0}));
+}
+
+TEST(GlobalPlanner, CachedCostsFollowEveryMapChange) {
+  OccupancyGrid grid(grid_config());
+  GlobalPlanner planner;
+  std::vector<Vec2> path;
+  const Vec2 start{-3.0, 0.05}, goal{3.0, 0.05};
+  planner.plan(grid, start, goal, path);
+  EXPECT_NEAR(path_length(path), 6.0, 0.05);  // straight
+  // A wall across the way, drawn cell by cell between two plans: the next plan must see it.
+  for (int j = 0; j < 40; ++j) mark(grid, {0.05, -1.95 + 0.1 * j});
+  planner.plan(grid, start, goal, path);
+  for (const Vec2& p : path) EXPECT_GE(clearance_to_occupied(grid, p), 0.22 - 1e-9);
+  EXPECT_GT(path_length(path), 7.0);
+  // Cleared again: straight again (the obstacle window shrinks back).
+  grid.clear();
+  planner.plan(grid, start, goal, path);
+  EXPECT_NEAR(path_length(path), 6.0, 0.05);
+  EXPECT_EQ(planner.obstacle_distance_squared()[0], 1e20f);
+}
+
+TEST(GlobalPlanner, ReusedPlannerAgreesWithAFreshOneAndDistancesAreExactWithinReach) {
+  OccupancyGrid grid(grid_config());
+  GlobalPlanner reused;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-5.5, 5.5);
+  std::vector<Vec2> a, b;
+  for (int round = 0; round < 6; ++round) {
+    for (int k = 0; k < 12; ++k) mark(grid, {u(rng) * 0.6, u(rng)});  // obstacles pile up in the middle
+    const Vec2 start{-5.0, u(rng)}, goal{5.0, u(rng)};
+    GlobalPlanner fresh;
+    const auto ra = reused.plan(grid, start, goal, a);
+    const auto rb = fresh.plan(grid, start, goal, b);
+    EXPECT_EQ(a, b) << "round " << round;
+    EXPECT_EQ(ra.expansions, rb.expansions);
+    reused.plan(grid, start, goal, a);  // unchanged map: the cached costs give the same path
+    EXPECT_EQ(a, b);
+  }
+  // Squared distances in cells, exact up to inflation + cost range (1.22 m = 12.2 cells).
+  const auto& d2 = reused.obstacle_distance_squared();
+  const double h = grid.resolution();
+  for (int y = 0; y < grid.height_cells(); y += 3) {
+    for (int x = 0; x < grid.width_cells(); x += 3) {
+      const double truth = clearance_to_occupied(grid, grid.cell_center(x, y)) / h;
+      const float got = d2[static_cast<std::size_t>(y * grid.width_cells() + x)];
+      if (truth <= 12.3) EXPECT_NEAR(got, truth * truth, 1e-3) << x << " " << y;
+      else EXPECT_GE(got, 12.2f * 12.2f);
+    }
+  }
+}
+
+TEST(DistanceToPath, NearestPointOfThePolyline) {
+  const std::vector<Vec2> path{{0.0, 0.0}, {2.0, 0.0}, {2.0, 3.0}};
+  EXPECT_NEAR(distance_to_path(path, {1.0, 0.5}), 0.5, 1e-12);
+  EXPECT_NEAR(distance_to_path(path, {2.4, 1.0}), 0.4, 1e-12);
+  EXPECT_NEAR(distance_to_path(path, {-3.0, 4.0}), 5.0, 1e-12);
+  EXPECT_NEAR(distance_to_path({{1.0, 1.0}}, {4.0, 5.0}), 5.0, 1e-12);
+  EXPECT_TRUE(std::isinf(distance_to_path({}, {0.0, 0.0})));
 }
 
 TEST(PointAheadOnPath, ArcLengthFromTheNearestPoint) {

@@ -225,5 +225,190 @@ TEST(Navigator, BarnMapPathKeepsClearOfTheCylinders) {
   EXPECT_LT(path_length(path), 14.0);  // start -> goal is 10 m; the field forces modest detours
 }
 
+TEST(Navigator, ReplansWhenANewObstacleBlocksThePathAndNotForOnesBeside) {
+  Navigator nav = make_navigator(std::make_unique<SeekPlanner>(0.5), 1.0, 10);
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  nav.reset({8.0, 0.0});
+  std::vector<Circle> world;
+  testing::render_scan(world, odom.pose, scan);
+  nav.compute_command(scan, odom);
+  EXPECT_EQ(nav.last_cycle().replan_reason, ReplanReason::no_path);
+  EXPECT_STREQ(to_string(nav.last_cycle().replan_reason), "no_path");
+  nav.compute_command(scan, odom);
+  EXPECT_FALSE(nav.last_cycle().replanned);
+  // A cylinder 1.5 m to the side of the straight path: the map changes, the path does not need to.
+  // (Cells the rays cleared before take two hits to turn occupied: give it a few cycles.)
+  world.push_back({{4.0, 1.5}, 0.075});
+  testing::render_scan(world, odom.pose, scan);
+  for (int i = 0; i < 3; ++i) {
+    nav.compute_command(scan, odom);
+    EXPECT_FALSE(nav.last_cycle().replanned) << i;
+  }
+  // One on the path: replanned as soon as it shows on the map, around it.
+  world.push_back({{4.0, 0.0}, 0.075});
+  testing::render_scan(world, odom.pose, scan);
+  int cycles = 0;
+  do {
+    nav.compute_command(scan, odom);
+  } while (!nav.last_cycle().replanned && ++cycles < 3);
+  EXPECT_EQ(nav.last_cycle().replan_reason, ReplanReason::blocked);
+  double clear = 1e9;
+  for (const Vec2& p : nav.global_path()) clear = std::min(clear, distance(p, {4.0, 0.0}) - 0.075);
+  EXPECT_GT(clear, 0.22 - 0.0708);
+  // Nothing new: the period runs out 10 cycles after the last plan.
+  for (int i = 0; i < 9; ++i) {
+    nav.compute_command(scan, odom);
+    EXPECT_FALSE(nav.last_cycle().replanned) << i;
+  }
+  nav.compute_command(scan, odom);
+  EXPECT_EQ(nav.last_cycle().replan_reason, ReplanReason::periodic);
+}
+
+TEST(Navigator, ReplansWhenTheRobotLeavesThePath) {
+  Navigator nav = make_navigator(std::make_unique<SeekPlanner>(0.5), 1.0, 50);
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  nav.reset({8.0, 0.0});
+  nav.compute_command(scan, odom);
+  odom.pose.y = 0.4;  // within replan_deviation (0.5 m): keep the path
+  nav.compute_command(scan, odom);
+  EXPECT_FALSE(nav.last_cycle().replanned);
+  odom.pose.y = 0.7;
+  nav.compute_command(scan, odom);
+  EXPECT_EQ(nav.last_cycle().replan_reason, ReplanReason::deviated);
+  EXPECT_NEAR(nav.global_path().front().y, 0.7, 1e-12);  // planned from where the robot is
+}
+
+TEST(Navigator, ReplansEveryCycleWhileTheGoalIsUnreachableAndTheMapChanges) {
+  Navigator nav = make_navigator(std::make_unique<SeekPlanner>(0.0), 1.0, 50);
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  // 30 m away: beyond the 24 m map, which is laid to keep the robot a metre inside, so no path
+  // reaches the goal.
+  nav.reset({30.0, 0.0});
+  std::vector<Circle> posts;
+  for (int k = 0; k < 12; ++k) posts.push_back({{2.0 * std::cos(k * 0.5), 2.0 * std::sin(k * 0.5)}, 0.075});
+  testing::render_scan(posts, odom.pose, scan);
+  nav.compute_command(scan, odom);
+  EXPECT_NEAR(nav.occupancy_grid().origin().x, -1.0, 1e-9);
+  EXPECT_TRUE(nav.last_cycle().global_path_partial);
+  EXPECT_GT(nav.global_path().size(), 100u);  // toward the goal, to the map's edge
+  nav.compute_command(scan, odom);  // the same scan: the map has not changed
+  EXPECT_FALSE(nav.last_cycle().replanned);
+  int changes = 0;
+  for (int i = 0; i < 6; ++i) {
+    posts.push_back({{1.0 + 0.4 * i, -1.0}, 0.075});  // a new post each cycle (mapped after two hits)
+    testing::render_scan(posts, odom.pose, scan);
+    const auto stamp = nav.occupancy_grid().occupancy_stamp();
+    nav.compute_command(scan, odom);
+    const bool changed = nav.occupancy_grid().occupancy_stamp() != stamp;
+    changes += changed;
+    EXPECT_EQ(nav.last_cycle().replan_reason, changed ? ReplanReason::partial : ReplanReason::none) << i;
+  }
+  EXPECT_GE(changes, 4);
+}
+
+/// Reports the name it is given, and whether the request carried a costmap.
+class NamedPlanner final : public Planner {
+ public:
+  explicit NamedPlanner(std::string name) : name_(std::move(name)) {}
+  const std::string& name() const override { return name_; }
+  void reset() override {}
+  VelocityCommand plan(const PlanningRequest& r, PlanDiagnostics&) override {
+    had_costmap = r.costmap != nullptr;
+    return {};
+  }
+  bool had_costmap = false;
+
+ private:
+  std::string name_;
+};
+
+TEST(Navigator, BuildsTheCostmapOnlyForPlannersThatReadIt) {
+  const ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);
+  const std::vector<Circle> post{{{1.5, 0.0}, 0.075}};
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  testing::render_scan(post, odom.pose, scan);
+  struct Case {
+    const char* name;
+    CostmapPolicy policy;
+    bool built;
+  };
+  for (const Case& c : {Case{"log-mppi", CostmapPolicy::automatic, true}, Case{"log-mppi-ddp", CostmapPolicy::automatic, true},
+                        Case{"mppi-ddp", CostmapPolicy::automatic, false}, Case{"ddp", CostmapPolicy::automatic, false},
+                        Case{"dwa", CostmapPolicy::always, true}, Case{"log-mppi", CostmapPolicy::never, false}}) {
+    NavigatorConfig config = NavigatorConfig::from_config(yaml);
+    config.costmap = c.policy;
+    auto planner = std::make_unique<NamedPlanner>(c.name);
+    NamedPlanner* named = planner.get();
+    Navigator nav(std::move(planner), RobotSpec{}, config, yaml, 1.0);
+    nav.reset({5.0, 0.0});
+    nav.compute_command(scan, odom);
+    EXPECT_EQ(nav.builds_costmap(), c.built) << c.name;
+    EXPECT_EQ(named->had_costmap, c.built) << c.name;
+    if (c.built) {
+      EXPECT_TRUE(nav.costmap().in_collision({1.43, 0.0})) << c.name;
+      // Sized like the distance field: 2.1 s x 1 m/s + 0.5 m = 2.6 m, 104 cells a side.
+      EXPECT_EQ(nav.costmap().cells_per_side(), 104);
+    }
+  }
+  ConfigNode bad = ConfigNode::load_file(kNavigationYaml);
+  bad.override_value("navigator.costmap", "sometimes");
+  try {
+    NavigatorConfig::from_config(bad);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("navigator.costmap"), std::string::npos) << e.what();
+  }
+}
+
+// The distance field (and costmap) cover local_reach_time * v_max + margin around the robot and
+// answer "free" beyond: every shipped planner's rollouts, footprint included, must stay inside.
+TEST(Navigator, EveryPlannersRolloutsStayInsideTheLocalProducts) {
+  const ConfigStore store(std::string(DDPNAV_SOURCE_DIR) + "/config");
+  const ConfigNode yaml = store.get("navigation");
+  const RobotSpec robot = RobotSpec::from_config(store.get("robot"));
+  const double reach = std::hypot(robot.footprint.half_length(), robot.footprint.half_width());
+  const auto cylinders = testing::load_barn_cylinders(0);
+  for (const double speed : {1.0, 2.0}) {
+    for (const std::string& name : planner_names()) {
+      PlannerOptions options;
+      options.max_speed = speed;
+      options.robot = robot;
+      Navigator nav(make_planner(name, store, options), robot, NavigatorConfig::from_config(yaml), yaml, speed);
+      nav.capture_rollouts(true);
+      nav.reset({-2.25, 13.0});
+      LaserScan scan = testing::make_jackal_scan();
+      Odometry odom;
+      odom.pose = {-2.25, 3.0, 1.57};
+      double worst_margin = 1e9;  // the least room left between a rollout's footprint and the edge
+      std::size_t poses = 0;
+      for (int cycle = 0; cycle < 40; ++cycle) {
+        testing::render_scan(cylinders, odom.pose, scan);
+        const VelocityCommand c = nav.compute_command(scan, odom);
+        const DistanceField& field = nav.distance_field();
+        const double x0 = field.origin().x, y0 = field.origin().y;
+        const double side = field.cells_per_side() * field.config().resolution;
+        const auto* rollouts = nav.last_cycle().diagnostics.rollouts;
+        ASSERT_NE(rollouts, nullptr) << name;
+        auto check = [&](const Pose2& p) {
+          const double m = std::min({p.x - x0, x0 + side - p.x, p.y - y0, y0 + side - p.y}) - reach;
+          worst_margin = std::min(worst_margin, m);
+          ++poses;
+        };
+        for (const TrajectorySample& t : *rollouts)
+          for (const Pose2& p : t.poses) check(p);
+        for (const Pose2& p : nav.last_cycle().diagnostics.chosen) check(p);
+        drive(odom, c, 0.05);
+        odom.linear_velocity = speed;  // as if at full speed already: the farthest rollouts
+      }
+      EXPECT_GT(poses, 1000u) << name;
+      EXPECT_GE(worst_margin, 0.0) << name << " at " << speed << " m/s: a rollout left the distance field";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ddpnav
