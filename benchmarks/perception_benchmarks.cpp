@@ -3,9 +3,11 @@
 // that the benchmark needs no simulator).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -100,16 +102,25 @@ void BM_ScanToPoints(benchmark::State& state) {
 }
 BENCHMARK(BM_ScanToPoints);
 
+// Half extents in cm: 600 = the configured upper bound (240 x 240 cells); 260 / 365 / 470 = what
+// the navigator builds at 1.0 / 1.5 / 2.0 m/s (navigation.yaml local_reach_*: 104 / 146 / 188).
+void half_extents(benchmark::internal::Benchmark* b) {
+  for (int cm : {600, 260, 365, 470}) b->Arg(cm);
+}
+
 void BM_DistanceFieldBuild(benchmark::State& state) {
   const Fixture& f = fixture();
-  DistanceField field;  // 0.05 m, +-6 m: 240 x 240 cells
+  DistanceFieldConfig config;
+  config.half_extent = static_cast<double>(state.range(0)) / 100.0;
+  DistanceField field(config);
   for (auto _ : state) {
     field.build(f.points, f.pose.position());
     benchmark::ClobberMemory();
   }
   state.counters["points"] = static_cast<double>(f.points.size());
+  state.counters["cells"] = static_cast<double>(field.cells_per_side()) * field.cells_per_side();
 }
-BENCHMARK(BM_DistanceFieldBuild)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DistanceFieldBuild)->Apply(half_extents)->Unit(benchmark::kMicrosecond);
 
 void BM_ScanToDistanceField(benchmark::State& state) {
   const Fixture& f = fixture();
@@ -145,13 +156,13 @@ BENCHMARK(BM_Clearance<true>)->Name("BM_ClearanceRefined");
 
 void BM_CostmapUpdate(benchmark::State& state) {
   const Fixture& f = fixture();
-  RollingCostmap costmap(CostmapConfig{0.05, 6.0, 0.22, 0.55, 10.0});
+  RollingCostmap costmap(CostmapConfig{0.05, static_cast<double>(state.range(0)) / 100.0, 0.22, 0.55, 10.0});
   for (auto _ : state) {
     costmap.update(f.points, f.pose.position());
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_CostmapUpdate)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CostmapUpdate)->Apply(half_extents)->Unit(benchmark::kMicrosecond);
 
 OccupancyGridConfig barn_grid() {
   OccupancyGridConfig c;  // navigation.yaml: 24 x 24 m at 0.1 m, laid around start and goal
@@ -172,9 +183,7 @@ void BM_OccupancyIntegrate(benchmark::State& state) {
 }
 BENCHMARK(BM_OccupancyIntegrate)->Unit(benchmark::kMicrosecond);
 
-// A* from the start to the goal over the whole 24 x 24 m map, after the map has been built from
-// scans along the reference path (so the search meets every obstacle of the field).
-void BM_GlobalPlanBarn(benchmark::State& state) {
+OccupancyGrid barn_map_after_driving() {
   const Fixture& f = fixture();
   OccupancyGrid grid(barn_grid());
   const auto reference = barn_reference_path(0);
@@ -183,10 +192,21 @@ void BM_GlobalPlanBarn(benchmark::State& state) {
     const Pose2 p{reference[i].x, reference[i].y, std::atan2(d.y, d.x)};
     grid.integrate_scan(scan_at(f.cylinders, p), p);
   }
+  return grid;
+}
+
+// A* from the start to the goal over the whole 24 x 24 m map, after the map has been built from
+// scans along the reference path (so the search meets every obstacle of the field). Arg 1: the
+// map changes before every plan (obstacle distances and step costs recomputed, as after a scan
+// that flipped a cell); 0: the same map (the costs are reused, A* alone).
+void BM_GlobalPlanBarn(benchmark::State& state) {
+  OccupancyGrid grid = barn_map_after_driving();
   GlobalPlanner planner(GlobalPlannerConfig{0.22, 1.0, 3.0, 3.0, 0});
   std::vector<Vec2> path;
   GlobalPlanResult r;
+  const bool changing = state.range(0) != 0;
   for (auto _ : state) {
+    if (changing) grid.set_log_odds(0, 0, grid.log_odds(0, 0) > 0.0f ? -1.0f : 1.0f);  // a far corner cell
     r = planner.plan(grid, {-2.25, 3.0}, {-2.25, 13.0}, path);
     benchmark::DoNotOptimize(path.data());
   }
@@ -194,7 +214,7 @@ void BM_GlobalPlanBarn(benchmark::State& state) {
   state.counters["path_m"] = r.length;
   state.counters["reached"] = r.reached_goal ? 1 : 0;
 }
-BENCHMARK(BM_GlobalPlanBarn)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GlobalPlanBarn)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 // One navigator cycle with a planner that costs nothing: the navigation overhead a real planner's
 // time adds to (scan points, distance field, costmap, occupancy update, A*, local goal).
@@ -210,17 +230,81 @@ class NullPlanner final : public Planner {
   std::string name_ = "null";
 };
 
+// Arg: the speed setting in tenths of m/s (it sizes the distance field).
 void BM_NavigatorCycleWithoutPlanner(benchmark::State& state) {
   const Fixture& f = fixture();
   const ConfigNode yaml = ConfigNode::load_file(ConfigStore::default_directory() + "/navigation.yaml");
-  Navigator nav(std::make_unique<NullPlanner>(), RobotSpec{}, NavigatorConfig::from_config(yaml), yaml, 1.5);
+  Navigator nav(std::make_unique<NullPlanner>(), RobotSpec{}, NavigatorConfig::from_config(yaml), yaml,
+                static_cast<double>(state.range(0)) / 10.0);
   nav.reset({-2.25, 13.0});
   Odometry odom;
   odom.pose = f.pose;
   for (auto _ : state) benchmark::DoNotOptimize(nav.compute_command(f.scan, odom));
   state.counters["expansions"] = nav.last_cycle().global_expansions;
 }
-BENCHMARK(BM_NavigatorCycleWithoutPlanner)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NavigatorCycleWithoutPlanner)->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMicrosecond);
+
+// Scans along world 0's reference path, one per control period at the given speed: what the
+// navigator sees in an episode (new obstacles, a moving robot, replanning when it is due).
+struct Drive {
+  std::vector<Pose2> poses;
+  std::vector<LaserScan> scans;
+};
+
+Drive drive_along_reference(double speed) {
+  const Fixture& f = fixture();
+  const auto reference = barn_reference_path(0);
+  std::vector<Vec2> line{{-2.25, 3.0}};
+  line.insert(line.end(), reference.begin(), reference.end());
+  line.push_back({-2.25, 13.0});
+  Drive d;
+  const double step = speed * 0.05;
+  std::size_t seg = 1;
+  double seg_start = 0.0;  // arc length at line[seg - 1]
+  for (double s = 0.0;; s += step) {
+    while (seg < line.size() && s > seg_start + distance(line[seg - 1], line[seg])) {
+      seg_start += distance(line[seg - 1], line[seg]);
+      ++seg;
+    }
+    if (seg == line.size()) break;
+    const Vec2 a = line[seg - 1], b = line[seg];
+    const double len = distance(a, b);
+    const Vec2 p = len > 0.0 ? a + (b - a) * ((s - seg_start) / len) : a;
+    d.poses.push_back({p.x, p.y, std::atan2(b.y - a.y, b.x - a.x)});
+    d.scans.push_back(scan_at(f.cylinders, d.poses.back()));
+  }
+  return d;
+}
+
+// One cycle of such an episode (the drive restarts, after a reset, when it reaches the goal).
+// Arg: the speed setting in tenths of m/s.
+void BM_NavigatorDriveWithoutPlanner(benchmark::State& state) {
+  const double speed = static_cast<double>(state.range(0)) / 10.0;
+  static std::map<int, Drive> drives;
+  auto it = drives.find(static_cast<int>(state.range(0)));
+  if (it == drives.end()) it = drives.emplace(static_cast<int>(state.range(0)), drive_along_reference(speed)).first;
+  const Drive& d = it->second;
+  const ConfigNode yaml = ConfigNode::load_file(ConfigStore::default_directory() + "/navigation.yaml");
+  Navigator nav(std::make_unique<NullPlanner>(), RobotSpec{}, NavigatorConfig::from_config(yaml), yaml, speed);
+  nav.reset({-2.25, 13.0});
+  Odometry odom;
+  std::size_t i = 0;
+  long cycles = 0, replans = 0;
+  for (auto _ : state) {
+    if (i == d.poses.size()) {
+      i = 0;
+      nav.reset({-2.25, 13.0});
+    }
+    odom.pose = d.poses[i];
+    benchmark::DoNotOptimize(nav.compute_command(d.scans[i], odom));
+    replans += nav.last_cycle().replanned;
+    ++cycles;
+    ++i;
+  }
+  state.counters["cycles_per_drive"] = static_cast<double>(d.poses.size());
+  state.counters["replans_per_cycle"] = static_cast<double>(replans) / static_cast<double>(std::max(cycles, 1L));
+}
+BENCHMARK(BM_NavigatorDriveWithoutPlanner)->Arg(10)->Arg(15)->Arg(20)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace ddpnav

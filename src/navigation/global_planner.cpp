@@ -31,11 +31,8 @@ void GlobalPlanner::reserve(std::size_t cells) {
   dist2_.assign(cells, kFarCells2);
   window_ = {};
   costs_stamp_ = 0;
-  g_.resize(cells);
-  parent_.resize(cells);
-  if (visit_.size() < cells) {
-    visit_.assign(cells, 0);
-    closed_.assign(cells, 0);
+  if (nodes_.size() < cells) {
+    nodes_.assign(cells, Node{});
     search_id_ = 0;
   }
   heap_.reserve(4 * cells);
@@ -164,8 +161,7 @@ GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2
     if (!std::isfinite(goal.x) || !std::isfinite(goal.y)) gx = sx, gy = sy;
   }
   if (++search_id_ == 0) {
-    std::fill(visit_.begin(), visit_.end(), 0u);
-    std::fill(closed_.begin(), closed_.end(), 0u);
+    std::fill(nodes_.begin(), nodes_.end(), Node{});
     search_id_ = 1;
   }
   const std::uint32_t id = search_id_;
@@ -182,9 +178,7 @@ GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2
   heap_.clear();
   const std::int32_t start_cell = sy * nx + sx;
   const std::int32_t goal_cell = gy * nx + gx;
-  g_[static_cast<std::size_t>(start_cell)] = 0.0f;
-  parent_[static_cast<std::size_t>(start_cell)] = -1;
-  visit_[static_cast<std::size_t>(start_cell)] = id;
+  nodes_[static_cast<std::size_t>(start_cell)] = {0.0f, -1, id, 0};
   const float h0 = heuristic(sx, sy);
   heap_.push_back({h0, h0, start_cell});
   std::int32_t best_cell = start_cell;
@@ -198,12 +192,13 @@ GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2
     const HeapEntry top = heap_.back();
     heap_.pop_back();
     const std::size_t c = static_cast<std::size_t>(top.cell);
-    if (closed_[c] == id) continue;  // a stale duplicate
-    closed_[c] = id;
+    Node& here = nodes_[c];
+    if (here.closed == id) continue;  // a stale duplicate
+    here.closed = id;
     ++result.expansions;
-    if (top.h < best_h || (top.h == best_h && g_[c] < best_g)) {
+    if (top.h < best_h || (top.h == best_h && here.g < best_g)) {
       best_h = top.h;
-      best_g = g_[c];
+      best_g = here.g;
       best_cell = top.cell;
     }
     if (top.cell == goal_cell) {
@@ -218,7 +213,8 @@ GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2
       const int x2 = x + kDx[k], y2 = y + kDy[k];
       if (x2 < 0 || y2 < 0 || x2 >= nx || y2 >= ny) continue;
       const std::size_t n = static_cast<std::size_t>(y2) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x2);
-      if (closed_[n] == id) continue;
+      Node& next = nodes_[n];
+      if (next.closed == id) continue;
       float factor = step_factor_[n];
       if (factor < 0.0f) {
         // Blocked, unless both cells are blocked and the move leads away from the obstacle: the
@@ -232,11 +228,11 @@ GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2
         if ((step_factor_[side_a] < 0.0f || step_factor_[side_b] < 0.0f) && factor_here >= 0.0f) continue;
       }
       const float step = (k >= 4 ? diag : h) * 0.5f * (factor + std::max(factor_here, 1.0f));
-      const float g2 = g_[c] + step;
-      if (visit_[n] == id && g2 >= g_[n]) continue;
-      visit_[n] = id;
-      g_[n] = g2;
-      parent_[n] = top.cell;
+      const float g2 = here.g + step;
+      if (next.visit == id && g2 >= next.g) continue;
+      next.visit = id;
+      next.g = g2;
+      next.parent = top.cell;
       const float h2 = heuristic(x2, y2);
       heap_.push_back({g2 + h2, h2, static_cast<std::int32_t>(n)});
       std::push_heap(heap_.begin(), heap_.end(), heap_less);
@@ -245,7 +241,7 @@ GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2
 
   const std::int32_t end_cell = reached ? goal_cell : best_cell;
   reverse_.clear();
-  for (std::int32_t c = end_cell; c >= 0; c = parent_[static_cast<std::size_t>(c)]) reverse_.push_back(c);
+  for (std::int32_t c = end_cell; c >= 0; c = nodes_[static_cast<std::size_t>(c)].parent) reverse_.push_back(c);
   path.push_back(start);
   // Skip the start cell's centre (the robot's own position replaces it).
   for (std::size_t i = reverse_.size() - 1; i-- > 0;) {

@@ -72,10 +72,14 @@ class GlobalPlanner {
   std::vector<float> step_factor_;       // per cell: 1 + extra cost, or < 0 when blocked
   std::vector<float> factor_table_;      // step factor by squared distance in cells
   double table_resolution_ = 0.0;
-  std::vector<float> g_;
-  std::vector<std::int32_t> parent_;
-  std::vector<std::uint32_t> visit_;     // search id when g_ was set
-  std::vector<std::uint32_t> closed_;    // search id when expanded
+  /// One cell's search state, together so that a neighbour costs one cache line, not four.
+  struct Node {
+    float g = 0.0f;
+    std::int32_t parent = -1;
+    std::uint32_t visit = 0;   // search id when g was set
+    std::uint32_t closed = 0;  // search id when expanded
+  };
+  std::vector<Node> nodes_;
   std::vector<HeapEntry> heap_;
   std::vector<std::int32_t> reverse_;    // path reconstruction scratch
   std::uint32_t search_id_ = 0;
