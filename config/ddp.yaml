@@ -24,13 +24,22 @@ sampling:
   # Ours: sample 0 repeats the last command, sample 1 drives straight at the window's top speed
   # (the paper's intended 5 % warm start never fired, notes §4.1).
   warm_start: true
+  # Two-segment samples (ours): this share of the random samples switches to a second turn rate
+  # at a time drawn in [switch_time_min, switch_time_max]; straighten_fraction of those go
+  # straight after it. One constant arc cannot express "turn, then straight through the gap".
+  switch_fraction: 0.5      # [0, 1]; 0 = the paper's single-arc samples
+  switch_time_min: 0.2      # s, [0, 60]
+  switch_time_max: 1.2      # s, [0, 60]
+  straighten_fraction: 0.5  # [0, 1]
 
 selection:
   best_count: 10       # N, paper code; [1, 1000]
   temperature: 1.0     # lambda of exp(-(J - Jmin)/lambda) over normalised costs, paper code; [1e-6, 1e6]
   rank_factor: true    # times ((N - k)/N)^2, paper code
-  # time_weighted_mean (paper code: sum_j u_j dt_j / T of each sequence) | first_step
-  command: time_weighted_mean
+  # The command is the weighted mean over the N best of each sequence's time-weighted mean over
+  # its first command_horizon seconds: >= horizon is the paper's sum_j u_j dt_j / T, 0 the first
+  # step. Two-segment samples need a short window (their later turn rate is not for now).
+  command_horizon: 0.3   # s, [0, 60]
 
 costs:
   # Obstacle term: sum over steps of 1/c - 1/influence for body clearance c < influence (ours; the
@@ -64,6 +73,11 @@ modes:
     samples: 600                   # paper code 800; [16, 20000]
     margin: 0.05                   # m, paper code 0.15 (normal); [0, 0.5]
     min_length: 0.3                # m, paper code 0.3; [0, 5]
+    # A collision found in a step that starts before this rejects the sample; a later one only
+    # truncates it (its lost steps cost as much as touching). The paper's code rejects any
+    # collision over the horizon (= 2.0); late steps check few footprint points with long
+    # intervals, a coarse bound that would veto every way through a narrow gap (ours).
+    hard_horizon: 1.0              # s, [0, 60]
     lookahead: 0.0                 # m, 0 = the navigator's local goal (2 v_max + 1 m); [0, 20]
     weights:                       # paper code (normal): goal 0.9, obs 0.3, ori 0.2; [0, 100]
       goal: 0.9
@@ -80,6 +94,7 @@ modes:
     samples: 800                   # paper code 1080
     margin: 0.03                   # m, paper code 0.03
     min_length: 0.1                # m, paper code 0.1
+    hard_horizon: 0.5              # s: >= 13 of 16 footprint points are checked before 0.5 s
     lookahead: 1.75                # m, paper code LOW look-ahead 2 v + 0.25 at v = 0.75
     weights:                       # paper code (low): goal 0.8, obs 0.2, ori 0.1
       goal: 0.8
@@ -97,6 +112,7 @@ modes:
     samples: 800
     margin: 0.02                   # m, paper code 0.03
     min_length: 0.1                # m, paper code 0.1
+    hard_horizon: 0.5              # s
     lookahead: 0.8                 # m, paper code 0.8 (recovery)
     weights:
       goal: 0.8

@@ -20,6 +20,7 @@ DdpModeParameters read_mode(const ConfigNode& m, bool allow_reverse) {
   p.samples = m.get_int("samples", 16, 20000);
   p.margin = m.get_double("margin", 0.0, 0.5);
   p.min_length = m.get_double("min_length", 0.0, 5.0);
+  p.hard_horizon = m.get_double("hard_horizon", 0.0, 60.0);
   p.lookahead = m.get_double("lookahead", 0.0, 20.0);
   p.weights = read_terms(m.child("weights"), 0.0, 100.0);
   return p;
@@ -42,13 +43,18 @@ DdpSystemConfig DdpSystemConfig::from_config(const ConfigNode& y) {
   c.sampling.window_linear = s.get_double("window_linear", 0.01, 10.0);
   c.sampling.window_angular = s.get_double("window_angular", 0.01, 20.0);
   c.sampling.warm_start = s.get_bool("warm_start");
+  c.sampling.switch_fraction = s.get_double("switch_fraction", 0.0, 1.0);
+  c.sampling.switch_time_min = s.get_double("switch_time_min", 0.0, 60.0);
+  c.sampling.switch_time_max = s.get_double("switch_time_max", 0.0, 60.0);
+  c.sampling.straighten_fraction = s.get_double("straighten_fraction", 0.0, 1.0);
+  if (c.sampling.switch_time_max < c.sampling.switch_time_min)
+    throw ConfigError(s.file() + ": key '" + s.qualified("switch_time_max") + "': must be >= sampling.switch_time_min");
 
   const ConfigNode sel = y.child("selection");
   c.selection.best_count = sel.get_int("best_count", 1, 1000);
   c.selection.temperature = sel.get_double("temperature", 1e-6, 1e6);
   c.selection.rank_factor = sel.get_bool("rank_factor");
-  c.selection.time_weighted_command =
-      sel.get_string("command", {"time_weighted_mean", "first_step"}) == "time_weighted_mean";
+  c.selection.command_horizon = sel.get_double("command_horizon", 0.0, 60.0);
 
   const ConfigNode costs = y.child("costs");
   c.costs.obstacle_influence = costs.get_double("obstacle_influence", 0.01, 5.0);

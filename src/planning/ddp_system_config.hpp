@@ -26,6 +26,7 @@ struct DdpModeParameters {
   int samples = 600;
   double margin = 0.05;                 // m: clearance every rollout segment must keep
   double min_length = 0.3;              // m: rollouts that travel less are rejected
+  double hard_horizon = 2.0;            // s: collisions before it reject a sample, later ones truncate it
   double lookahead = 0.0;               // m along the global path for the local goal; 0 = the navigator's
   DdpCostVector weights{};
 };
@@ -34,7 +35,9 @@ struct DdpSelectionParameters {
   int best_count = 10;           // N lowest-cost valid samples averaged
   double temperature = 1.0;      // lambda in exp(-(J - Jmin) / lambda)
   bool rank_factor = true;       // multiply by ((N - k) / N)^2 (the paper's code)
-  bool time_weighted_command = true;  // command = time-weighted mean of each sequence (else first step)
+  // Command = weighted mean over the N best of each sequence's time-weighted mean over its first
+  // command_horizon seconds (>= the horizon: the paper's whole-sequence mean; 0: the first step).
+  double command_horizon = 2.0;  // s
 };
 
 struct DdpSamplingParameters {
@@ -43,6 +46,10 @@ struct DdpSamplingParameters {
   double window_linear = 1.0;     // m/s: dynamic window half-width around the measured v
   double window_angular = 1.25;   // rad/s
   bool warm_start = true;         // sample 0 repeats the last command, sample 1 drives straight
+  double switch_fraction = 0.0;   // share of samples whose turn rate changes at a switch time
+  double switch_time_min = 0.2;   // s
+  double switch_time_max = 1.2;   // s
+  double straighten_fraction = 0.5;  // share of switching samples that go straight after the switch
 };
 
 struct DdpCostParameters {

@@ -50,6 +50,9 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
     cc.exact_check_distance = config.exact_check_distance;
     cc.escape_tolerance = config.escape_tolerance;
     m.checker = std::make_unique<FootprintCollisionChecker>(options.robot.footprint, options.robot.footprint_points, cc);
+    m.hard_steps = 0;
+    for (const StepFidelity& st : engine_.schedule().all_steps())
+      if (st.start_time < p.hard_horizon - 1e-9) ++m.hard_steps;
   };
   setup(high_, config.high_speed);
   setup(low_, config.low_speed);
@@ -351,23 +354,37 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
     }
     const double wb = w_bound(v);
     w = std::clamp(w, -wb, wb);
+    // Two-segment samples: a second turn rate from a switch time on (often straight), so that
+    // "turn, then go straight through the gap" is in the sample set; one arc cannot express it.
+    double w_second = w, t_switch = horizon + 1.0;
+    if (noisy && sp.switch_fraction > 0.0 && rng_.uniform() < sp.switch_fraction) {
+      t_switch = sp.switch_time_min + (sp.switch_time_max - sp.switch_time_min) * rng_.uniform();
+      w_second = rng_.uniform() < sp.straighten_fraction ? 0.0 : wb * (2.0 * rng_.uniform() - 1.0);
+    }
     nominal_v_[static_cast<std::size_t>(s)] = v;
     nominal_w_[static_cast<std::size_t>(s)] = w;
     const float* n = noise_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(K) * 2;
-    double sum_v = 0.0, sum_w = 0.0;
+    double sum_v = 0.0, sum_w = 0.0, sum_t = 0.0;
     for (int t = 0; t < K; ++t) {
-      double vt = v, wt = w;
+      const StepFidelity& step = engine_.schedule().step(t);
+      const double w_nominal = step.start_time >= t_switch ? w_second : w;
+      double vt = v, wt = w_nominal;
       if (noisy) {
         vt = std::clamp(v + sp.linear_stddev * n[2 * t], mode.v_min, v_top);
-        wt = std::clamp(w + sp.angular_stddev * n[2 * t + 1], -wb, wb);
+        wt = std::clamp(w_nominal + sp.angular_stddev * n[2 * t + 1], -wb, wb);
       }
       batch_.v_cmd(s, t) = static_cast<float>(vt);
       batch_.w_cmd(s, t) = static_cast<float>(wt);
-      sum_v += vt * dt_[static_cast<std::size_t>(t)];
-      sum_w += wt * dt_[static_cast<std::size_t>(t)];
+      // The command is the time-weighted mean over the command window (the whole horizon in the
+      // paper's code); step 0 always counts.
+      if (t == 0 || step.start_time < config_.selection.command_horizon - 1e-9) {
+        sum_v += vt * step.interval;
+        sum_w += wt * step.interval;
+        sum_t += step.interval;
+      }
     }
-    mean_v_[static_cast<std::size_t>(s)] = sum_v / horizon;
-    mean_w_[static_cast<std::size_t>(s)] = sum_w / horizon;
+    mean_v_[static_cast<std::size_t>(s)] = sum_v / sum_t;
+    mean_w_[static_cast<std::size_t>(s)] = sum_w / sum_t;
   }
 
   batch_.set_samples(S);
@@ -379,13 +396,18 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
   // Raw cost terms of the collision-free samples that travel far enough.
   const auto& cp = config_.costs;
   const double inv_influence = 1.0 / cp.obstacle_influence;
-  const int quarter = K - last_quarter_begin_;
   const double heading_skip2 = cp.heading_min_distance * cp.heading_min_distance;
   valid_index_.clear();
+  const double truncated_step_cost = 1.0 / cp.obstacle_floor - inv_influence;
   for (int s = 0; s < S; ++s) {
-    if (!batch_.valid(s)) continue;
-    double length = 0.0, angular = 0.0, obstacle = 0.0;
-    for (int t = 0; t < K; ++t) {
+    // A collision found at or after the hard horizon truncates the sample instead of rejecting it:
+    // there the schedule checks few points and takes long steps, a coarse bound that should guide
+    // (the steps lost cost as much as touching), not veto; the robot replans long before.
+    const int first_invalid = batch_.first_invalid[s];
+    if (first_invalid >= 0 && first_invalid < mode.hard_steps) continue;
+    const int end = first_invalid < 0 ? K : first_invalid;
+    double length = 0.0, angular = 0.0, obstacle = truncated_step_cost * (K - end);
+    for (int t = 0; t < end; ++t) {
       const double dt = dt_[static_cast<std::size_t>(t)];
       length += std::abs(batch_.v(s, t)) * dt;
       angular += std::abs(batch_.w(s, t)) * dt;
@@ -397,25 +419,33 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
     // near goal is not beaten by one that stops on it; the heading term is the paper's mean over
     // the last quarter, ignoring poses already close to the goal (the bearing flips there).
     double goal_cost = std::numeric_limits<double>::max(), heading = 0.0;
-    for (int t = 0; t < K; ++t) {
+    const int heading_begin = std::min(last_quarter_begin_, end - 1);
+    for (int t = 0; t < end; ++t) {
       const double dx = goal.x - batch_.x(s, t), dy = goal.y - batch_.y(s, t);
       const double d2 = dx * dx + dy * dy;
       goal_cost = std::min(goal_cost, d2);
-      if (t < last_quarter_begin_ || d2 < heading_skip2) continue;
+      if (t < heading_begin || d2 < heading_skip2) continue;
       const double d = std::sqrt(d2);
       // 1 - cos of the bearing error: monotone in |error| and free of atan2.
       heading += 0.5 * (1.0 - (batch_.cos_yaw(s, t) * dx + batch_.sin_yaw(s, t) * dy) / d);
     }
     goal_cost = std::sqrt(goal_cost);
+    heading /= std::max(1, end - heading_begin);
     double path_cost = 0.0, progress = 0.0;
     if (path_valid_) {
+      int counted = 0;
       for (int t : checkpoints_) {
+        const int tt = std::min(t, end - 1);
         double d, arc;
-        project_on_path({batch_.x(s, t), batch_.y(s, t)}, d, arc);
+        project_on_path({batch_.x(s, tt), batch_.y(s, tt)}, d, arc);
         path_cost += d;
-        if (t == K - 1) progress = -arc;
+        ++counted;
+        if (tt == end - 1) {
+          progress = -arc;
+          break;
+        }
       }
-      path_cost /= static_cast<double>(checkpoints_.size());
+      path_cost /= counted;
     }
     const double dv = (nominal_v_[static_cast<std::size_t>(s)] - last_command_.linear) / std::max(mode.v_max, 0.1);
     const double dw = (nominal_w_[static_cast<std::size_t>(s)] - last_command_.angular) / std::max(mode.w_max, 0.1);
@@ -425,7 +455,7 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
     c[static_cast<int>(DdpCostTerm::path)] = path_cost;
     c[static_cast<int>(DdpCostTerm::progress)] = progress;
     c[static_cast<int>(DdpCostTerm::smoothness)] = dv * dv + dw * dw;
-    c[static_cast<int>(DdpCostTerm::heading)] = heading / quarter;
+    c[static_cast<int>(DdpCostTerm::heading)] = heading;
     c[static_cast<int>(DdpCostTerm::angular)] = angular / horizon;
     valid_index_.push_back(s);
   }
@@ -487,16 +517,16 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
         const double r = static_cast<double>(N - k) / N;
         wk *= r * r;
       }
-      const double vs = config_.selection.time_weighted_command ? mean_v_[static_cast<std::size_t>(s)] : batch_.v_cmd(s, 0);
-      const double ws = config_.selection.time_weighted_command ? mean_w_[static_cast<std::size_t>(s)] : batch_.w_cmd(s, 0);
+      const double vs = mean_v_[static_cast<std::size_t>(s)];
+      const double ws = mean_w_[static_cast<std::size_t>(s)];
       wsum += wk;
       v_avg += wk * vs;
       w_avg += wk * ws;
     }
     v_avg /= wsum;
     w_avg /= wsum;
-    const double best_v = config_.selection.time_weighted_command ? mean_v_[static_cast<std::size_t>(best)] : batch_.v_cmd(best, 0);
-    const double best_w = config_.selection.time_weighted_command ? mean_w_[static_cast<std::size_t>(best)] : batch_.w_cmd(best, 0);
+    const double best_v = mean_v_[static_cast<std::size_t>(best)];
+    const double best_w = mean_w_[static_cast<std::size_t>(best)];
 
     // An average of safe rollouts need not be safe (two ways round an obstacle): re-verify the
     // averaged command, then the best sample's own command, then the best sample itself.
@@ -513,7 +543,8 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
     engine_.check_collisions(*mode.checker, field, rs, check_batch_);
     int chosen = -1;
     for (int row = 0; row < kValidationRows && chosen < 0; ++row) {
-      if (!check_batch_.valid(row)) continue;
+      const int first_invalid = check_batch_.first_invalid[row];
+      if (first_invalid >= 0 && first_invalid < mode.hard_steps) continue;
       if (!memory_.empty()) {
         // The field knows only the current scan; remembered points cover the laser's blind rear.
         const double required = std::min(mode.params.margin, start.memory_clearance - config_.escape_tolerance);

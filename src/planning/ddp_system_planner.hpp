@@ -38,6 +38,7 @@ class DdpSystemPlanner final : public Planner {
   struct ModeSetup {
     DdpModeParameters params;
     double v_max = 0.0, v_min = 0.0, w_max = 0.0;
+    int hard_steps = 0;  // steps starting before the hard horizon: a collision there rejects
     std::unique_ptr<FootprintCollisionChecker> checker;
   };
   struct Start {

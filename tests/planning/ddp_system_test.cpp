@@ -395,15 +395,22 @@ TEST(DdpSystemPlanner, SteadyStateCycleMakesNoHeapAllocation) {
   std::vector<Vec2> pts = wall(1.5, -0.5, 0.5);
   for (double x = -1.0; x < 4.0; x += 0.1) pts.push_back({x, 1.2});
   // Without rollout capture: none at all after the first call, across mode switches. With capture:
-  // none once every mode has filled the caller's vectors (their sizes differ per mode).
+  // none either from one sampling cycle to the next with the same sample count (the caller's pose
+  // buffers are reused; a cycle that samples nothing, such as braking, empties them).
+  // Thresholds that drop to low speed after 0.5 s whatever the speed, to cover a mode switch.
+  DdpSystemConfig cfg = default_config();
+  cfg.transitions.high_to_low_gain = 1.0;
+  cfg.transitions.high_to_low_offset = 0.5;
   for (bool capture : {false, true}) {
-    DdpSystemPlanner planner(default_config(), o);
+    if (capture) cfg.low_speed.samples = cfg.recovery_mode.samples = cfg.high_speed.samples;
+    DdpSystemPlanner planner(cfg, o);
     Loop loop(pts, {0.0, 0.0, 0.0}, {5.0, 0.0}, o.robot, 1.5);
     std::vector<TrajectorySample> rollouts;
     if (capture) loop.diagnostics.rollouts = &rollouts;
     loop.apply(planner.plan(loop.sense(), loop.diagnostics));
     std::vector<std::string> seen_modes{loop.diagnostics.mode};
     long allocations = 0;
+    bool sampled_before = true;
     for (int i = 0; i < 40; ++i) {
       const PlanningRequest& r = loop.sense();  // the test's own field/path rebuild is outside the count
       VelocityCommand c;
@@ -413,13 +420,14 @@ TEST(DdpSystemPlanner, SteadyStateCycleMakesNoHeapAllocation) {
         c = planner.plan(r, loop.diagnostics);
         n = counter.count();
       }
-      const bool new_mode = std::find(seen_modes.begin(), seen_modes.end(), loop.diagnostics.mode) == seen_modes.end();
-      if (new_mode) seen_modes.push_back(loop.diagnostics.mode);
-      if (!(capture && new_mode)) allocations += n;
+      if (std::find(seen_modes.begin(), seen_modes.end(), loop.diagnostics.mode) == seen_modes.end())
+        seen_modes.push_back(loop.diagnostics.mode);
+      if (!capture || sampled_before) allocations += n;
+      sampled_before = loop.diagnostics.samples_evaluated > 0;
       loop.apply(c);
     }
     EXPECT_EQ(allocations, 0) << "capture " << capture;
-    EXPECT_GE(seen_modes.size(), 2u);  // the scene slows the robot into low speed
+    EXPECT_GE(seen_modes.size(), 2u);
   }
 }
 
