@@ -17,7 +17,8 @@ navigator:
   replan_deviation: 0.5         # m, [0.05, 100]
   # Scan returns farther than this are left out of the local products (distance field, costmap).
   # The paper's code keeps returns within 2 v + 1 m (4 m at 1.5 m/s); 6 m covers the 2 s rollout
-  # at 2 m/s plus the footprint, and matches the distance field's half extent.
+  # at 2 m/s plus the footprint. (The field itself keeps only returns within max_distance of its
+  # window, so a smaller window drops more of them.)
   obstacle_range: 6.0           # m, [0.5, 100]
   # The control period told to the planner: the paper's dt = 1/20 s (RunMP.cpp).
   control_period: 0.05          # s, [0.001, 1]
