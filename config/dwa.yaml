@@ -17,6 +17,12 @@ sampling:
   angular_samples: 18          # [1, 1000]
   window_linear: 1.0           # m/s, [0, 20]
   window_angular: 1.25         # rad/s, [0, 50]
+  # Fox et al.'s admissible velocities (our numbers): an arc that meets an obstacle is still
+  # admissible when its clear run lasts min_free_time + v / braking_deceleration, and is scored as
+  # braking at its last clear state. Without it a long constant-command horizon (DWA-DDP's 1.8 s)
+  # rejects every arc into a cluttered gap. 0 = every rollout clear over the whole horizon (DWB).
+  braking_deceleration: 5.0    # m/s^2, [0, 100]
+  min_free_time: 0.5           # s, [0, 60]
 
 collision:
   # Required body clearance over every step's sweep (our choice: the planner footprint already
@@ -26,6 +32,15 @@ collision:
   exact_check_distance: 0.5    # m, [0, 10]
   # Inside the margin already, rollouts that keep the current clearance minus this stay valid.
   escape_tolerance: 0.02       # m, [0, 0.5]
+  # Steps the schedule leaves with the whole-body circle only (the last ones of a decremental
+  # schedule) are refined with this many footprint points where the circle cannot prove
+  # exact_check_distance: the 0.67 m circle alone would reject every rollout ending in a 0.5 m gap.
+  # 0 = the circle alone. The paper's code: circle for far obstacles, the rectangle for near ones.
+  circle_refinement_points: 4  # 0 or [4, 256]
+  # Where the bound over a step's sweep fails although both checked states are clear, bisect the
+  # motion up to this many times: passing an obstacle at D per step otherwise costs D / 2 of
+  # clearance (7.5 cm at 1.5 m/s and 0.1 s), which closes gaps the body fits through.
+  sweep_subdivisions: 3        # [0, 8]
 
 schedule:
   # The paper's DWA: 20 uniform steps of 0.05 s (a 1.0 s horizon), every footprint point checked.
@@ -67,6 +82,13 @@ critics:
     weight: 0.7
     power: 1
     evaluation_points: 4       # [1, 100]
+  # Our addition: |heading error to the path point `lookahead` beyond the rollout end| / pi. Turns
+  # the robot toward a path that leaves behind it (Nav2's PathAngleCritic); without it a
+  # forward-only DWA facing away from the path has no reason to rotate and stays put.
+  path_angle:
+    weight: 0.5
+    power: 1
+    lookahead: 0.5             # m, [0, 10]
   heading:                     # |heading error to the local goal| / pi at the rollout's end
     weight: 0.2
     power: 1

@@ -34,6 +34,8 @@ collision:
   margin: 0.0                  # m, [0, 1]
   exact_check_distance: 0.5    # m, [0, 10]
   escape_tolerance: 0.02       # m, [0, 0.5]
+  circle_refinement_points: 4  # 0 or [4, 256]; see dwa.yaml
+  sweep_subdivisions: 0        # [0, 8]; distance field only
   point_cost_threshold: 254    # [1, 254]
 
 schedule:
@@ -70,6 +72,10 @@ critics:
     weight: 0.7
     power: 1
     evaluation_points: 4
+  path_angle:                  # see dwa.yaml
+    weight: 0.5
+    power: 1
+    lookahead: 0.5             # m, [0, 10]
   heading:
     weight: 0.2
     power: 1

@@ -36,6 +36,8 @@ collision:
   margin: 0.02                 # m, [0, 1]; see dwa.yaml
   exact_check_distance: 0.5    # m, [0, 10]
   escape_tolerance: 0.02       # m, [0, 0.5]
+  circle_refinement_points: 4  # 0 or [4, 256]; see dwa.yaml
+  sweep_subdivisions: 3        # [0, 8]; see dwa.yaml
 
 schedule:
   # The paper's MPPI: 20 uniform steps of 0.05 s (1.0 s), every footprint point checked.
@@ -72,6 +74,10 @@ critics:
     weight: 0.7
     power: 1
     evaluation_points: 4
+  path_angle:                  # see dwa.yaml
+    weight: 0.5
+    power: 1
+    lookahead: 0.5             # m, [0, 10]
   heading:
     weight: 0.2
     power: 1

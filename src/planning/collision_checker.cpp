@@ -46,6 +46,11 @@ CollisionCheckConfig CollisionCheckConfig::from_config(const ConfigNode& section
   c.margin = section.get_double("margin", 0.0, 1.0);
   c.exact_check_distance = section.get_double("exact_check_distance", 0.0, 10.0);
   c.escape_tolerance = section.get_double("escape_tolerance", 0.0, 0.5);
+  c.circle_refinement_points = section.get_int("circle_refinement_points", 0, 256);
+  c.sweep_subdivisions = section.get_int("sweep_subdivisions", 0, 8);
+  if (c.circle_refinement_points > 0 && c.circle_refinement_points < kCorners)
+    throw ConfigError(section.file() + ": key '" + section.qualified("circle_refinement_points") +
+                      "': must be 0 (circle only) or at least 4 (the corners)");
   return c;
 }
 
@@ -57,6 +62,9 @@ FootprintCollisionChecker::FootprintCollisionChecker(const RectangleFootprint& f
                                 std::to_string(footprint_points));
   if (!(config.margin >= 0.0) || !(config.exact_check_distance >= 0.0) || !(config.escape_tolerance >= 0.0))
     throw std::invalid_argument("FootprintCollisionChecker: margin, exact_check_distance and escape_tolerance must be >= 0");
+  if (config.circle_refinement_points != 0 && config.circle_refinement_points < kCorners)
+    throw std::invalid_argument("FootprintCollisionChecker: circle_refinement_points must be 0 or >= 4");
+  if (config.sweep_subdivisions < 0) throw std::invalid_argument("FootprintCollisionChecker: sweep_subdivisions must be >= 0");
   points_ = ordered_footprint_points(footprint, footprint_points);
   circumscribed_radius_ = footprint.circumscribed_radius();
   for (const Vec2& p : points_) radii_.push_back(p.norm());
@@ -131,6 +139,26 @@ PoseClearance FootprintCollisionChecker::exact_pose_clearance(const DistanceFiel
   r.body = best;
   r.queries = 1 + static_cast<int>(field.points().size());
   return r;
+}
+
+double FootprintCollisionChecker::subdivide(const DistanceField& field, const Pose2& a, const PoseClearance& ca,
+                                            const Pose2& b, const PoseClearance& cb, int k, double required, int depth,
+                                            int& queries) const {
+  const Pose2 m{0.5 * (a.x + b.x), 0.5 * (a.y + b.y), 0.5 * (a.yaw + b.yaw)};
+  const PoseClearance cm = pose_clearance(field, m.x, m.y, m.yaw, k);
+  queries += cm.queries;
+  double halves[2];
+  const Pose2* ends[3] = {&a, &m, &b};
+  const PoseClearance* cs[3] = {&ca, &cm, &cb};
+  for (int h = 0; h < 2; ++h) {
+    const Pose2& p = *ends[h];
+    const Pose2& q = *ends[h + 1];
+    const double dx = q.x - p.x, dy = q.y - p.y;
+    halves[h] = segment_clearance(*cs[h], *cs[h + 1], std::sqrt(dx * dx + dy * dy), q.yaw - p.yaw);
+    if (halves[h] < required && depth > 1 && cs[h]->body >= required && cs[h + 1]->body >= required)
+      halves[h] = subdivide(field, p, *cs[h], q, *cs[h + 1], k, required, depth - 1, queries);
+  }
+  return std::min(halves[0], halves[1]);
 }
 
 double FootprintCollisionChecker::required_clearance(double start_body_clearance) const {

@@ -21,8 +21,19 @@ struct CollisionCheckConfig {
   /// If the robot is already closer than `margin` (a disturbance pushed it there), rollouts that
   /// keep at least its current clearance minus this tolerance (m) stay valid, so it can back out.
   double escape_tolerance = 0.02;
+  /// A step the schedule gives only the whole-body circle (collision_points 0) is checked with
+  /// this many footprint points (corners first) when the circle cannot prove exact_check_distance:
+  /// the circumscribed circle of a 0.508 x 0.430 m body is 0.67 m across, so alone it would declare
+  /// every rollout that ends in a 0.5 m gap a collision. 0 (the default) = the circle alone. The paper's code does
+  /// the same two-tier test (circle for far obstacles, the rectangle for near ones).
+  int circle_refinement_points = 0;
+  /// Where the sweep bound between two checked states falls below the required clearance although
+  /// both states meet it, the motion is bisected (the middle pose checked) up to this many times:
+  /// moving past an obstacle at D per step otherwise costs D / 2 of clearance. 0 = never.
+  int sweep_subdivisions = 0;
 
-  /// Reads a planner's `collision` section (keys margin, exact_check_distance, escape_tolerance).
+  /// Reads a planner's `collision` section (keys margin, exact_check_distance, escape_tolerance,
+  /// circle_refinement_points, sweep_subdivisions).
   static CollisionCheckConfig from_config(const ConfigNode& section);
 };
 
@@ -41,7 +52,8 @@ class FootprintCollisionChecker {
 
   /// Lower bound on the body's clearance at (x, y, yaw) from the centre and the first k ordered
   /// points, and never less than the centre clearance minus the circumscribed radius. k = 0 (or
-  /// k < 4) is that circle alone; k is capped at footprint_points(). With k >= 4 the corners are
+  /// k < 4) is that circle, refined with circle_refinement_points points when it cannot prove
+  /// exact_check_distance; k is capped at footprint_points(). With k >= 4 the corners are
   /// checked, so consecutive checked points (along the perimeter) share a straight edge; no obstacle
   /// lies within c_i of point i or c_j of point j, so the edge between them is at least as far from
   /// every obstacle as the nearest point outside both disks (exact for two disks). That is never
@@ -55,7 +67,9 @@ class FootprintCollisionChecker {
     r.centre = field.clearance({x, y});
     r.queries = 1;
     r.body = r.centre - circumscribed_radius_;
-    if (k >= 4 && r.body < config_.exact_check_distance) refine_with_points(field, x, y, cos_yaw, sin_yaw, k, r);
+    if (r.body >= config_.exact_check_distance) return r;
+    if (k < 4) k = config_.circle_refinement_points;
+    if (k >= 4) refine_with_points(field, x, y, cos_yaw, sin_yaw, k, r);
     return r;
   }
 
@@ -84,6 +98,18 @@ class FootprintCollisionChecker {
   /// per cycle for the current pose, where a boundary check alone would miss points already inside.
   PoseClearance exact_pose_clearance(const DistanceField& field, const Pose2& pose) const;
 
+  /// segment_clearance from pose a to pose b (clearances ca, cb, k points per check), bisecting
+  /// the motion up to config().sweep_subdivisions times while the bound is below `required` and
+  /// both ends meet it. The middle pose interpolates position and heading linearly. Adds the
+  /// lookups spent to `queries`.
+  double swept_clearance(const DistanceField& field, const Pose2& a, const PoseClearance& ca, const Pose2& b,
+                         const PoseClearance& cb, int k, double required, int& queries) const {
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    const double seg = segment_clearance(ca, cb, std::sqrt(dx * dx + dy * dy), b.yaw - a.yaw);
+    if (seg >= required || config_.sweep_subdivisions == 0 || ca.body < required || cb.body < required) return seg;
+    return subdivide(field, a, ca, b, cb, k, required, config_.sweep_subdivisions, queries);
+  }
+
   /// The clearance a segment needs to be valid, given the robot's clearance now: the margin, or,
   /// when the robot is already inside the margin, its current clearance minus the escape tolerance.
   double required_clearance(double start_body_clearance) const;
@@ -97,6 +123,8 @@ class FootprintCollisionChecker {
   const CollisionCheckConfig& config() const { return config_; }
 
  private:
+  double subdivide(const DistanceField& field, const Pose2& a, const PoseClearance& ca, const Pose2& b,
+                   const PoseClearance& cb, int k, double required, int depth, int& queries) const;
   /// Adds the first k footprint points to r (whose centre and circle bound are set).
   void refine_with_points(const DistanceField& field, double x, double y, double cos_yaw, double sin_yaw, int k,
                           PoseClearance& r) const;

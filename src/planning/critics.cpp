@@ -152,6 +152,45 @@ class PathCritic final : public Critic {
   Eigen::ArrayXf best_;
 };
 
+// Arc length (along the local path) of the projection of every sample's final position.
+void project_ends(const CostContext& c, const LocalPath& path, Eigen::ArrayXf& best_scratch, Eigen::ArrayXf& arc_out) {
+  const auto& b = *c.batch;
+  const int n = b.samples(), last = b.steps() - 1;
+  const auto px = b.x.col(last).head(n);
+  const auto py = b.y.col(last).head(n);
+  auto best = best_scratch.head(n);
+  auto arc = arc_out.head(n);
+  best.setConstant(std::numeric_limits<float>::max());
+  arc.setZero();
+  for (int j = 0; j + 1 < path.size(); ++j) {
+    const float ax = path.xs()[j], ay = path.ys()[j];
+    const float abx = path.xs()[j + 1] - ax, aby = path.ys()[j + 1] - ay;
+    const float len2 = abx * abx + aby * aby;
+    if (len2 <= 0.0f) continue;
+    const float s0 = path.arc()[j], len = std::sqrt(len2);
+    const auto u = (((px - ax) * abx + (py - ay) * aby) / len2).max(0.0f).min(1.0f);
+    const auto d2 = (px - ax - u * abx).square() + (py - ay - u * aby).square();
+    const auto closer = d2 < best;
+    arc = closer.select(s0 + u * len, arc);
+    best = closer.select(d2, best);
+  }
+}
+
+// The local path point at arc length s (clamped to the path).
+Vec2 path_point_at(const LocalPath& path, double s) {
+  const int n = path.size();
+  if (s <= 0.0) return {path.xs()[0], path.ys()[0]};
+  for (int j = 0; j + 1 < n; ++j) {
+    const double s1 = path.arc()[j + 1];
+    if (s <= s1) {
+      const double s0 = path.arc()[j];
+      const double u = s1 > s0 ? (s - s0) / (s1 - s0) : 0.0;
+      return {path.xs()[j] + u * (path.xs()[j + 1] - path.xs()[j]), path.ys()[j] + u * (path.ys()[j + 1] - path.ys()[j])};
+    }
+  }
+  return {path.xs()[n - 1], path.ys()[n - 1]};
+}
+
 /// Progress along the local path: the arc length (m) left between the projection of the rollout's
 /// end onto the local path and the path's end. Unlike the straight-line goal distance it rewards
 /// going around an obstacle the way the global path does, which keeps short-horizon planners out of
@@ -167,30 +206,43 @@ class ProgressCritic final : public Critic {
     raw.setZero();
     const LocalPath* path = c.path;
     if (path == nullptr || path->size() < 2) return;
-    const auto& b = *c.batch;
-    const int n = b.samples(), last = b.steps() - 1;
-    const auto px = b.x.col(last).head(n);
-    const auto py = b.y.col(last).head(n);
-    auto best = best_.head(n);
-    auto arc = arc_.head(n);
-    best.setConstant(std::numeric_limits<float>::max());
-    arc.setZero();
-    for (int j = 0; j + 1 < path->size(); ++j) {
-      const float ax = path->xs()[j], ay = path->ys()[j];
-      const float abx = path->xs()[j + 1] - ax, aby = path->ys()[j + 1] - ay;
-      const float len2 = abx * abx + aby * aby;
-      if (len2 <= 0.0f) continue;
-      const float s0 = path->arc()[j], len = std::sqrt(len2);
-      const auto u = (((px - ax) * abx + (py - ay) * aby) / len2).max(0.0f).min(1.0f);
-      const auto d2 = (px - ax - u * abx).square() + (py - ay - u * aby).square();
-      const auto closer = d2 < best;
-      arc = closer.select(s0 + u * len, arc);
-      best = closer.select(d2, best);
-    }
-    raw = static_cast<float>(path->length()) - arc;
+    project_ends(c, *path, best_, arc_);
+    raw = static_cast<float>(path->length()) - arc_.head(c.batch->samples());
   }
 
  private:
+  Eigen::ArrayXf best_, arc_;
+};
+
+/// Heading error at the end of the rollout to the bearing of the local path point `lookahead`
+/// metres (of arc) beyond the end's projection on the path, over pi (0 .. 1). It turns the robot
+/// toward a path that leaves sideways or behind it (where the local goal, further on, may lie
+/// straight ahead), like Nav2's PathAngleCritic. No path: 0.
+class PathAngleCritic final : public Critic {
+ public:
+  PathAngleCritic(std::string name, double weight, double power, double lookahead)
+      : Critic(std::move(name), weight, power), lookahead_(lookahead) {}
+  void allocate(int capacity) override {
+    best_.setZero(capacity);
+    arc_.setZero(capacity);
+  }
+  void score(const CostContext& c, Raw raw) override {
+    raw.setZero();
+    const LocalPath* path = c.path;
+    if (path == nullptr || path->size() < 2) return;
+    project_ends(c, *path, best_, arc_);
+    const auto& b = *c.batch;
+    const int n = b.samples(), last = b.steps() - 1;
+    for (int s = 0; s < n; ++s) {
+      const Vec2 target = path_point_at(*path, arc_[s] + lookahead_);
+      const double dx = target.x - b.x(s, last), dy = target.y - b.y(s, last);
+      if (dx * dx + dy * dy < 1e-6) continue;
+      raw[s] = static_cast<float>(std::abs(wrap_angle(std::atan2(dy, dx) - b.yaw(s, last))) / std::numbers::pi);
+    }
+  }
+
+ private:
+  double lookahead_;
   Eigen::ArrayXf best_, arc_;
 };
 
@@ -289,7 +341,7 @@ class CostmapCritic final : public Critic {
 }  // namespace
 
 const std::vector<std::string>& critic_names() {
-  static const std::vector<std::string> names{"goal",  "progress",         "obstacle",   "path",  "heading",
+  static const std::vector<std::string> names{"goal",  "progress",         "obstacle",   "path",  "path_angle", "heading",
                                               "angular_velocity", "smoothness", "speed", "costmap"};
   return names;
 }
@@ -320,6 +372,8 @@ std::vector<std::unique_ptr<Critic>> make_critics(const ConfigNode& section, con
       out.push_back(std::make_unique<ObstacleCritic>(name, weight, power, c.get_double("influence_distance", 0.01, 5.0)));
     } else if (name == "path") {
       out.push_back(std::make_unique<PathCritic>(name, weight, power, c.get_int("evaluation_points", 1, 100)));
+    } else if (name == "path_angle") {
+      out.push_back(std::make_unique<PathAngleCritic>(name, weight, power, c.get_double("lookahead", 0.0, 10.0)));
     } else if (name == "heading") {
       out.push_back(std::make_unique<HeadingCritic>(name, weight, power, c.get_double("min_distance", 0.0, 5.0)));
     } else if (name == "angular_velocity") {

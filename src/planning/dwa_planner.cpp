@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ddpnav {
 namespace {
 
 const std::vector<std::string>& dwa_critics() {
-  static const std::vector<std::string> names{"goal", "progress", "obstacle", "path", "heading", "angular_velocity", "smoothness", "speed", "costmap"};
+  static const std::vector<std::string> names{"goal", "progress", "obstacle", "path", "path_angle", "heading", "angular_velocity", "smoothness", "speed", "costmap"};
   return names;
 }
 
@@ -29,6 +30,8 @@ DwaSampling DwaSampling::from_config(const ConfigNode& section) {
   s.angular_samples = section.get_int("angular_samples", 1, 1000);
   s.window_linear = section.get_double("window_linear", 0.0, 20.0);
   s.window_angular = section.get_double("window_angular", 0.0, 50.0);
+  s.braking_deceleration = section.get_double("braking_deceleration", 0.0, 100.0);
+  s.min_free_time = section.get_double("min_free_time", 0.0, 60.0);
   return s;
 }
 
@@ -36,6 +39,36 @@ DwaPlanner::DwaPlanner(std::string name, const ConfigNode& yaml, const std::stri
     : SamplingPlanner(std::move(name), yaml, variant, options, CollisionSource::distance_field, dwa_critics(),
                       capacity_of(yaml)),
       sampling_(read_sampling(yaml)) {}
+
+void DwaPlanner::after_collision_check() {
+  if (sampling_.braking_deceleration <= 0.0) return;
+  RolloutBatch& b = batch_;
+  const int K = b.steps();
+  for (int s = 0; s < b.samples(); ++s) {
+    const int f = b.first_invalid[s];
+    if (f <= 0) continue;
+    const double free_time = schedule().step(f - 1).end_time();
+    const double v = std::abs(b.v_cmd(s, 0));
+    if (free_time < sampling_.min_free_time + v / sampling_.braking_deceleration) continue;
+    // Admissible: the robot can stop before the obstacle. It is scored as stopping at its last
+    // clear state, so a short free run earns little progress.
+    float min_clear = std::numeric_limits<float>::max();
+    for (int t = 0; t < f; ++t) min_clear = std::min(min_clear, b.clearance(s, t));
+    for (int t = f; t < K; ++t) {
+      b.x(s, t) = b.x(s, f - 1);
+      b.y(s, t) = b.y(s, f - 1);
+      b.yaw(s, t) = b.yaw(s, f - 1);
+      b.cos_yaw(s, t) = b.cos_yaw(s, f - 1);
+      b.sin_yaw(s, t) = b.sin_yaw(s, f - 1);
+      b.v(s, t) = 0.0f;
+      b.w(s, t) = 0.0f;
+      b.clearance(s, t) = b.clearance(s, f - 1);
+    }
+    b.min_clearance[s] = min_clear;
+    b.first_invalid[s] = -1;
+    ++b.valid_count_;
+  }
+}
 
 VelocityCommand DwaPlanner::plan(const PlanningRequest& request, PlanDiagnostics& diagnostics) {
   if (!begin_cycle(request, diagnostics)) return stop(diagnostics);

@@ -9,13 +9,13 @@ namespace ddpnav {
 namespace {
 
 const std::vector<std::string>& mppi_critics() {
-  static const std::vector<std::string> names{"goal", "progress", "obstacle", "path", "heading", "angular_velocity", "smoothness", "speed", "costmap"};
+  static const std::vector<std::string> names{"goal", "progress", "obstacle", "path", "path_angle", "heading", "angular_velocity", "smoothness", "speed", "costmap"};
   return names;
 }
 
 // Log-MPPI sees obstacles through the costmap only: no distance-field obstacle term.
 const std::vector<std::string>& log_mppi_critics() {
-  static const std::vector<std::string> names{"goal", "progress", "path", "heading", "angular_velocity", "smoothness", "speed", "costmap"};
+  static const std::vector<std::string> names{"goal", "progress", "path", "path_angle", "heading", "angular_velocity", "smoothness", "speed", "costmap"};
   return names;
 }
 

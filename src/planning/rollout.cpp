@@ -12,6 +12,7 @@ void RolloutBatch::allocate(int capacity, int steps) {
   for (auto* a : {&v_cmd, &w_cmd, &x, &y, &yaw, &v, &w, &cos_yaw, &sin_yaw, &clearance}) a->setZero(capacity, steps);
   min_clearance.setZero(capacity);
   first_invalid.setConstant(capacity, -1);
+  for (auto* a : {&scratch_centre, &scratch_body, &scratch_translation, &scratch_rotation}) a->setZero(capacity);
   samples_ = std::min(samples_, capacity);
 }
 
@@ -129,22 +130,18 @@ CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChec
   stats.start_clearance = at_start.body;
   const double required = checker.required_clearance(at_start.body);
   stats.required_clearance = required;
-  if (prev_centre_.size() < b.capacity()) {
-    prev_centre_.resize(b.capacity());
-    prev_body_.resize(b.capacity());
-    translation_.resize(b.capacity());
-    rotation_.resize(b.capacity());
-  }
-  prev_centre_.head(n).setConstant(static_cast<float>(at_start.centre));
-  prev_body_.head(n).setConstant(static_cast<float>(at_start.body));
+  Eigen::ArrayXf& prev_centre = b.scratch_centre;
+  Eigen::ArrayXf& prev_body = b.scratch_body;
+  prev_centre.head(n).setConstant(static_cast<float>(at_start.centre));
+  prev_body.head(n).setConstant(static_cast<float>(at_start.body));
   b.first_invalid.head(n).setConstant(-1);
   b.min_clearance.head(n).setConstant(std::numeric_limits<float>::max());
   int alive = n;
   for (int t = 0; t < steps() && alive > 0; ++t) {
     const int k = schedule_.step(t).collision_points;
     // How far the centre moves and the heading turns over the step, for the whole column at once.
-    auto tr = translation_.head(n);
-    auto rot = rotation_.head(n);
+    auto tr = b.scratch_translation.head(n);
+    auto rot = b.scratch_rotation.head(n);
     if (t == 0) {
       tr = ((b.x.col(0).head(n) - static_cast<float>(start.x)).square() +
             (b.y.col(0).head(n) - static_cast<float>(start.y)).square()).sqrt();
@@ -163,12 +160,19 @@ CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChec
       const PoseClearance here = checker.pose_clearance_cs(field, xs[s], ys[s], cs[s], ss[s], k);
       stats.field_queries += here.queries;
       ++stats.states_checked;
-      const PoseClearance before{prev_centre_[s], prev_body_[s], 0};
-      const double seg = checker.segment_clearance(before, here, tr[s], rot[s]);
+      const PoseClearance before{prev_centre[s], prev_body[s], 0};
+      double seg = checker.segment_clearance(before, here, tr[s], rot[s]);
+      if (seg < required && checker.config().sweep_subdivisions > 0 && before.body >= required && here.body >= required) {
+        // Both states are clear but the sweep bound is not: look at the motion between them.
+        const Pose2 pa = t == 0 ? Pose2{start.x, start.y, start.yaw} : Pose2{b.x(s, t - 1), b.y(s, t - 1), b.yaw(s, t - 1)};
+        int queries = 0;
+        seg = checker.swept_clearance(field, pa, before, {xs[s], ys[s], b.yaw(s, t)}, here, std::max(k, 4), required, queries);
+        stats.field_queries += queries;
+      }
       clear[s] = static_cast<float>(seg);
       b.min_clearance[s] = std::min(b.min_clearance[s], static_cast<float>(seg));
-      prev_centre_[s] = static_cast<float>(here.centre);
-      prev_body_[s] = static_cast<float>(here.body);
+      prev_centre[s] = static_cast<float>(here.centre);
+      prev_body[s] = static_cast<float>(here.body);
       if (seg < required) {
         b.first_invalid[s] = t;
         --alive;

@@ -43,6 +43,8 @@ struct RolloutBatch {
   // Per sample: the smallest clearance over the checked steps, and the first invalid step (-1: valid).
   Eigen::ArrayXf min_clearance;
   Eigen::ArrayXi first_invalid;
+  // Per-sample scratch of the collision pass, sized with the batch (so no pass ever allocates).
+  Eigen::ArrayXf scratch_centre, scratch_body, scratch_translation, scratch_rotation;
 
   int samples_ = 0;
   int valid_count_ = 0;
@@ -93,8 +95,6 @@ class RolloutEngine {
   const DiffDriveModel* diff_drive_;  // non-null when the fast path applies
   FidelitySchedule schedule_;
   Eigen::ArrayXf intervals_;
-  // Per-sample scratch of the collision pass (sized with the batch on first use).
-  mutable Eigen::ArrayXf prev_centre_, prev_body_, translation_, rotation_;
 };
 
 }  // namespace ddpnav

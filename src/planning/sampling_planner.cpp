@@ -123,6 +123,7 @@ void SamplingPlanner::evaluate(const PlanningRequest& request, int samples) {
     collision_stats_ = engine_.check_collisions(checker_, *request.distance_field, start_, batch_);
   else
     collision_stats_ = engine_.check_costmap(*request.costmap, checker_, costmap_point_threshold_, batch_);
+  after_collision_check();
   costs_.evaluate(context_);
 }
 

@@ -66,6 +66,8 @@ class SamplingPlanner : public Planner {
   bool begin_cycle(const PlanningRequest& request, PlanDiagnostics& diagnostics);
   /// Propagates, collision-checks and scores the first `samples` rows of batch_.
   void evaluate(const PlanningRequest& request, int samples);
+  /// Between the collision check and the costs (e.g. DWA's admissible-velocity rule).
+  virtual void after_collision_check() {}
   /// Lowest-cost valid sample, or -1.
   int best_sample() const;
   /// Diagnostics for the chosen sample `best` (costs, terms, rollouts); the caller fills `chosen`.

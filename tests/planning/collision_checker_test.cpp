@@ -191,6 +191,50 @@ TEST(CollisionChecker, ExactStartClearanceSeesPointsInsideTheBody) {
               distance_to_rectangle({0.5, 0.3}, {0.1, 0.0, 0.2}, kJackal), 1e-9);
 }
 
+TEST(CollisionChecker, SubdivisionRecoversClearanceWhenPassingAnObstacle) {
+  // Driving 0.6 m in one step parallel to a point 0.1 m beside the body: the plain sweep bound
+  // loses half the step (0.1 - 0.3 < 0); bisecting the motion (it stops once the bound meets the
+  // requirement) proves the 2 cm the step needs.
+  const std::vector<Vec2> obstacle{{0.3, 0.215 + 0.1}};
+  const DistanceField field = field_of(obstacle);
+  CollisionCheckConfig plain;
+  plain.exact_check_distance = 10.0;
+  CollisionCheckConfig split = plain;
+  split.sweep_subdivisions = 3;
+  const FootprintCollisionChecker a(kJackal, 16, plain), b(kJackal, 16, split);
+  const Pose2 p0{0.0, 0.0, 0.0}, p1{0.6, 0.0, 0.0};
+  int queries = 0;
+  const double coarse = a.swept_clearance(field, p0, a.pose_clearance(field, 0, 0, 0, 16), p1,
+                                          a.pose_clearance(field, 0.6, 0, 0, 16), 16, 0.02, queries);
+  EXPECT_EQ(queries, 0);
+  EXPECT_LT(coarse, 0.02);
+  const double fine = b.swept_clearance(field, p0, b.pose_clearance(field, 0, 0, 0, 16), p1,
+                                        b.pose_clearance(field, 0.6, 0, 0, 16), 16, 0.02, queries);
+  EXPECT_GT(queries, 0);
+  EXPECT_GE(fine, 0.02);
+  EXPECT_LE(fine, 0.1 + 1e-9);
+  // A point the body really sweeps through stays flagged however fine the split: the boundary
+  // must cross it somewhere, and the bound over that piece cannot be positive.
+  const std::vector<Vec2> across{{0.3, 0.0}};
+  const DistanceField f2 = field_of(across);
+  const Pose2 q0{-0.3, 0.0, 0.0}, q1{0.9, 0.0, 0.0};
+  EXPECT_LT(b.swept_clearance(f2, q0, b.pose_clearance(f2, -0.3, 0, 0, 16), q1, b.pose_clearance(f2, 0.9, 0, 0, 16), 16,
+                              0.02, queries),
+            0.02);
+}
+
+TEST(CollisionChecker, CircleStepsRefineWithCornersNearObstacles) {
+  // A point 0.1 m beside the long side: the circle alone says -0.02 m, the corners say 0.1 m.
+  const std::vector<Vec2> obstacle{{0.0, 0.315}};
+  const DistanceField field = field_of(obstacle);
+  CollisionCheckConfig circle_only, refined;
+  refined.circle_refinement_points = 4;
+  const FootprintCollisionChecker a(kJackal, 16, circle_only), b(kJackal, 16, refined);
+  EXPECT_NEAR(a.pose_clearance(field, 0, 0, 0, 0).body, 0.315 - kJackal.circumscribed_radius(), 1e-9);
+  EXPECT_NEAR(b.pose_clearance(field, 0, 0, 0, 0).body, 0.1, 1e-6);
+  EXPECT_EQ(b.pose_clearance(field, 0, 0, 0, 0).queries, 5);
+}
+
 TEST(CollisionChecker, EscapeRuleRelaxesOnlyInsideTheMargin) {
   CollisionCheckConfig cfg;
   cfg.margin = 0.05;

@@ -93,6 +93,35 @@ TEST(Critics, LocalPathStartsAtTheNearestPointAndStopsAtTheLength) {
   for (int i = 1; i < lp.size(); ++i) EXPECT_NEAR(lp.xs()[i] - lp.xs()[i - 1], 0.1, 1e-5);
 }
 
+TEST(Critics, ProgressIsPathLeftBeyondTheEnd) {
+  Fixture f;
+  // A straight path along +x from the origin, 4 m: sample 0 ends at x = 1 (3 m left), sample 2
+  // stays at the origin (4 m left).
+  const std::vector<Vec2> path{{0.0, 0.0}, {4.0, 0.0}};
+  f.path.update(&path, {0.0, 0.0}, 10.0);
+  const auto raw = f.score("progress: {weight: 1}");
+  EXPECT_NEAR(raw[0], 3.0, 1e-4);
+  EXPECT_NEAR(raw[2], 4.0, 1e-4);
+  EXPECT_GT(raw[1], raw[0]);  // the turning sample got less far along
+}
+
+TEST(Critics, PathAngleTurnsTowardAPathBehind) {
+  Fixture f;
+  // The path leaves the origin backwards (-x): standing still facing +x is pi off; the samples
+  // driving ahead are too.
+  const std::vector<Vec2> path{{0.0, 0.0}, {-4.0, 0.0}};
+  f.path.update(&path, {0.0, 0.0}, 10.0);
+  const auto raw = f.score("path_angle: {weight: 1, lookahead: 0.5}");
+  EXPECT_NEAR(raw[2], 1.0, 1e-4);
+  EXPECT_GT(raw[0], 0.9);
+  // Facing along the path instead: no cost.
+  const std::vector<Vec2> ahead{{0.0, 0.0}, {6.0, 0.0}};
+  f.path.update(&ahead, {0.0, 0.0}, 10.0);
+  const auto aligned = f.score("path_angle: {weight: 1, lookahead: 0.5}");
+  EXPECT_NEAR(aligned[0], 0.0, 1e-4);
+  EXPECT_NEAR(aligned[2], 0.0, 1e-4);
+}
+
 TEST(Critics, HeadingIsBearingErrorOverPi) {
   Fixture f;
   const auto raw = f.score("heading: {weight: 1, min_distance: 0.3}");

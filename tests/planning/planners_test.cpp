@@ -174,6 +174,28 @@ TEST(Planners, LogMppiDdpFootprintPointsProtectTheBumper) {
   EXPECT_GT(closest[1], 0.0);
 }
 
+TEST(Planners, DwaAdmissibleArcsBrakeBeforeTheObstacle) {
+  // A wall 1.3 m ahead, 1.8 s horizon: every forward arc meets it, but slow enough ones can stop
+  // in time (Fox et al.'s admissible velocities), so DWA-DDP drives on instead of freezing; with
+  // the rule off (braking_deceleration 0) only arcs that turn away in time stay valid.
+  Scene scene;
+  scene.add_segment({1.3 + 0.254, -3.0}, {1.3 + 0.254, 3.0});
+  scene.goal = {3.0, 0.0};
+  scene.build();
+  PlanDiagnostics on, off;
+  auto with_rule = make("dwa-ddp");
+  ConfigStore store = test::shipped_config();
+  store.add_override("dwa.sampling.braking_deceleration=0");
+  auto without = make_planner("dwa-ddp", store, test::options());
+  const VelocityCommand c_on = with_rule->plan(scene.request(), on);
+  without->plan(scene.request(), off);
+  EXPECT_GT(on.samples_valid, off.samples_valid);
+  EXPECT_GT(c_on.linear, 0.0);
+  // Whatever it picked, it can stop before the wall: its predicted run stays clear.
+  for (const Pose2& p : on.chosen)
+    EXPECT_GT(test::true_clearance(scene.points, p, test::shipped_robot().footprint), 0.0);
+}
+
 TEST(Planners, NoValidSampleGivesSafeStop) {
   // At 2 m/s with a wall 1.6 cm ahead of the bumper every rollout collides, stop included.
   for (const auto& name : built_planners()) {
