@@ -141,8 +141,9 @@ recovery:
   success_cycles: 5          # planned cycles that end recovery, paper code 5; [1, 1000]
   path_lookahead: 1.0        # m along the path: the direction to turn toward, [0.1, 10]
   aligned_heading: 0.3       # rad: beyond this heading error recovery turns in place (paper 0.2), [0.01, 3.14]
-  rotate_speed: 1.0          # rad/s, paper code |w| in [0.5, 1]; [0.05, 10]
-  rotate_flip_time: 2.5      # s of turning one way before trying the other (ours), [0.1, 30]
+  rotate_speed: 1.5          # rad/s, paper code |w| in [0.5, 1]; [0.05, 10]
+  # s of turning one way without closing the heading error before trying the other way (ours)
+  rotate_flip_time: 1.5      # [0.1, 30]
   front_blocked_distance: 0.1  # m, paper code front_obs <= 0.1; [0, 1]
   reverse_speed: 0.2         # m/s, paper code 0.1 .. 0.5; [0.01, 2]
   reverse_time: 1.0          # s, [0.05, 10]
@@ -169,8 +170,10 @@ latency:
   velocity_time_constant: 0.05  # s, 0 = none, [0, 2]
 
 collision:
-  # Footprint points are skipped when the whole-body circle already proves this clearance (m).
-  exact_check_distance: 0.5  # [0, 10]
+  # Footprint points are skipped when the whole-body circle already proves this clearance (m);
+  # the obstacle term then sees the circle's (lower) clearance. 0.15 halves the cycle cost against
+  # 0.5 with the same success on every 8th world (docs/DDP.md); 0.08 loses 3 %.
+  exact_check_distance: 0.15  # [0, 10]
   # A robot already inside its margin may still move if it keeps its clearance minus this (m).
   escape_tolerance: 0.02     # [0, 0.5]
 

@@ -18,6 +18,7 @@ constexpr int kValidationRows = 3;
 constexpr double kRotationStep = 0.1;     // rad between checked poses of an in-place rotation
 constexpr double kRotationLookahead = 0.6;  // rad of rotation that must be clear before turning
 constexpr double kReverseStep = 0.05;     // m between checked poses of a back-up
+constexpr double kRotationProgress = 0.05;  // rad: a turn in place that closes this much is progressing
 constexpr int kMinBudgetSamples = 32;     // a compute budget never cuts sampling below this
 
 bool finite(double v) { return std::isfinite(v); }
@@ -605,16 +606,28 @@ VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, co
     return true;
   };
   auto rotate = [&]() -> bool {
-    if (rs.direction == 0) rs.direction = heading_error >= 0.0 ? 1 : -1;
+    if (rs.direction == 0) {
+      rs.direction = heading_error >= 0.0 ? 1 : -1;
+      rs.best_error = std::abs(heading_error);
+      rs.rotate_time = 0.0;
+    }
+    // Turning that stops closing the heading error (blocked, or the path moved) tries the other
+    // way; progress restarts the clock, so a half turn is never cut short.
+    if (std::abs(heading_error) < rs.best_error - kRotationProgress) {
+      rs.best_error = std::abs(heading_error);
+      rs.rotate_time = 0.0;
+    }
     rs.rotate_time += dt;
     if (rs.rotate_time >= rp.rotate_flip_time) {
       rs.direction = -rs.direction;
       rs.rotate_time = 0.0;
+      rs.best_error = std::abs(heading_error);
     }
     if (!rotation_clear(field, start, rs.direction)) {
       if (!rotation_clear(field, start, -rs.direction)) return false;
       rs.direction = -rs.direction;
       rs.rotate_time = 0.0;
+      rs.best_error = std::abs(heading_error);
     }
     return true;
   };

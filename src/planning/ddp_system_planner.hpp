@@ -59,7 +59,8 @@ class DdpSystemPlanner final : public Planner {
     double elapsed = 0.0;
     int successes = 0;
     int direction = 0;        // rotation sense chosen (+1 left, -1 right, 0 undecided)
-    double rotate_time = 0.0; // time rotating in the current sense
+    double rotate_time = 0.0; // time rotating in the current sense since the error last shrank
+    double best_error = 0.0;  // smallest |heading error| reached in the current sense
     bool reversing = false;
     double reverse_time = 0.0;
     Vec2 reverse_start;
