@@ -205,8 +205,10 @@ void BM_GlobalPlanBarn(benchmark::State& state) {
   std::vector<Vec2> path;
   GlobalPlanResult r;
   const bool changing = state.range(0) != 0;
+  int cx, cy;  // a cell of a cylinder on the map: rewriting its (occupied) log-odds changes the stamp
+  grid.to_cell(fixture().cylinders.back().center, cx, cy);
   for (auto _ : state) {
-    if (changing) grid.set_log_odds(0, 0, grid.log_odds(0, 0) > 0.0f ? -1.0f : 1.0f);  // a far corner cell
+    if (changing) grid.set_log_odds(cx, cy, grid.log_odds(cx, cy) == 3.0f ? 2.5f : 3.0f);
     r = planner.plan(grid, {-2.25, 3.0}, {-2.25, 13.0}, path);
     benchmark::DoNotOptimize(path.data());
   }
