@@ -28,8 +28,8 @@ navigator:
   # The distance field and costmap cover local_reach_time * v_max + local_reach_margin around the
   # robot (at most their half_extent below): the farthest a rollout can reach. 2.1 s = the longest
   # shipped rollout horizon (2.0 s: mppi.yaml, log_mppi.yaml and ddp.yaml) plus the DDP system's
-  # 0.05 s actuation delay and slack; 0.5 m = the footprint's half diagonal (0.33 m, robot.yaml)
-  # plus slack. At 1.0 / 1.5 / 2.0 m/s: 2.6 / 3.65 / 4.7 m, i.e. 104 / 146 / 188 cells a side
+  # 0.05 s actuation delay and slack; 0.5 m = the footprint's half diagonal (0.33 m, robot.yaml),
+  # the window's snapping to its cells (up to 0.05 m) and slack. At 1.0 / 1.5 / 2.0 m/s: 2.6 / 3.65 / 4.7 m, i.e. 104 / 146 / 188 cells a side
   # instead of 240 (tests/navigation/navigator_test.cpp checks every planner's rollouts stay inside).
   # Raise local_reach_time with any planner horizon.
   local_reach_time: 2.1         # s, [0.1, 60]

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "synthetic_world.hpp"
@@ -404,6 +405,8 @@ TEST(Navigator, EveryPlannersRolloutsStayInsideTheLocalProducts) {
         drive(odom, c, 0.05);
         odom.linear_velocity = speed;  // as if at full speed already: the farthest rollouts
       }
+      std::printf("%-13s %.1f m/s: least room between a rollout footprint and the field edge %.2f m\n", name.c_str(), speed,
+                  worst_margin);
       EXPECT_GT(poses, 1000u) << name;
       EXPECT_GE(worst_margin, 0.0) << name << " at " << speed << " m/s: a rollout left the distance field";
     }
