@@ -129,6 +129,13 @@ void BM_MppiNav2SizeCircleFirst(benchmark::State& state) {
 }
 BENCHMARK(BM_MppiNav2SizeCircleFirst)->Unit(benchmark::kMillisecond);
 
+// The same 2000 samples over the same 2.8 s in 56 steps under the decremental schedule (p = 1.7):
+// fewer footprint points checked at later steps.
+void BM_MppiNav2SizeDecremental(benchmark::State& state) {
+  run(state, "mppi-ddp", {"mppi.sampling.samples=2000", "mppi.schedule.ddp.steps=56", "mppi.schedule.ddp.horizon=2.8"});
+}
+BENCHMARK(BM_MppiNav2SizeDecremental)->Unit(benchmark::kMillisecond);
+
 // Equal horizon (2.0 s), 1000 samples: uniform 40 x 0.05 s (fine), uniform 20 x 0.1 s (coarse,
 // every point), decremental K = 20, p = 1.7 (DDP).
 void BM_MppiEqualHorizon(benchmark::State& state) {

@@ -37,6 +37,10 @@ collision:
   circle_refinement_points: 4  # 0 or [4, 256]; see dwa.yaml
   sweep_subdivisions: 0        # [0, 8]; distance field only
   point_cost_threshold: 254    # [1, 254]
+  # A robot already standing in a colliding cell may drive out: a sample's hits are forgiven until
+  # its first clear state if that comes within this time (our choice; otherwise every sample of
+  # such a cycle is in collision and the planner can only stop, for ever).
+  escape_time: 0.5             # s, [0, 10]
 
 schedule:
   # Log-MPPI: 20 uniform steps of 0.05 s (1.0 s), the centre point only (footprint_points 0).
@@ -53,7 +57,7 @@ schedule:
     horizon: 2.0               # s, [0.01, 60]
     steps: 20                  # [1, 1000]
     exponent: 1.7              # [0.1, 10]
-    footprint_points: 8        # [0, 256]
+    footprint_points: 16       # [0, 256]
 
 path:
   spacing: 0.1                 # m, [0.01, 1]
@@ -93,6 +97,15 @@ critics:
   costmap:
     weight: 0.0
     power: 1
+
+# The command planned now acts only after the actuation delay; until then the last command drives
+# the robot. Rollouts start from the state predicted over the delay (ours, as ddp.yaml; Nav2's MPPI
+# predicts one period ahead too; the paper's code plans from the measured state). Defaults match
+# the simulated plant (plant.yaml: one control period of latency, 0.05 s velocity lag); on a robot,
+# measure them.
+latency:
+  delay: 0.05                   # s, 0 = off, [0, 1]
+  velocity_time_constant: 0.05  # s, 0 = none, [0, 2]
 
 diagnostics:
   max_rollouts: 64             # [0, 100000]

@@ -94,5 +94,14 @@ critics:
     weight: 0.1
     power: 1
 
+# The command planned now acts only after the actuation delay; until then the last command drives
+# the robot. Rollouts start from the state predicted over the delay (ours, as ddp.yaml; Nav2's MPPI
+# predicts one period ahead too; the paper's code plans from the measured state). Defaults match
+# the simulated plant (plant.yaml: one control period of latency, 0.05 s velocity lag); on a robot,
+# measure them.
+latency:
+  delay: 0.05                   # s, 0 = off, [0, 1]
+  velocity_time_constant: 0.05  # s, 0 = none, [0, 2]
+
 diagnostics:
   max_rollouts: 64             # [0, 100000]

@@ -184,29 +184,47 @@ CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChec
 }
 
 CollisionStatistics RolloutEngine::check_costmap(const RollingCostmap& costmap, const FootprintCollisionChecker& checker,
-                                                 std::uint8_t point_cost_threshold, RolloutBatch& b) const {
+                                                 std::uint8_t point_cost_threshold, const RolloutStart& start,
+                                                 RolloutBatch& b, double escape_time) const {
   CollisionStatistics stats;
   const int n = b.samples();
+  const auto& pts = checker.points();
+  const auto hits = [&](double x, double y, double c, double sn, int k, int& queries) {
+    bool hit = costmap.in_collision({x, y});
+    queries = 1;
+    for (int i = 0; i < k && !hit; ++i) {
+      const Vec2 p = pts[static_cast<std::size_t>(i)];
+      hit = costmap.cost({x + c * p.x - sn * p.y, y + sn * p.x + c * p.y}) >= point_cost_threshold;
+      ++queries;
+    }
+    return hit;
+  };
+  // A robot that already stands in a colliding cell (pushed there, or a new return next to it) may
+  // drive out: hits are ignored until a sample's first clear state, as long as that comes within
+  // escape_time and the centre never enters a lethal (obstacle) cell, which would be driving
+  // through the obstacle rather than out of its inflation.
+  int queries = 0;
+  const int k0 = std::min<int>(schedule_.step(0).collision_points, static_cast<int>(pts.size()));
+  const bool start_hit = hits(start.x, start.y, std::cos(start.yaw), std::sin(start.yaw), k0, queries);
+  stats.field_queries += queries;
+  stats.start_clearance = start_hit ? 0.0 : 1.0;
+  auto escaping = b.scratch_body.head(n);
+  escaping.setConstant(start_hit ? 1.0f : 0.0f);
   b.first_invalid.head(n).setConstant(-1);
   b.min_clearance.head(n).setConstant(1.0f);
-  const auto& pts = checker.points();
   int alive = n;
   for (int t = 0; t < steps() && alive > 0; ++t) {
     const int k = std::min<int>(schedule_.step(t).collision_points, static_cast<int>(pts.size()));
     for (int s = 0; s < n; ++s) {
       if (b.first_invalid[s] >= 0) continue;
-      const double x = b.x(s, t), y = b.y(s, t), c = b.cos_yaw(s, t), sn = b.sin_yaw(s, t);
-      bool hit = costmap.in_collision({x, y});
-      int queries = 1;
-      for (int i = 0; i < k && !hit; ++i) {
-        const Vec2 p = pts[static_cast<std::size_t>(i)];
-        hit = costmap.cost({x + c * p.x - sn * p.y, y + sn * p.x + c * p.y}) >= point_cost_threshold;
-        ++queries;
-      }
+      const bool hit = hits(b.x(s, t), b.y(s, t), b.cos_yaw(s, t), b.sin_yaw(s, t), k, queries);
       stats.field_queries += queries;
       ++stats.states_checked;
       b.clearance(s, t) = hit ? 0.0f : 1.0f;
-      if (hit) {
+      if (!hit) {
+        escaping[s] = 0.0f;
+      } else if (escaping[s] == 0.0f || schedule_.step(t).end_time() > escape_time ||
+                 costmap.cost({b.x(s, t), b.y(s, t)}) >= RollingCostmap::kLethal) {
         b.first_invalid[s] = t;
         b.min_clearance[s] = 0.0f;
         --alive;

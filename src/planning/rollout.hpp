@@ -80,9 +80,12 @@ class RolloutEngine {
 
   /// Binary costmap checks (Log-MPPI): a step is in collision when the centre cell is at least
   /// inscribed, or when any of the schedule's collision_points prefix lands on a cell of at least
-  /// `point_cost_threshold`. clearance holds 1 for free steps and 0 for the colliding one.
+  /// `point_cost_threshold`. clearance holds 1 for free steps and 0 for colliding ones. When the
+  /// start itself collides, a sample's hits before its first clear state are forgiven (escape) if
+  /// that state comes within `escape_time` seconds.
   CollisionStatistics check_costmap(const RollingCostmap& costmap, const FootprintCollisionChecker& checker,
-                                    std::uint8_t point_cost_threshold, RolloutBatch& batch) const;
+                                    std::uint8_t point_cost_threshold, const RolloutStart& start, RolloutBatch& batch,
+                                    double escape_time = 0.5) const;
 
   /// Intervals as floats, indexed by step.
   const Eigen::ArrayXf& intervals() const { return intervals_; }

@@ -65,6 +65,27 @@ bool rollout_start_from(const Odometry& odometry, RolloutStart& start) {
   return true;
 }
 
+LatencyCompensation LatencyCompensation::from_config(const ConfigNode& section) {
+  LatencyCompensation l;
+  l.delay = section.get_double("delay", 0.0, 1.0);
+  l.velocity_time_constant = section.get_double("velocity_time_constant", 0.0, 2.0);
+  return l;
+}
+
+void LatencyCompensation::predict(RolloutStart& s, const VelocityCommand& u) const {
+  if (delay <= 0.0) return;
+  const int n = std::max(1, static_cast<int>(std::ceil(delay / 0.01)));
+  const double dt = delay / n;
+  const double a = velocity_time_constant > 0.0 ? 1.0 - std::exp(-dt / velocity_time_constant) : 1.0;
+  for (int i = 0; i < n; ++i) {
+    s.v += a * (u.linear - s.v);
+    s.w += a * (u.angular - s.w);
+    s.yaw += s.w * dt;
+    s.x += s.v * std::cos(s.yaw) * dt;
+    s.y += s.v * std::sin(s.yaw) * dt;
+  }
+}
+
 SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const std::string& variant,
                                  const PlannerOptions& options, CollisionSource source,
                                  const std::vector<std::string>& allowed_critics, int capacity)
@@ -78,9 +99,12 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
       source_(source),
       costs_(make_critics(yaml.child("critics"), allowed_critics)),
       path_(yaml.child("path").get_int("max_points", 8, 100000), yaml.child("path").get_double("spacing", 0.01, 1.0)) {
-  if (source_ == CollisionSource::costmap)
+  if (source_ == CollisionSource::costmap) {
     costmap_point_threshold_ = static_cast<std::uint8_t>(yaml.child("collision").get_int("point_cost_threshold", 1, 254));
+    costmap_escape_time_ = yaml.child("collision").get_double("escape_time", 0.0, 10.0);
+  }
   max_diagnostic_rollouts_ = yaml.child("diagnostics").get_int("max_rollouts", 0, 100000);
+  latency_ = LatencyCompensation::from_config(yaml.child("latency"));
   batch_.allocate(capacity, engine_.steps());
   costs_.allocate(capacity);
   context_.batch = &batch_;
@@ -105,6 +129,7 @@ bool SamplingPlanner::begin_cycle(const PlanningRequest& request, PlanDiagnostic
   diagnostics.best_cost = 0.0;
   diagnostics.chosen.clear();
   if (!rollout_start_from(*request.odometry, start_)) return false;
+  latency_.predict(start_, previous_command_);
   const bool goal_ok = std::isfinite(request.local_goal.x) && std::isfinite(request.local_goal.y);
   if (!goal_ok) return false;
   context_.start = start_;
@@ -122,7 +147,7 @@ void SamplingPlanner::evaluate(const PlanningRequest& request, int samples) {
   if (source_ == CollisionSource::distance_field)
     collision_stats_ = engine_.check_collisions(checker_, *request.distance_field, start_, batch_);
   else
-    collision_stats_ = engine_.check_costmap(*request.costmap, checker_, costmap_point_threshold_, batch_);
+    collision_stats_ = engine_.check_costmap(*request.costmap, checker_, costmap_point_threshold_, start_, batch_, costmap_escape_time_);
   after_collision_check();
   costs_.evaluate(context_);
 }
@@ -152,6 +177,10 @@ void SamplingPlanner::fill_diagnostics(int best, PlanDiagnostics& d) const {
   if (best >= 0) {
     d.best_cost = costs_.total()[best];
     costs_.terms_of(best, d.best_cost_terms);
+  } else {
+    // No chosen sample: zero the terms rather than leave last cycle's (names keep their storage).
+    d.best_cost = 0.0;
+    for (auto& term : d.best_cost_terms) term.second = 0.0;
   }
   if (d.rollouts == nullptr) return;
   const int n = batch_.samples();
@@ -176,6 +205,8 @@ void SamplingPlanner::fill_diagnostics(int best, PlanDiagnostics& d) const {
 VelocityCommand SamplingPlanner::stop(PlanDiagnostics& diagnostics) {
   diagnostics.fallback = true;
   diagnostics.chosen.clear();
+  diagnostics.best_cost = 0.0;
+  for (auto& term : diagnostics.best_cost_terms) term.second = 0.0;
   return finish(VelocityCommand{0.0, 0.0});
 }
 

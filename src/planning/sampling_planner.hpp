@@ -39,6 +39,17 @@ struct PlannerLimits {
 /// Non-finite velocities are read as 0.
 bool rollout_start_from(const Odometry& odometry, RolloutStart& start);
 
+/// The command planned now acts only after the actuation delay; until then the last command drives
+/// the robot (reached with a first-order lag). Rollouts start from the state predicted over it.
+struct LatencyCompensation {
+  double delay = 0.0;                   // s, 0 = plan from the measured state
+  double velocity_time_constant = 0.0;  // s, 0 = velocities jump to the command
+  /// Reads a planner's `latency` section (delay, velocity_time_constant).
+  static LatencyCompensation from_config(const ConfigNode& section);
+  /// `start` advanced by `delay` under `command`.
+  void predict(RolloutStart& start, const VelocityCommand& command) const;
+};
+
 /// Which collision input a planner uses.
 enum class CollisionSource { distance_field, costmap };
 
@@ -87,12 +98,14 @@ class SamplingPlanner : public Planner {
   FootprintCollisionChecker checker_;
   CollisionSource source_;
   std::uint8_t costmap_point_threshold_ = RollingCostmap::kLethal;
+  double costmap_escape_time_ = 0.5;
   CostFunction costs_;
   LocalPath path_;
   RolloutBatch batch_;
   RolloutStart start_;
   CostContext context_;
   CollisionStatistics collision_stats_;
+  LatencyCompensation latency_;
   VelocityCommand previous_command_;
   int max_diagnostic_rollouts_ = 0;
 };

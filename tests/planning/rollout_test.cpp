@@ -181,12 +181,38 @@ TEST(RolloutEngine, CostmapCheckFlagsCentreInInscribedZone) {
   b.v_cmd.row(1).setConstant(0.5f);  // stops at x = 0.5: 0.5 m from it, free
   b.w_cmd.setZero();
   engine.propagate({0.0, 0.0, 0.0, 0.0, 0.0}, b);
-  engine.check_costmap(scene.costmap, checker, RollingCostmap::kLethal, b);
+  engine.check_costmap(scene.costmap, checker, RollingCostmap::kLethal, {}, b);
   EXPECT_FALSE(b.valid(0));
   EXPECT_TRUE(b.valid(1));
   // The centre enters the inscribed zone (0.22 m) within a cell of x = 0.78.
   const int t = b.first_invalid[0];
   EXPECT_NEAR(b.x(0, t), 0.78, 0.06);
+}
+
+TEST(RolloutEngine, CostmapCheckLetsARobotInACollidingCellDriveOut) {
+  // The start is 0.1 m from a wall (inside the 0.22 m inscribed zone): backing away is allowed,
+  // staying inside is not once the escape time (0.5 s) is over, and driving on through the wall
+  // (the centre on an obstacle cell) never is.
+  test::Scene scene;
+  scene.add_segment({0.1, -2.0}, {0.1, 2.0});
+  scene.build();
+  const DiffDriveModel model(jackal_limits());
+  const RolloutEngine engine(model, FidelitySchedule::uniform(0.05, 20, 0));
+  const FootprintCollisionChecker checker({0.508, 0.430}, 8);
+  RolloutBatch b;
+  b.allocate(3, 20);
+  b.set_samples(3);
+  b.v_cmd.row(0).setConstant(-0.5f);  // backs away from the wall
+  b.v_cmd.row(1).setConstant(0.0f);   // stays
+  b.v_cmd.row(2).setConstant(1.0f);   // drives on through it
+  b.w_cmd.setZero();
+  engine.propagate({}, b);
+  engine.check_costmap(scene.costmap, checker, RollingCostmap::kLethal, {}, b, 0.5);
+  EXPECT_TRUE(b.valid(0));
+  EXPECT_FALSE(b.valid(1));
+  EXPECT_NEAR(engine.schedule().step(b.first_invalid[1]).end_time(), 0.55, 1e-9);
+  EXPECT_FALSE(b.valid(2));
+  EXPECT_LT(b.first_invalid[2], 5);
 }
 
 TEST(RolloutBatch, RejectsBadSizes) {
