@@ -56,6 +56,44 @@ void LocalPath::update(const std::vector<Vec2>* path, Vec2 robot, double length)
   if (size_ < cap && distance(last, p.back()) > 1e-3) push(p.back());
 }
 
+Vec2 LocalPath::point_at(double s) const {
+  if (size_ == 0) return {};
+  if (s <= 0.0) return {x_[0], y_[0]};
+  // Points are spacing_ apart except the last: start from the index that spacing predicts.
+  int j = std::clamp(static_cast<int>(s / spacing_), 0, size_ - 1);
+  while (j > 0 && s_[j] > s) --j;
+  while (j + 1 < size_ && s_[j + 1] < s) ++j;
+  if (j + 1 >= size_) return {x_[size_ - 1], y_[size_ - 1]};
+  const double s0 = s_[j], s1 = s_[j + 1];
+  const double u = s1 > s0 ? std::clamp((s - s0) / (s1 - s0), 0.0, 1.0) : 0.0;
+  return {x_[j] + u * (x_[j + 1] - x_[j]), y_[j] + u * (y_[j + 1] - y_[j])};
+}
+
+void LocalPath::project(const float* px, const float* py, int n, float* arc, float* best) const {
+  for (int s = 0; s < n; ++s) {
+    best[s] = std::numeric_limits<float>::max();
+    arc[s] = 0.0f;
+  }
+  for (int j = 0; j + 1 < size_; ++j) {
+    const float ax = x_[j], ay = y_[j];
+    const float abx = x_[j + 1] - ax, aby = y_[j + 1] - ay;
+    const float len2 = abx * abx + aby * aby;
+    if (len2 <= 0.0f) continue;
+    const float inv = 1.0f / len2, s0 = s_[j], len = s_[j + 1] - s_[j];
+    // Plain loop with selects: the compiler vectorises it over the points.
+    for (int s = 0; s < n; ++s) {
+      const float dx = px[s] - ax, dy = py[s] - ay;
+      float u = (dx * abx + dy * aby) * inv;
+      u = u < 0.0f ? 0.0f : (u > 1.0f ? 1.0f : u);
+      const float ex = dx - u * abx, ey = dy - u * aby;
+      const float d2 = ex * ex + ey * ey;
+      const bool closer = d2 < best[s];
+      best[s] = closer ? d2 : best[s];
+      arc[s] = closer ? s0 + u * len : arc[s];
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Critics
 
@@ -152,45 +190,6 @@ class PathCritic final : public Critic {
   Eigen::ArrayXf best_;
 };
 
-// Arc length (along the local path) of the projection of every sample's final position.
-void project_ends(const CostContext& c, const LocalPath& path, Eigen::ArrayXf& best_scratch, Eigen::ArrayXf& arc_out) {
-  const auto& b = *c.batch;
-  const int n = b.samples(), last = b.steps() - 1;
-  const auto px = b.x.col(last).head(n);
-  const auto py = b.y.col(last).head(n);
-  auto best = best_scratch.head(n);
-  auto arc = arc_out.head(n);
-  best.setConstant(std::numeric_limits<float>::max());
-  arc.setZero();
-  for (int j = 0; j + 1 < path.size(); ++j) {
-    const float ax = path.xs()[j], ay = path.ys()[j];
-    const float abx = path.xs()[j + 1] - ax, aby = path.ys()[j + 1] - ay;
-    const float len2 = abx * abx + aby * aby;
-    if (len2 <= 0.0f) continue;
-    const float s0 = path.arc()[j], len = std::sqrt(len2);
-    const auto u = (((px - ax) * abx + (py - ay) * aby) / len2).max(0.0f).min(1.0f);
-    const auto d2 = (px - ax - u * abx).square() + (py - ay - u * aby).square();
-    const auto closer = d2 < best;
-    arc = closer.select(s0 + u * len, arc);
-    best = closer.select(d2, best);
-  }
-}
-
-// The local path point at arc length s (clamped to the path).
-Vec2 path_point_at(const LocalPath& path, double s) {
-  const int n = path.size();
-  if (s <= 0.0) return {path.xs()[0], path.ys()[0]};
-  for (int j = 0; j + 1 < n; ++j) {
-    const double s1 = path.arc()[j + 1];
-    if (s <= s1) {
-      const double s0 = path.arc()[j];
-      const double u = s1 > s0 ? (s - s0) / (s1 - s0) : 0.0;
-      return {path.xs()[j] + u * (path.xs()[j + 1] - path.xs()[j]), path.ys()[j] + u * (path.ys()[j + 1] - path.ys()[j])};
-    }
-  }
-  return {path.xs()[n - 1], path.ys()[n - 1]};
-}
-
 /// Progress along the local path: the arc length (m) left between the projection of the rollout's
 /// end onto the local path and the path's end. Unlike the straight-line goal distance it rewards
 /// going around an obstacle the way the global path does, which keeps short-horizon planners out of
@@ -198,20 +197,13 @@ Vec2 path_point_at(const LocalPath& path, double s) {
 class ProgressCritic final : public Critic {
  public:
   using Critic::Critic;
-  void allocate(int capacity) override {
-    best_.setZero(capacity);
-    arc_.setZero(capacity);
-  }
+  bool needs_end_projection() const override { return true; }
   void score(const CostContext& c, Raw raw) override {
     raw.setZero();
     const LocalPath* path = c.path;
-    if (path == nullptr || path->size() < 2) return;
-    project_ends(c, *path, best_, arc_);
-    raw = static_cast<float>(path->length()) - arc_.head(c.batch->samples());
+    if (path == nullptr || path->size() < 2 || c.end_arc == nullptr) return;
+    raw = static_cast<float>(path->length()) - c.end_arc->head(c.batch->samples());
   }
-
- private:
-  Eigen::ArrayXf best_, arc_;
 };
 
 /// Heading error at the end of the rollout to the bearing of the local path point `lookahead`
@@ -222,19 +214,16 @@ class PathAngleCritic final : public Critic {
  public:
   PathAngleCritic(std::string name, double weight, double power, double lookahead)
       : Critic(std::move(name), weight, power), lookahead_(lookahead) {}
-  void allocate(int capacity) override {
-    best_.setZero(capacity);
-    arc_.setZero(capacity);
-  }
+  bool needs_end_projection() const override { return true; }
   void score(const CostContext& c, Raw raw) override {
     raw.setZero();
     const LocalPath* path = c.path;
-    if (path == nullptr || path->size() < 2) return;
-    project_ends(c, *path, best_, arc_);
+    if (path == nullptr || path->size() < 2 || c.end_arc == nullptr) return;
+    const auto& arc = *c.end_arc;
     const auto& b = *c.batch;
     const int n = b.samples(), last = b.steps() - 1;
     for (int s = 0; s < n; ++s) {
-      const Vec2 target = path_point_at(*path, arc_[s] + lookahead_);
+      const Vec2 target = path->point_at(arc[s] + lookahead_);
       const double dx = target.x - b.x(s, last), dy = target.y - b.y(s, last);
       if (dx * dx + dy * dy < 1e-6) continue;
       raw[s] = static_cast<float>(std::abs(wrap_angle(std::atan2(dy, dx) - b.yaw(s, last))) / std::numbers::pi);
@@ -243,7 +232,6 @@ class PathAngleCritic final : public Critic {
 
  private:
   double lookahead_;
-  Eigen::ArrayXf best_, arc_;
 };
 
 /// Heading error at the end of the rollout to the bearing of the local goal, over pi (0 .. 1).
@@ -398,13 +386,24 @@ void CostFunction::allocate(int capacity) {
   terms_.setZero(capacity, std::max(1, size()));
   raw_.setZero(capacity);
   total_.setZero(capacity);
+  end_arc_.setZero(capacity);
+  end_best_.setZero(capacity);
   for (auto& c : critics_) c->allocate(capacity);
 }
 
-void CostFunction::evaluate(const CostContext& ctx) {
-  const auto& b = *ctx.batch;
+void CostFunction::evaluate(const CostContext& context) {
+  const auto& b = *context.batch;
   const int n = b.samples();
   if (n > total_.size()) throw std::invalid_argument("CostFunction: batch larger than the allocated capacity");
+  CostContext ctx = context;
+  ctx.end_arc = nullptr;
+  bool project = false;
+  for (const auto& c : critics_) project = project || (c->weight() != 0.0 && c->needs_end_projection());
+  if (project && ctx.path != nullptr && ctx.path->size() >= 2) {
+    const int last = b.steps() - 1;
+    ctx.path->project(&b.x(0, last), &b.y(0, last), n, end_arc_.data(), end_best_.data());
+    ctx.end_arc = &end_arc_;
+  }
   auto total = total_.head(n);
   total.setZero();
   for (int i = 0; i < size(); ++i) {

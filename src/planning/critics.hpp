@@ -31,6 +31,11 @@ class LocalPath {
   const Eigen::ArrayXf& ys() const { return y_; }
   /// Arc length from the first point to point i (m).
   const Eigen::ArrayXf& arc() const { return s_; }
+  /// The point at arc length s (clamped to the path); empty path: (0, 0).
+  Vec2 point_at(double s) const;
+  /// For each of n points (px, py), the arc length of its projection on the path (nearest segment)
+  /// into arc; best is scratch of n floats. Vectorised over the points.
+  void project(const float* px, const float* py, int n, float* arc, float* best) const;
   /// Arc length of the whole local path (m).
   double length() const { return size_ > 0 ? s_[size_ - 1] : 0.0; }
   double spacing() const { return spacing_; }
@@ -53,6 +58,9 @@ struct CostContext {
   VelocityCommand previous_command;
   double max_linear_velocity = 1.0;   // m/s, the planner's limit this run
   double max_angular_velocity = 1.0;  // rad/s
+  /// Arc length along `path` of each sample's final position projected on it; filled by
+  /// CostFunction::evaluate when a critic asks for it (needs_end_projection), else null.
+  const Eigen::ArrayXf* end_arc = nullptr;
 };
 
 class Critic {
@@ -69,6 +77,8 @@ class Critic {
   virtual void prepare(const CostContext&) {}
   /// Writes the raw (unweighted, >= 0) cost of each of the batch's samples into raw[0..samples).
   virtual void score(const CostContext& ctx, Eigen::Ref<Eigen::ArrayXf> raw) = 0;
+  /// True when score() reads CostContext::end_arc (computed once per cycle for all critics).
+  virtual bool needs_end_projection() const { return false; }
 
  private:
   std::string name_;
@@ -105,6 +115,7 @@ class CostFunction {
   Eigen::ArrayXXf terms_;  // capacity x critics
   Eigen::ArrayXf raw_;
   Eigen::ArrayXf total_;
+  Eigen::ArrayXf end_arc_, end_best_;  // the shared end projection and its scratch
 };
 
 }  // namespace ddpnav

@@ -1,6 +1,7 @@
 #include "planning/ddp_system_planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -20,6 +21,7 @@ constexpr double kRotationLookahead = 0.6;  // rad of rotation that must be clea
 constexpr double kReverseStep = 0.05;     // m between checked poses of a back-up
 constexpr double kRotationProgress = 0.05;  // rad: a turn in place that closes this much is progressing
 constexpr int kMinBudgetSamples = 32;     // a compute budget never cuts sampling below this
+constexpr double kPathSearchSlack = 1.0;  // m beyond a checkpoint's travel bound searched on the path
 
 bool finite(double v) { return std::isfinite(v); }
 
@@ -199,10 +201,11 @@ Vec2 DdpSystemPlanner::path_point_at(double arc_length, Vec2 fallback) const {
   return path_[i];
 }
 
-void DdpSystemPlanner::project_on_path(Vec2 p, double& dist, double& arc) const {
+void DdpSystemPlanner::project_on_path(Vec2 p, double max_arc, double& dist, double& arc) const {
   std::size_t best_i = 0;
   double best = std::numeric_limits<double>::max();
-  for (std::size_t i = 0; i < path_.size(); ++i) {
+  const std::size_t n = std::min(path_.size(), static_cast<std::size_t>(max_arc / kPathSpacing) + 2);
+  for (std::size_t i = 0; i < n; ++i) {
     const double d = (path_[i] - p).squared_norm();
     if (d < best) {
       best = d;
@@ -214,7 +217,7 @@ void DdpSystemPlanner::project_on_path(Vec2 p, double& dist, double& arc) const 
   // Refine on the neighbouring segments so that progress is not quantised to the spacing.
   for (int side = -1; side <= 1; side += 2) {
     const long j = static_cast<long>(best_i) + side;
-    if (j < 0 || j >= static_cast<long>(path_.size())) continue;
+    if (j < 0 || j >= static_cast<long>(n)) continue;
     const Vec2 a = path_[std::min(best_i, static_cast<std::size_t>(j))];
     const Vec2 b = path_[std::max(best_i, static_cast<std::size_t>(j))];
     const Vec2 q = closest_point_on_segment(p, a, b);
@@ -398,6 +401,13 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
   const auto& cp = config_.costs;
   const double inv_influence = 1.0 / cp.obstacle_influence;
   const double heading_skip2 = cp.heading_min_distance * cp.heading_min_distance;
+  // Path points beyond what a checkpoint can reach (its travel bound plus a margin for the path's
+  // offset and curvature) cannot be its nearest: the projection searches only that far.
+  std::array<double, 8> checkpoint_reach{};
+  for (std::size_t i = 0; i < checkpoints_.size() && i < checkpoint_reach.size(); ++i) {
+    const StepFidelity& st = engine_.schedule().step(checkpoints_[i]);
+    checkpoint_reach[i] = std::max(std::abs(v_top), std::abs(mode.v_min)) * (st.start_time + st.interval) + kPathSearchSlack;
+  }
   valid_index_.clear();
   const double truncated_step_cost = 1.0 / cp.obstacle_floor - inv_influence;
   for (int s = 0; s < S; ++s) {
@@ -438,7 +448,7 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
       for (int t : checkpoints_) {
         const int tt = std::min(t, end - 1);
         double d, arc;
-        project_on_path({batch_.x(s, tt), batch_.y(s, tt)}, d, arc);
+        project_on_path({batch_.x(s, tt), batch_.y(s, tt)}, checkpoint_reach[static_cast<std::size_t>(counted)], d, arc);
         path_cost += d;
         ++counted;
         if (tt == end - 1) {

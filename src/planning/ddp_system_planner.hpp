@@ -76,8 +76,9 @@ class DdpSystemPlanner final : public Planner {
                                PlanDiagnostics& diagnostics);
   void update_local_path(const PlanningRequest& request, Vec2 robot);
   Vec2 path_point_at(double arc_length, Vec2 fallback) const;
-  /// Distance from p to the local path and the arc coordinate of its projection.
-  void project_on_path(Vec2 p, double& distance, double& arc) const;
+  /// Distance from p to the local path (its first max_arc metres) and the arc coordinate of the
+  /// projection.
+  void project_on_path(Vec2 p, double max_arc, double& distance, double& arc) const;
   void update_memory(const PlanningRequest& request, const Pose2& pose);
   /// Smallest distance from the body at `pose` to a remembered point (exact rectangle distance).
   double memory_clearance(const Pose2& pose) const;

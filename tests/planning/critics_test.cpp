@@ -46,7 +46,14 @@ struct Fixture {
     Eigen::ArrayXf raw = Eigen::ArrayXf::Zero(3);
     critics[0]->allocate(3);
     critics[0]->prepare(ctx);
-    critics[0]->score(ctx, raw);
+    // What CostFunction::evaluate provides to critics that need it.
+    Eigen::ArrayXf arc = Eigen::ArrayXf::Zero(3), best = Eigen::ArrayXf::Zero(3);
+    CostContext c = ctx;
+    if (critics[0]->needs_end_projection() && path.size() >= 2) {
+      path.project(&batch.x(0, 9), &batch.y(0, 9), 3, arc.data(), best.data());
+      c.end_arc = &arc;
+    }
+    critics[0]->score(c, raw);
     return raw;
   }
 };
