@@ -25,6 +25,19 @@ navigator:
   # A partial global path (goal unreachable on the map) shorter than this gives no direction;
   # then the local goal is the global goal itself. Our choice: about one robot length.
   min_partial_path: 0.3         # m, [0, 10]
+  # Stuck handling (ours, for every planner): a robot that stays within stuck_distance of one spot
+  # for stuck_time seconds of odometry time has failed to pass where the global path leads (a gap
+  # A* finds open but the footprint and margins do not fit, or a planner oscillating at its mouth).
+  # The narrowest point of the path within keep_out_search ahead (least obstacle distance on the
+  # A* map) becomes a keep-out disk of keep_out_radius for A*, which then routes another way; at
+  # most max_keep_outs are kept (oldest dropped), and all are dropped when they leave the goal
+  # unreachable. move_base's recoveries (clear costmaps, rotate) never reroute, so the paper's
+  # robots stay stuck until the timeout. stuck_time 0 = off.
+  stuck_time: 6.0               # s, [0, 1000]
+  stuck_distance: 0.5           # m, [0.01, 10]
+  keep_out_radius: 0.3          # m, [0.05, 5]: closes a gap up to 2 (0.3 + inflation_radius) wide
+  keep_out_search: 1.5          # m, [0, 10]
+  max_keep_outs: 8              # [1, 1000]
   # The distance field and costmap cover local_reach_time * v_max + local_reach_margin around the
   # robot (at most their half_extent below): the farthest a rollout can reach. 2.1 s = the longest
   # shipped rollout horizon (2.0 s: mppi.yaml, log_mppi.yaml and ddp.yaml) plus the DDP system's

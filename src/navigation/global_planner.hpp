@@ -42,6 +42,14 @@ class GlobalPlanner {
   void reserve(std::size_t cells);
 
   const GlobalPlannerConfig& config() const { return config_; }
+
+  /// Keep-out zones: cells whose centre lies within `radius` of `centre` are blocked for every
+  /// later plan, whatever the map says (the navigator closes a gap the robot failed to pass). A
+  /// search may leave a zone it starts in, never enter one. The zones are cells of `grid`: clear
+  /// them when the grid moves.
+  void add_keep_out(const OccupancyGrid& grid, Vec2 centre, double radius);
+  void clear_keep_outs();
+  int keep_out_count() const { return keep_out_count_; }
   /// Squared obstacle distance of each cell in the last plan, in cells^2 (multiply by the grid's
   /// resolution squared for m^2), row-major; exact within inflation_radius + cost_range of an
   /// occupied cell, and 1e20 where no cell is occupied or (possibly) beyond that reach. For drawing
@@ -70,6 +78,8 @@ class GlobalPlanner {
   std::vector<float> envelope_bound_;
   std::vector<float> row_;
   std::vector<float> step_factor_;       // per cell: 1 + extra cost, or < 0 when blocked
+  std::vector<std::uint8_t> keep_out_;   // per cell: 1 inside a keep-out zone
+  int keep_out_count_ = 0;
   std::vector<float> factor_table_;      // step factor by squared distance in cells
   double table_resolution_ = 0.0;
   /// One cell's search state, together so that a neighbour costs one cache line, not four.

@@ -19,6 +19,11 @@ NavigatorConfig NavigatorConfig::from_config(const ConfigNode& yaml) {
   c.obstacle_range = nav.get_double("obstacle_range", 0.5, 100.0);
   c.control_period = nav.get_double("control_period", 0.001, 1.0);
   c.min_partial_path = nav.get_double("min_partial_path", 0.0, 10.0);
+  c.stuck_time = nav.get_double("stuck_time", 0.0, 1000.0);
+  c.stuck_distance = nav.get_double("stuck_distance", 0.01, 10.0);
+  c.keep_out_radius = nav.get_double("keep_out_radius", 0.05, 5.0);
+  c.keep_out_search = nav.get_double("keep_out_search", 0.0, 10.0);
+  c.max_keep_outs = nav.get_int("max_keep_outs", 1, 1000);
   c.local_reach_time = nav.get_double("local_reach_time", 0.1, 60.0);
   c.local_reach_margin = nav.get_double("local_reach_margin", 0.0, 10.0);
   const std::string policy = nav.get_string("costmap", {"auto", "always", "never"});
@@ -36,6 +41,7 @@ const char* to_string(ReplanReason reason) {
     case ReplanReason::partial: return "partial";
     case ReplanReason::blocked: return "blocked";
     case ReplanReason::deviated: return "deviated";
+    case ReplanReason::stuck: return "stuck";
   }
   return "unknown";
 }
@@ -88,6 +94,7 @@ struct Navigator::Impl {
         grid(grid_config(yaml)), global(global_config(c)) {
     points.reserve(4096);
     path.reserve(static_cast<std::size_t>(grid.width_cells() + grid.height_cells()) * 4);
+    keep_outs.reserve(static_cast<std::size_t>(c.max_keep_outs));
     const std::size_t cells = static_cast<std::size_t>(grid.width_cells()) * static_cast<std::size_t>(grid.height_cells());
     global.reserve(cells);
     corridor.assign(cells, 0);
@@ -132,6 +139,53 @@ struct Navigator::Impl {
     }
   }
 
+  /// Stuck handling (see NavigatorConfig::stuck_time): true when a keep-out zone was added this
+  /// cycle, so that the path must be planned again.
+  bool check_stuck(Vec2 position, double stamp) {
+    if (config.stuck_time <= 0.0 || !std::isfinite(stamp)) return false;
+    if (!have_anchor || distance(position, anchor) > config.stuck_distance || stamp < anchor_stamp) {
+      anchor = position;
+      anchor_stamp = stamp;
+      have_anchor = true;
+      return false;
+    }
+    if (stamp - anchor_stamp < config.stuck_time || path.size() < 2 || !last_plan.reached_goal) return false;
+    anchor_stamp = stamp;  // the next verdict waits another stuck_time
+    // The narrowest point of the path ahead (least obstacle distance on the A* map) is where the
+    // way is most likely too tight for the robot. Points nearer than the zone's radius are passed
+    // over: a zone around the robot itself would not change the path (A* may leave a zone).
+    int segment = 0;
+    point_ahead_on_path(path, position, 0.0, &segment);
+    const auto& dist2 = global.obstacle_distance_squared();
+    const int nx = grid.width_cells();
+    double walked = 0.0, best = std::numeric_limits<double>::infinity();
+    Vec2 narrowest = path[static_cast<std::size_t>(segment) + 1];
+    for (std::size_t i = static_cast<std::size_t>(segment) + 1; i < path.size() && walked <= config.keep_out_search; ++i) {
+      walked += distance(path[i - 1], path[i]);
+      if (walked < config.keep_out_radius && i + 1 < path.size()) continue;
+      int ix, iy;
+      if (!grid.to_cell(path[i], ix, iy)) break;
+      const std::size_t c = static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix);
+      const double d2 = c < dist2.size() ? dist2[c] : std::numeric_limits<double>::infinity();
+      if (d2 < best) {
+        best = d2;
+        narrowest = path[i];
+      }
+    }
+    if (keep_outs.size() >= static_cast<std::size_t>(config.max_keep_outs)) keep_outs.erase(keep_outs.begin());
+    keep_outs.push_back(narrowest);
+    apply_keep_outs();
+    return true;
+  }
+  void apply_keep_outs() {
+    global.clear_keep_outs();
+    for (const Vec2& k : keep_outs) global.add_keep_out(grid, k, config.keep_out_radius);
+  }
+  void clear_keep_outs() {
+    keep_outs.clear();
+    global.clear_keep_outs();
+  }
+
   RobotSpec robot;
   NavigatorConfig config;
   double max_speed;
@@ -148,6 +202,10 @@ struct Navigator::Impl {
   std::vector<std::uint32_t> corridor;    // per grid cell: corridor_id when near the current path
   std::uint32_t corridor_id = 0;
   bool use_costmap = false;
+  std::vector<Vec2> keep_outs;            // centres of the keep-out zones, oldest first
+  Vec2 anchor;                            // where the robot was when stuck_time started counting
+  double anchor_stamp = 0.0;
+  bool have_anchor = false;
   Vec2 goal;
   bool have_goal = false;
   bool grid_placed = false;
@@ -179,6 +237,8 @@ void Navigator::reset(Vec2 goal_in_odom) {
   impl_->last_plan = {};
   impl_->cycles_since_plan = 0;
   impl_->cycle = 0;
+  impl_->have_anchor = false;
+  impl_->clear_keep_outs();
   trace_ = CycleTrace{};
   planner_->reset();
 }
@@ -228,6 +288,7 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
     m.grid.recenter(centre);
     m.grid_placed = true;
     m.path.clear();
+    m.clear_keep_outs();  // zones are grid cells: they do not survive the move
   }
 
   trace_.scan = scan_to_points(scan, pose, m.config.obstacle_range, m.points);
@@ -235,9 +296,15 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   if (m.use_costmap) m.costmap.update(m.points, position);
   m.grid.integrate_scan(scan, pose);
 
-  const ReplanReason reason = m.replan_reason(position);
+  ReplanReason reason = m.replan_reason(position);
+  if (m.check_stuck(position, odom.stamp)) reason = ReplanReason::stuck;
   if (reason != ReplanReason::none) {
     m.last_plan = m.global.plan(m.grid, position, m.goal, m.path);
+    if (!m.last_plan.reached_goal && !m.keep_outs.empty()) {
+      // The zones cut every way to the goal (or it was never reachable): forget them.
+      m.clear_keep_outs();
+      m.last_plan = m.global.plan(m.grid, position, m.goal, m.path);
+    }
     m.plan_stamp = m.grid.occupancy_stamp();
     m.cycles_since_plan = 0;
     m.mark_corridor();
@@ -248,6 +315,7 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   trace_.global_path_found = m.last_plan.reached_goal;
   trace_.global_path_partial = m.last_plan.partial;
   trace_.global_expansions = m.last_plan.expansions;
+  trace_.keep_outs = static_cast<int>(m.keep_outs.size());
 
   const double lookahead = m.config.local_goal_speed_gain * m.max_speed + m.config.local_goal_base;
   Vec2 local_goal = m.goal;

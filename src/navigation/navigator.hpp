@@ -26,7 +26,7 @@ enum class CostmapPolicy {
 };
 
 /// Why the global path was recomputed in a cycle.
-enum class ReplanReason { none, no_path, periodic, partial, blocked, deviated };
+enum class ReplanReason { none, no_path, periodic, partial, blocked, deviated, stuck };
 const char* to_string(ReplanReason reason);
 
 struct NavigatorConfig {
@@ -41,6 +41,15 @@ struct NavigatorConfig {
   double global_inflation_radius = 0.30;  // m: C-space inflation of the occupancy grid for A*
   double control_period = 0.05;        // s: the cycle the planner is told it runs at (20 Hz)
   double min_partial_path = 0.3;       // m: a partial path shorter than this is ignored (aim at the goal)
+  // Stuck handling, for every planner: a robot that stays within stuck_distance of one spot for
+  // stuck_time has failed to pass the global path's way; the narrowest point of the path within
+  // keep_out_search ahead becomes a keep-out zone of keep_out_radius for A*, which then routes
+  // another way. Zones that leave the goal unreachable are dropped. stuck_time 0 = off.
+  double stuck_time = 6.0;             // s of simulated (odometry) time
+  double stuck_distance = 0.5;         // m
+  double keep_out_radius = 0.3;        // m
+  double keep_out_search = 1.5;        // m along the path from the robot
+  int max_keep_outs = 8;               // zones kept at once; the oldest go first
   // The distance field and costmap cover what a rollout can reach: half extent
   // local_reach_time * max_speed + local_reach_margin (at most their configured half_extent).
   double local_reach_time = 2.1;       // s (the longest rollout horizon and the actuation delay)
@@ -62,6 +71,7 @@ struct CycleTrace {
   bool replanned = false;           // the global path was recomputed this cycle
   ReplanReason replan_reason = ReplanReason::none;
   int global_expansions = 0;        // A* expansions of the last plan
+  int keep_outs = 0;                // keep-out zones the global planner honours (stuck handling)
   bool command_sanitized = false;   // the planner's command was non-finite or outside the limits
   ScanStatistics scan;
   PlanDiagnostics diagnostics;  // diagnostics.rollouts points into the navigator when capture is on

@@ -20,6 +20,7 @@ constexpr double kRotationStep = 0.1;     // rad between checked poses of an in-
 constexpr double kRotationLookahead = 0.6;  // rad of rotation that must be clear before turning
 constexpr double kReverseStep = 0.05;     // m between checked poses of a back-up
 constexpr double kRotationProgress = 0.05;  // rad: a turn in place that closes this much is progressing
+constexpr int kMaxRotationFlips = 2;      // sense changes without progress before backing up
 constexpr int kMinBudgetSamples = 32;     // a compute budget never cuts sampling below this
 constexpr double kPathSearchSlack = 1.0;  // m beyond a checkpoint's travel bound searched on the path
 
@@ -558,9 +559,14 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
       if (first_invalid >= 0 && first_invalid < mode.hard_steps) continue;
       if (!memory_.empty()) {
         // The field knows only the current scan; remembered points cover the laser's blind rear.
+        // Checked over the hard horizon only, as the field: a later contact truncates a rollout
+        // instead of vetoing it, and in a tight gap nearly every 2 s rollout touches something
+        // late (checking all K steps here braked the robot at every narrow gap).
         const double required = std::min(mode.params.margin, start.memory_clearance - config_.escape_tolerance);
+        const int end = first_invalid < 0 ? K : first_invalid;
+        const int checked = std::min(end, std::max(1, mode.hard_steps));
         bool clear = true;
-        for (int t = 0; t < K && clear; ++t)
+        for (int t = 0; t < checked && clear; ++t)
           clear = memory_clearance({check_batch_.x(row, t), check_batch_.y(row, t), check_batch_.yaw(row, t)}) >= required;
         if (!clear) continue;
       }
@@ -626,18 +632,21 @@ VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, co
     if (std::abs(heading_error) < rs.best_error - kRotationProgress) {
       rs.best_error = std::abs(heading_error);
       rs.rotate_time = 0.0;
+      rs.flips = 0;
     }
     rs.rotate_time += dt;
     if (rs.rotate_time >= rp.rotate_flip_time) {
       rs.direction = -rs.direction;
       rs.rotate_time = 0.0;
       rs.best_error = std::abs(heading_error);
+      ++rs.flips;
     }
     if (!rotation_clear(field, start, rs.direction)) {
       if (!rotation_clear(field, start, -rs.direction)) return false;
       rs.direction = -rs.direction;
       rs.rotate_time = 0.0;
       rs.best_error = std::abs(heading_error);
+      ++rs.flips;
     }
     return true;
   };
@@ -646,6 +655,13 @@ VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, co
   if (blocked && start_reverse()) return {-rp.reverse_speed, 0.0};
 
   if (std::abs(heading_error) > rp.aligned_heading) {
+    // Turning both ways without closing the error (each way blocked after a few degrees, so the
+    // sense keeps flipping): room to turn must be made by backing up first.
+    if (rs.flips >= kMaxRotationFlips && start_reverse()) {
+      rs.flips = 0;
+      rs.direction = 0;
+      return {-rp.reverse_speed, 0.0};
+    }
     if (rotate()) return {0.0, rs.direction * rp.rotate_speed};
     if (start_reverse()) return {-rp.reverse_speed, 0.0};
   } else {

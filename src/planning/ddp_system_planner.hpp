@@ -61,6 +61,7 @@ class DdpSystemPlanner final : public Planner {
     int direction = 0;        // rotation sense chosen (+1 left, -1 right, 0 undecided)
     double rotate_time = 0.0; // time rotating in the current sense since the error last shrank
     double best_error = 0.0;  // smallest |heading error| reached in the current sense
+    int flips = 0;            // sense changes since the heading error last shrank
     bool reversing = false;
     double reverse_time = 0.0;
     Vec2 reverse_start;
