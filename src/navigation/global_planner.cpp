@@ -28,7 +28,7 @@ GlobalPlanner::GlobalPlanner(const GlobalPlannerConfig& config) : config_(config
 void GlobalPlanner::reserve(std::size_t cells) {
   // Cells outside the obstacle window are never written by compute_costs: they start far and free.
   step_factor_.assign(cells, 1.0f);
-  keep_out_.assign(cells, 0);
+  keep_out_.assign(cells, kFarCells2);
   keep_out_count_ = 0;
   dist2_.assign(cells, kFarCells2);
   window_ = {};
@@ -51,14 +51,16 @@ void GlobalPlanner::add_keep_out(const OccupancyGrid& grid, Vec2 centre, double 
   if (!grid.to_cell(centre, cx, cy)) return;
   for (int y = std::max(cy - r, 0); y <= std::min(cy + r, grid.height_cells() - 1); ++y)
     for (int x = std::max(cx - r, 0); x <= std::min(cx + r, grid.width_cells() - 1); ++x)
-      if ((grid.cell_center(x, y) - centre).squared_norm() <= radius * radius)
-        keep_out_[static_cast<std::size_t>(y) * static_cast<std::size_t>(grid.width_cells()) + static_cast<std::size_t>(x)] = 1;
+      if (const double d2 = (grid.cell_center(x, y) - centre).squared_norm(); d2 <= radius * radius) {
+        float& cell = keep_out_[static_cast<std::size_t>(y) * static_cast<std::size_t>(grid.width_cells()) + static_cast<std::size_t>(x)];
+        cell = std::min(cell, static_cast<float>(d2));
+      }
   ++keep_out_count_;
 }
 
 void GlobalPlanner::clear_keep_outs() {
   if (keep_out_count_ == 0) return;
-  std::fill(keep_out_.begin(), keep_out_.end(), std::uint8_t{0});
+  std::fill(keep_out_.begin(), keep_out_.end(), kFarCells2);
   keep_out_count_ = 0;
 }
 
@@ -238,7 +240,7 @@ GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2
       const std::size_t n = static_cast<std::size_t>(y2) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x2);
       Node& next = nodes_[n];
       if (next.closed == id) continue;
-      if (keep_out_[n] != 0 && keep_out_[c] == 0) continue;
+      if (keep_out_[n] < kFarCells2 && !(keep_out_[c] < kFarCells2 && keep_out_[n] > keep_out_[c])) continue;
       float factor = step_factor_[n];
       if (factor < 0.0f) {
         // Blocked, unless both cells are blocked and the move leads away from the obstacle: the

@@ -45,8 +45,8 @@ class GlobalPlanner {
 
   /// Keep-out zones: cells whose centre lies within `radius` of `centre` are blocked for every
   /// later plan, whatever the map says (the navigator closes a gap the robot failed to pass). A
-  /// search may leave a zone it starts in, never enter one. The zones are cells of `grid`: clear
-  /// them when the grid moves.
+  /// search that starts in a zone may leave it (moving away from its centre), never enter one.
+  /// The zones are cells of `grid`: clear them when the grid moves.
   void add_keep_out(const OccupancyGrid& grid, Vec2 centre, double radius);
   void clear_keep_outs();
   int keep_out_count() const { return keep_out_count_; }
@@ -78,7 +78,9 @@ class GlobalPlanner {
   std::vector<float> envelope_bound_;
   std::vector<float> row_;
   std::vector<float> step_factor_;       // per cell: 1 + extra cost, or < 0 when blocked
-  std::vector<std::uint8_t> keep_out_;   // per cell: 1 inside a keep-out zone
+  // per cell: squared distance (m^2) to the centre of the nearest keep-out zone holding it, or
+  // kFarCells2 outside every zone; a search inside a zone may only move away from its centre
+  std::vector<float> keep_out_;
   int keep_out_count_ = 0;
   std::vector<float> factor_table_;      // step factor by squared distance in cells
   double table_resolution_ = 0.0;

@@ -75,6 +75,37 @@ TEST(GlobalPlanner, GoesThroughTheGapAndKeepsClear) {
   EXPECT_GT(r.length, 2.0 * std::hypot(3.0, 4.5) - 0.2);
 }
 
+TEST(GlobalPlanner, KeepOutZoneClosesAGapAndCanBeLeftButNotEntered) {
+  OccupancyGrid grid(grid_config());
+  for (int j = 0; j < 120; ++j) {
+    const double y = -5.95 + 0.1 * j;
+    if ((y < 1.0 || y > 2.0) && (y < -3.0 || y > -2.0)) mark(grid, {0.05, y});  // gaps at y = 1.5 and -2.5
+  }
+  GlobalPlanner planner;
+  std::vector<Vec2> path;
+  auto crossing = [&] {
+    for (std::size_t i = 1; i < path.size(); ++i)
+      if (path[i - 1].x < 0.05 && path[i].x >= 0.05) return path[i].y;
+    return 1e9;
+  };
+  ASSERT_TRUE(planner.plan(grid, {-3.0, 1.5}, {3.0, 1.5}, path).reached_goal);
+  EXPECT_NEAR(crossing(), 1.5, 0.11);
+  planner.add_keep_out(grid, {0.05, 1.5}, 0.3);
+  EXPECT_EQ(planner.keep_out_count(), 1);
+  ASSERT_TRUE(planner.plan(grid, {-3.0, 1.5}, {3.0, 1.5}, path).reached_goal);
+  EXPECT_NEAR(crossing(), -2.5, 0.11);  // the other gap
+  for (const Vec2& p : path) EXPECT_GT(distance(p, {0.05, 1.5}), 0.3 - 1e-9) << p.x << " " << p.y;
+  // A start inside the zone climbs out of it (away from its centre) and still finds the way.
+  const auto from_inside = planner.plan(grid, {-0.15, 1.5}, {3.0, 1.5}, path);
+  EXPECT_TRUE(from_inside.reached_goal);
+  // A goal deep inside the zone cannot be reached from outside.
+  EXPECT_FALSE(planner.plan(grid, {-3.0, 1.5}, {0.05, 1.55}, path).reached_goal);
+  planner.clear_keep_outs();
+  EXPECT_EQ(planner.keep_out_count(), 0);
+  ASSERT_TRUE(planner.plan(grid, {-3.0, 1.5}, {3.0, 1.5}, path).reached_goal);
+  EXPECT_NEAR(crossing(), 1.5, 0.11);
+}
+
 TEST(GlobalPlanner, UnreachableGoalGivesBestPartialPath) {
   OccupancyGrid grid(grid_config());
   // A closed ring of radius 1 m around the goal.

@@ -413,5 +413,106 @@ TEST(Navigator, EveryPlannersRolloutsStayInsideTheLocalProducts) {
   }
 }
 
+
+/// A wall of cylinders across x = 4 from y = -4 to 4 with a 0.6 m gap at y = 0 and, optionally,
+/// a 1.2 m gap at y = 2.5.
+std::vector<Circle> wall_with_gaps(bool second_gap) {
+  std::vector<Circle> w;
+  for (double y = -4.0; y <= 4.0 + 1e-9; y += 0.15) {
+    if (std::abs(y) < 0.375) continue;
+    if (second_gap && std::abs(y - 2.5) < 0.675) continue;
+    w.push_back({{4.0, y}, 0.075});
+  }
+  return w;
+}
+
+/// The y where the path crosses the wall's line x = 4.
+double crossing_y(const std::vector<Vec2>& path) {
+  for (std::size_t i = 1; i < path.size(); ++i)
+    if (path[i - 1].x < 4.0 && path[i].x >= 4.0) return path[i].y;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+TEST(Navigator, StuckRobotClosesTheGapAndTakesAnotherWay) {
+  auto planner = std::make_unique<FixedPlanner>();  // commands (0, 0): the robot never gets through
+  Navigator nav = make_navigator(std::move(planner), 1.0, 10);
+  const std::vector<Circle> world = wall_with_gaps(true);
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  odom.pose = {3.0, 0.0, 0.0};  // 1 m before the narrow gap
+  testing::render_scan(world, odom.pose, scan);
+  nav.reset({8.0, 0.0});
+  nav.compute_command(scan, odom);
+  ASSERT_TRUE(nav.last_cycle().global_path_found);
+  EXPECT_NEAR(crossing_y(nav.global_path()), 0.0, 0.11);  // the short way, through the narrow gap
+  int stuck_cycle = -1;
+  for (int cycle = 1; cycle <= 200 && stuck_cycle < 0; ++cycle) {
+    odom.stamp += 0.05;
+    odom.pose.x += 0.001;  // creeping: still within stuck_distance (0.5 m) of where it was
+    nav.compute_command(scan, odom);
+    EXPECT_EQ(nav.last_cycle().keep_outs, nav.last_cycle().replan_reason == ReplanReason::stuck ? 1 : 0);
+    if (nav.last_cycle().replan_reason == ReplanReason::stuck) stuck_cycle = cycle;
+  }
+  // stuck_time = 6 s of odometry time = 120 cycles (compute time plays no part).
+  EXPECT_NEAR(stuck_cycle, 120, 1);
+  EXPECT_STREQ(to_string(ReplanReason::stuck), "stuck");
+  EXPECT_TRUE(nav.last_cycle().global_path_found);
+  EXPECT_NEAR(crossing_y(nav.global_path()), 2.5, 0.21);  // the zone closed the narrow gap
+  // The zone stays: later replans keep to the other gap.
+  for (int cycle = 0; cycle < 30; ++cycle) {
+    odom.stamp += 0.05;
+    nav.compute_command(scan, odom);
+  }
+  EXPECT_EQ(nav.last_cycle().keep_outs, 1);
+  EXPECT_NEAR(crossing_y(nav.global_path()), 2.5, 0.21);
+  // A new goal starts with no zones.
+  nav.reset({8.0, 0.0});
+  nav.compute_command(scan, odom);
+  EXPECT_EQ(nav.last_cycle().keep_outs, 0);
+  EXPECT_NEAR(crossing_y(nav.global_path()), 0.0, 0.11);
+}
+
+TEST(Navigator, KeepOutZonesThatCutOffTheGoalAreDropped) {
+  const ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);
+  NavigatorConfig config = NavigatorConfig::from_config(yaml);
+  // The zone lands on the gap at (4, 0) (the narrowest point within 10 m) and swallows the goal
+  // 1 m behind it, while the robot 4 m before it stays outside: no way is left.
+  config.keep_out_radius = 3.0;
+  config.keep_out_search = 10.0;
+  Navigator nav(std::make_unique<FixedPlanner>(), RobotSpec{}, config, yaml, 1.0);
+  const std::vector<Circle> world = wall_with_gaps(false);
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  testing::render_scan(world, odom.pose, scan);
+  nav.reset({5.0, 0.0});
+  bool saw_stuck = false;
+  for (int cycle = 0; cycle <= 130; ++cycle) {
+    nav.compute_command(scan, odom);
+    saw_stuck = saw_stuck || nav.last_cycle().replan_reason == ReplanReason::stuck;
+    EXPECT_TRUE(nav.last_cycle().global_path_found) << cycle;
+    EXPECT_EQ(nav.last_cycle().keep_outs, 0) << cycle;
+    odom.stamp += 0.05;
+  }
+  EXPECT_TRUE(saw_stuck);
+  EXPECT_NEAR(crossing_y(nav.global_path()), 0.0, 0.11);
+}
+
+TEST(NavigatorConfig, StuckHandlingIsOffAtZeroTime) {
+  const ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);
+  NavigatorConfig config = NavigatorConfig::from_config(yaml);
+  EXPECT_DOUBLE_EQ(config.stuck_time, 6.0);
+  config.stuck_time = 0.0;
+  Navigator nav(std::make_unique<FixedPlanner>(), RobotSpec{}, config, yaml, 1.0);
+  LaserScan scan = testing::make_jackal_scan();
+  testing::render_scan(wall_with_gaps(true), Pose2{}, scan);
+  Odometry odom;
+  nav.reset({8.0, 0.0});
+  for (int cycle = 0; cycle < 300; ++cycle) {
+    nav.compute_command(scan, odom);
+    ASSERT_NE(nav.last_cycle().replan_reason, ReplanReason::stuck) << cycle;
+    odom.stamp += 0.05;
+  }
+}
+
 }  // namespace
 }  // namespace ddpnav
