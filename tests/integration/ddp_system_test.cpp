@@ -2,6 +2,7 @@
 // through its recovery mode, and BARN world 0 at the paper's speed settings.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
@@ -22,6 +23,7 @@ struct DdpEpisode {
   EpisodeResult result;
   std::set<std::string> modes;  // planner modes seen over the episode
   int bad_commands = 0;         // non-finite or outside the robot's limits
+  int max_keep_outs = 0;        // most keep-out zones the navigator's stuck handling set at once
 };
 
 DdpEpisode run_ddp(const World& world, double max_speed, std::uint64_t seed = 1) {
@@ -37,6 +39,7 @@ DdpEpisode run_ddp(const World& world, double max_speed, std::uint64_t seed = 1)
   DdpEpisode e;
   const auto observer = [&](int, double, const Odometry&, const VelocityCommand& c) {
     e.modes.insert(navigator.last_cycle().diagnostics.mode);
+    e.max_keep_outs = std::max(e.max_keep_outs, navigator.last_cycle().keep_outs);
     const bool finite = std::isfinite(c.linear) && std::isfinite(c.angular);
     if (!finite || c.linear > max_speed + 1e-9 || c.linear < robot.limits.min_linear_velocity - 1e-9 ||
         std::abs(c.angular) > robot.limits.max_angular_velocity + 1e-9)
@@ -88,6 +91,21 @@ TEST(DdpSystemEndToEnd, BarnWorldZeroAtOneAndOneAndAHalfMetresPerSecond) {
     EXPECT_GT(e.result.score, 0.3) << "v_max " << v_max;  // 0.5 at best; 0.3 = within 1.7 x 2 OT
     EXPECT_TRUE(e.modes.count("high_speed"));
   }
+}
+
+// Regressions from the 240-world sweep (both timed out before the stuck handling): in world 282
+// the global path leads into a gap A* finds open but the footprint with its margins does not fit,
+// so the navigator must close it and route round; in world 294 the robot stops in a pocket where
+// turning is blocked a few degrees either way and it has to back up to make room.
+TEST(DdpSystemEndToEnd, ClosesATooNarrowGapAndBacksUpToTurnInBarnWorlds) {
+  const DdpEpisode narrow = run_ddp(load_world("barn:282", DDPNAV_BARN_DIR), 1.5);
+  EXPECT_EQ(narrow.result.status, EpisodeStatus::success) << to_string(narrow.result.status);
+  EXPECT_GE(narrow.max_keep_outs, 1);
+  EXPECT_EQ(narrow.bad_commands, 0);
+  const DdpEpisode pocket = run_ddp(load_world("barn:294", DDPNAV_BARN_DIR), 1.5);
+  EXPECT_EQ(pocket.result.status, EpisodeStatus::success) << to_string(pocket.result.status);
+  EXPECT_TRUE(pocket.modes.count("recovery"));
+  EXPECT_EQ(pocket.bad_commands, 0);
 }
 
 }  // namespace
