@@ -31,6 +31,9 @@ struct Episode {
   long long speed_key = 0;  // cm/s: the key's precision, so 1.5 and 1.50 group together
   std::optional<double> time;
   double score = 0.0;
+  // Compute cost, when the line has it: the episode's wall time on its worker thread, its control
+  // cycles and the median wall time of one plan() call.
+  std::optional<double> wall_s, cycles, plan_ms_median;
 };
 
 long long speed_key(double v) { return std::llround(v * 100.0); }
@@ -176,6 +179,10 @@ Episode parse_episode(const nlohmann::json& e, const std::string& where) {
   ep.world = e.contains("world") && e["world"].is_string() ? e["world"].get<std::string>() : "?";
   if (e.contains("time") && e["time"].is_number()) ep.time = e["time"].get<double>();
   if (e.contains("score") && e["score"].is_number()) ep.score = e["score"].get<double>();
+  if (e.contains("timing") && e["timing"].is_object() && e["timing"].contains("wall_s") && e["timing"]["wall_s"].is_number())
+    ep.wall_s = e["timing"]["wall_s"].get<double>();
+  if (e.contains("cycles") && e["cycles"].is_number()) ep.cycles = e["cycles"].get<double>();
+  if (e.contains("plan_ms_median") && e["plan_ms_median"].is_number()) ep.plan_ms_median = e["plan_ms_median"].get<double>();
   return ep;
 }
 
@@ -244,6 +251,51 @@ Table table1(const Group& g) {
     }
   }
   return t;
+}
+
+/// Where the sweep's compute time went, per planner: what dominates a sweep's throughput.
+void compute_table(Document& d, const Group& g, const std::string& suffix) {
+  struct Cost {
+    std::size_t n = 0;
+    double wall = 0.0, cycles = 0.0;
+    std::vector<double> plan_ms;
+  };
+  std::map<std::string, Cost> cost;
+  double total = 0.0;
+  for (const auto& e : g.episodes) {
+    if (!e.wall_s || !e.cycles) continue;
+    Cost& c = cost[e.planner];
+    ++c.n;
+    c.wall += *e.wall_s;
+    c.cycles += *e.cycles;
+    if (e.plan_ms_median) c.plan_ms.push_back(*e.plan_ms_median);
+    total += *e.wall_s;
+  }
+  if (cost.empty() || total <= 0.0) return;
+  heading(d, 2, "Compute cost per planner" + suffix);
+  paragraph(d, "Compute per episode is its wall time on one worker thread (simulation, perception, navigation and "
+               "planning); per cycle, that over its control cycles; plan() is the median over episodes of each "
+               "episode's median plan() wall time, and its share is of the mean cycle.");
+  Table t;
+  t.header = {"planner", "episodes", "compute s / episode", "share of compute %", "cycles / episode", "ms / cycle",
+              "plan() ms", "plan() share %"};
+  for (const auto& p : ordered_planners(g.episodes)) {
+    auto it = cost.find(p);
+    if (it == cost.end()) continue;
+    Cost& c = it->second;
+    const double per_cycle_ms = c.cycles > 0.0 ? 1e3 * c.wall / c.cycles : 0.0;
+    std::string plan = std::string(kDash), share = std::string(kDash);
+    if (!c.plan_ms.empty()) {
+      auto mid = c.plan_ms.begin() + static_cast<std::ptrdiff_t>(c.plan_ms.size() / 2);
+      std::nth_element(c.plan_ms.begin(), mid, c.plan_ms.end());
+      plan = fixed(*mid, 2);
+      if (per_cycle_ms > 0.0) share = fixed(100.0 * *mid / per_cycle_ms, 0);
+    }
+    t.rows.push_back({planner_cell(p), std::to_string(c.n), fixed(c.wall / static_cast<double>(c.n), 3),
+                      fixed(100.0 * c.wall / total, 1), fixed(c.cycles / static_cast<double>(c.n), 0),
+                      fixed(per_cycle_ms, 2), plan, share});
+  }
+  table(d, std::move(t));
 }
 
 void table2(Document& d, const Group& g, const ReportOptions& options) {
@@ -635,6 +687,7 @@ ReportTexts make_report(const std::vector<std::string>& paths, const ReportOptio
     table(doc, table1(g));
     heading(doc, 2, "Table II: the " + std::to_string(options.hardest_worlds) + " hardest worlds" + suffix);
     table2(doc, g, options);
+    compute_table(doc, g, suffix);
   }
   heading(doc, 2, "Table V: swept parameter");
   std::vector<Group*> group_ptrs;

@@ -22,7 +22,9 @@ struct Vec2 {
   constexpr double dot(Vec2 o) const { return x * o.x + y * o.y; }
   constexpr double cross(Vec2 o) const { return x * o.y - y * o.x; }
   constexpr double squared_norm() const { return x * x + y * y; }
-  double norm() const { return std::hypot(x, y); }
+  // sqrt, not std::hypot: robot-scale values cannot overflow, and hypot's guards cost ~20 ns a
+  // call (7 % of a DDP cycle, perf).
+  double norm() const { return std::sqrt(x * x + y * y); }
 };
 
 inline constexpr Vec2 operator*(double s, Vec2 v) { return v * s; }
@@ -81,7 +83,7 @@ struct RectangleFootprint {
 inline double distance_to_rectangle_local(Vec2 p_local, const RectangleFootprint& rect) {
   const double dx = std::max(std::abs(p_local.x) - rect.half_length(), 0.0);
   const double dy = std::max(std::abs(p_local.y) - rect.half_width(), 0.0);
-  return std::hypot(dx, dy);
+  return std::sqrt(dx * dx + dy * dy);
 }
 
 /// Distance from a world point to a rectangle placed at `pose` (0 inside).

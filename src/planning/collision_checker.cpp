@@ -133,7 +133,7 @@ PoseClearance FootprintCollisionChecker::exact_pose_clearance(const DistanceFiel
     const Vec2 q = pose.inverse_transform(p);
     const double dx = std::abs(q.x) - hl, dy = std::abs(q.y) - hw;
     // Outside: Euclidean distance to the rectangle; inside: minus the depth to its nearest side.
-    const double d = (dx > 0.0 || dy > 0.0) ? std::hypot(std::max(dx, 0.0), std::max(dy, 0.0)) : std::max(dx, dy);
+    const double d = (dx > 0.0 || dy > 0.0) ? std::sqrt(std::max(dx, 0.0) * std::max(dx, 0.0) + std::max(dy, 0.0) * std::max(dy, 0.0)) : std::max(dx, dy);
     best = std::min(best, d);
   }
   r.body = best;
