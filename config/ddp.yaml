@@ -70,7 +70,10 @@ modes:
     # |w| <= a/|v| does the same continuously (ours).
     max_angular_velocity: 2.0      # rad/s, [0.1, 20]
     max_lateral_acceleration: 3.0  # m/s^2, 0 = off, [0, 100]
-    samples: 600                   # paper code 800; [16, 20000]
+    # paper code 800; [16, 20000]. 400, 600 and 800 give the same success (100 %) and score (within
+    # 0.002) over the 240 BARN worlds at 1.0 / 1.5 / 2.0 m/s (docs/DDP.md); 400 costs 0.56 ms a
+    # cycle against 0.84 ms for 600 (ddpnav_benchmarks BM_DdpSystemCycle).
+    samples: 400
     margin: 0.05                   # m, paper code 0.15 (normal); [0, 0.5]
     min_length: 0.3                # m, paper code 0.3; [0, 5]
     # A collision found in a step that starts before this rejects the sample; a later one only
