@@ -48,7 +48,8 @@ navigator:
   local_reach_time: 2.1         # s, [0.1, 60]
   local_reach_margin: 0.5       # m, [0, 10]
   # The rolling costmap is Log-MPPI's collision input and costs as much as the distance field:
-  # auto builds it only for planners that read it (log-mppi*), always / never force it.
+  # auto builds it only for planners that read it (Planner::uses_costmap(): log-mppi, log-mppi-ddp),
+  # always / never force it.
   costmap: auto                 # auto | always | never
 
 global_planner:

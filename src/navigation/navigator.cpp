@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <concepts>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -64,17 +63,6 @@ CostmapConfig costmap_config(const ConfigNode& yaml, const NavigatorConfig& c, d
   return m;
 }
 
-// Whether a planner reads PlanningRequest::costmap. If the Planner interface declares
-// `bool uses_costmap() const`, the planner says so itself; until then, by its registry name:
-// Log-MPPI (log-mppi, log-mppi-ddp) checks collisions on the costmap, the others on the distance
-// field. A planner that needs a costmap it did not get fails loudly (a null costmap), not silently.
-template <class P>
-bool planner_uses_costmap(const P& planner) {
-  if constexpr (requires { { planner.uses_costmap() } -> std::convertible_to<bool>; })
-    return planner.uses_costmap();
-  else
-    return planner.name().rfind("log-mppi", 0) == 0;
-}
 OccupancyGridConfig grid_config(const ConfigNode& yaml) {
   return yaml.has("occupancy_grid") ? OccupancyGridConfig::from_config(yaml.child("occupancy_grid")) : OccupancyGridConfig{};
 }
@@ -224,7 +212,7 @@ Navigator::Navigator(std::unique_ptr<Planner> planner, const RobotSpec& robot, c
     throw std::invalid_argument("Navigator: local_reach_time and replan_deviation must be > 0, local_reach_margin >= 0");
   impl_ = std::make_unique<Impl>(robot, config, navigation_yaml, max_speed);
   impl_->use_costmap = config.costmap == CostmapPolicy::always ||
-                       (config.costmap == CostmapPolicy::automatic && planner_uses_costmap(*planner_));
+                       (config.costmap == CostmapPolicy::automatic && planner_->uses_costmap());
 }
 
 Navigator::~Navigator() = default;

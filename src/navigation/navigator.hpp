@@ -100,8 +100,7 @@ class Navigator final : public Controller {
   /// The costmap of the last cycle that built one (see builds_costmap()).
   const RollingCostmap& costmap() const;
   /// Whether each cycle builds the costmap: CostmapPolicy::always, or automatic and the planner
-  /// reads it. A planner answers through `bool uses_costmap() const` when the Planner interface
-  /// declares one; until then Log-MPPI (the planners named log-mppi*) is the one that does.
+  /// reads it (Planner::uses_costmap(): Log-MPPI and Log-MPPI-DDP).
   bool builds_costmap() const;
   const OccupancyGrid& occupancy_grid() const;
   const std::vector<Vec2>& obstacle_points() const;

@@ -55,6 +55,9 @@ class Planner {
   virtual void reset() = 0;
   /// One control cycle. The returned command is always finite and within the robot's limits.
   virtual VelocityCommand plan(const PlanningRequest& request, PlanDiagnostics& diagnostics) = 0;
+  /// Whether plan() reads PlanningRequest::costmap. The rolling costmap costs as much to build as
+  /// the distance field, so the navigator builds it only for planners that say so.
+  virtual bool uses_costmap() const { return false; }
 };
 
 struct PlannerOptions {

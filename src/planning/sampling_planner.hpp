@@ -57,6 +57,7 @@ class SamplingPlanner : public Planner {
  public:
   const std::string& name() const override { return name_; }
   void reset() override;
+  bool uses_costmap() const override { return source_ == CollisionSource::costmap; }
 
   const FidelitySchedule& schedule() const { return engine_.schedule(); }
   const PlannerLimits& limits() const { return limits_; }

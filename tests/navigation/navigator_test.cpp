@@ -313,8 +313,9 @@ TEST(Navigator, ReplansEveryCycleWhileTheGoalIsUnreachableAndTheMapChanges) {
 /// Reports the name it is given, and whether the request carried a costmap.
 class NamedPlanner final : public Planner {
  public:
-  explicit NamedPlanner(std::string name) : name_(std::move(name)) {}
+  NamedPlanner(std::string name, bool reads_costmap) : name_(std::move(name)), reads_costmap_(reads_costmap) {}
   const std::string& name() const override { return name_; }
+  bool uses_costmap() const override { return reads_costmap_; }
   void reset() override {}
   VelocityCommand plan(const PlanningRequest& r, PlanDiagnostics&) override {
     had_costmap = r.costmap != nullptr;
@@ -324,6 +325,7 @@ class NamedPlanner final : public Planner {
 
  private:
   std::string name_;
+  bool reads_costmap_;
 };
 
 TEST(Navigator, BuildsTheCostmapOnlyForPlannersThatReadIt) {
@@ -334,15 +336,15 @@ TEST(Navigator, BuildsTheCostmapOnlyForPlannersThatReadIt) {
   testing::render_scan(post, odom.pose, scan);
   struct Case {
     const char* name;
+    bool reads_costmap;  // what the planner answers to uses_costmap()
     CostmapPolicy policy;
     bool built;
   };
-  for (const Case& c : {Case{"log-mppi", CostmapPolicy::automatic, true}, Case{"log-mppi-ddp", CostmapPolicy::automatic, true},
-                        Case{"mppi-ddp", CostmapPolicy::automatic, false}, Case{"ddp", CostmapPolicy::automatic, false},
-                        Case{"dwa", CostmapPolicy::always, true}, Case{"log-mppi", CostmapPolicy::never, false}}) {
+  for (const Case& c : {Case{"log-mppi", true, CostmapPolicy::automatic, true}, Case{"mppi-ddp", false, CostmapPolicy::automatic, false},
+                        Case{"dwa", false, CostmapPolicy::always, true}, Case{"log-mppi", true, CostmapPolicy::never, false}}) {
     NavigatorConfig config = NavigatorConfig::from_config(yaml);
     config.costmap = c.policy;
-    auto planner = std::make_unique<NamedPlanner>(c.name);
+    auto planner = std::make_unique<NamedPlanner>(c.name, c.reads_costmap);
     NamedPlanner* named = planner.get();
     Navigator nav(std::move(planner), RobotSpec{}, config, yaml, 1.0);
     nav.reset({5.0, 0.0});

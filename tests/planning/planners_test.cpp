@@ -67,6 +67,8 @@ TEST(Registry, NamesAndFactories) {
     auto p = make(name);
     ASSERT_NE(p, nullptr);
     EXPECT_EQ(p->name(), name);
+    // Log-MPPI checks collisions on the rolling costmap; every other planner on the distance field.
+    EXPECT_EQ(p->uses_costmap(), name == "log-mppi" || name == "log-mppi-ddp") << name;
   }
   EXPECT_THROW(make("teb"), std::invalid_argument);
   EXPECT_THROW(register_planner("teb", {}), std::invalid_argument);
