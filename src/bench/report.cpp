@@ -32,7 +32,8 @@ struct Episode {
   std::optional<double> time;
   double score = 0.0;
   // Compute cost, when the line has it: the episode's wall time on its worker thread, its control
-  // cycles and the median wall time of one plan() call.
+  // cycles and the median wall time of one controller cycle (plan_ms_median: the navigator's
+  // compute_command, i.e. perception, global path and planner together).
   std::optional<double> wall_s, cycles, plan_ms_median;
 };
 
@@ -274,11 +275,13 @@ void compute_table(Document& d, const Group& g, const std::string& suffix) {
   if (cost.empty() || total <= 0.0) return;
   heading(d, 2, "Compute cost per planner" + suffix);
   paragraph(d, "Compute per episode is its wall time on one worker thread (simulation, perception, navigation and "
-               "planning); per cycle, that over its control cycles; plan() is the median over episodes of each "
-               "episode's median plan() wall time, and its share is of the mean cycle.");
+               "planning); per cycle, that over its control cycles. Controller is the robot side of a cycle (the "
+               "navigator's compute_command: scan processing, distance field, occupancy grid, A* when due, and the "
+               "planner): the median over episodes of each episode's median (plan_ms_median), and its share is of "
+               "the mean cycle; the rest of a cycle is the simulation (plant, lidar, collision).");
   Table t;
   t.header = {"planner", "episodes", "compute s / episode", "share of compute %", "cycles / episode", "ms / cycle",
-              "plan() ms", "plan() share %"};
+              "controller ms", "controller share %"};
   for (const auto& p : ordered_planners(g.episodes)) {
     auto it = cost.find(p);
     if (it == cost.end()) continue;
