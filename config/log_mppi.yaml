@@ -39,8 +39,12 @@ collision:
   point_cost_threshold: 254    # [1, 254]
   # A robot already standing in a colliding cell may drive out: a sample's hits are forgiven until
   # its first clear state if that comes within this time (our choice; otherwise every sample of
-  # such a cycle is in collision and the planner can only stop, for ever).
-  escape_time: 0.5             # s, [0, 10]
+  # such a cycle is in collision and the planner can only stop, for ever). Log-MPPI-DDP's footprint
+  # points hit whenever the body is within a cell of an obstacle, and 0.5 s of forgiven hits let
+  # its averaged command drive into it: over the 240 BARN worlds (1 trial) 0.1 s cut its collisions
+  # from 10.4 / 12.5 % to 0.8 / 4.6 % at 1.5 / 2.0 m/s (success 87.1 -> 92.1 / 85.4 -> 85.8 %);
+  # Log-MPPI (centre only) is unchanged.
+  escape_time: 0.1             # s, [0, 10]
 
 schedule:
   # Log-MPPI: 20 uniform steps of 0.05 s (1.0 s), the centre point only (footprint_points 0).
