@@ -45,16 +45,9 @@ void GlobalPlanner::add_keep_out(const OccupancyGrid& grid, Vec2 centre, double 
   const std::size_t cells = static_cast<std::size_t>(grid.width_cells()) * static_cast<std::size_t>(grid.height_cells());
   if (keep_out_.size() != cells) reserve(cells);
   if (!std::isfinite(centre.x) || !std::isfinite(centre.y) || !(radius > 0.0)) return;
-  const double h = grid.resolution();
-  const int r = static_cast<int>(std::ceil(radius / h)) + 1;
-  int cx, cy;
-  if (!grid.to_cell(centre, cx, cy)) return;
-  for (int y = std::max(cy - r, 0); y <= std::min(cy + r, grid.height_cells() - 1); ++y)
-    for (int x = std::max(cx - r, 0); x <= std::min(cx + r, grid.width_cells() - 1); ++x)
-      if (const double d2 = (grid.cell_center(x, y) - centre).squared_norm(); d2 <= radius * radius) {
-        float& cell = keep_out_[static_cast<std::size_t>(y) * static_cast<std::size_t>(grid.width_cells()) + static_cast<std::size_t>(x)];
-        cell = std::min(cell, static_cast<float>(d2));
-      }
+  grid.for_each_cell_within(centre, radius, [&](std::size_t cell, double d2) {
+    keep_out_[cell] = std::min(keep_out_[cell], static_cast<float>(d2));
+  });
   ++keep_out_count_;
 }
 

@@ -113,18 +113,8 @@ struct Navigator::Impl {
       std::fill(corridor.begin(), corridor.end(), 0u);
       corridor_id = 1;
     }
-    const double h = grid.resolution();
-    const double radius = config.global_inflation_radius + h;
-    const int r = static_cast<int>(std::ceil(radius / h));
-    const int nx = grid.width_cells(), ny = grid.height_cells();
-    for (const Vec2& p : path) {
-      int px, py;
-      if (!grid.to_cell(p, px, py)) continue;
-      for (int y = std::max(py - r, 0); y <= std::min(py + r, ny - 1); ++y)
-        for (int x = std::max(px - r, 0); x <= std::min(px + r, nx - 1); ++x)
-          if ((grid.cell_center(x, y) - p).squared_norm() <= radius * radius)
-            corridor[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x)] = corridor_id;
-    }
+    const double radius = config.global_inflation_radius + grid.resolution();
+    for (const Vec2& p : path) grid.for_each_cell_within(p, radius, [&](std::size_t cell, double) { corridor[cell] = corridor_id; });
   }
 
   /// Stuck handling (see NavigatorConfig::stuck_time): true when a keep-out zone was added this

@@ -2,6 +2,8 @@
 // Hits raise log-odds, rays clear free space, so a map corrects itself as the robot moves.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -51,6 +53,18 @@ class OccupancyGrid {
   /// Cell index of a point; false if outside the grid.
   bool to_cell(Vec2 p, int& ix, int& iy) const;
   Vec2 cell_center(int ix, int iy) const;
+  /// Calls f(cell index, squared distance in m^2) for every cell whose centre lies within `radius`
+  /// of `centre`; nothing when the centre is outside the grid.
+  template <class F>
+  void for_each_cell_within(Vec2 centre, double radius, F&& f) const {
+    int cx, cy;
+    if (!(radius >= 0.0) || !to_cell(centre, cx, cy)) return;
+    // A cell k columns away has its centre at least (k - 1/2) cells off: k <= ceil(radius / h).
+    const int r = static_cast<int>(std::ceil(radius / config_.resolution));
+    for (int y = std::max(cy - r, 0); y <= std::min(cy + r, ny_ - 1); ++y)
+      for (int x = std::max(cx - r, 0); x <= std::min(cx + r, nx_ - 1); ++x)
+        if (const double d2 = (cell_center(x, y) - centre).squared_norm(); d2 <= radius * radius) f(index(x, y), d2);
+  }
   const OccupancyGridConfig& config() const { return config_; }
   float log_odds(int ix, int iy) const { return log_odds_[index(ix, iy)]; }
   /// Sets a cell's log-odds directly (tests, and maps loaded from elsewhere).
