@@ -24,6 +24,8 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
+# PCG random engines (header-only, Debian libpcg-cpp-dev): the sampling planners' generator.
+find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports a false -Wrestrict inside libstdc++'s std::string concatenation (GCC bug 105651).
@@ -56,6 +58,7 @@ ddpnav_module(config yaml-cpp)
 ddpnav_module(model ddpnav_geometry ddpnav_config)
 ddpnav_module(perception ddpnav_geometry ddpnav_msgs ddpnav_config)
 ddpnav_module(planning ddpnav_model ddpnav_perception)
+target_include_directories(ddpnav_planning SYSTEM PUBLIC ${PCG_INCLUDE_DIR})
 ddpnav_module(navigation ddpnav_planning)
 ddpnav_module(sim ddpnav_geometry ddpnav_msgs ddpnav_model ddpnav_config tinyxml2::tinyxml2)
 ddpnav_module(render ddpnav_geometry ddpnav_sim ddpnav_planning PkgConfig::CAIRO)

@@ -28,8 +28,11 @@ collision:
   # Required body clearance over every step's sweep (our choice: the planner footprint already
   # carries 2.5 cm of padding over the Jackal's envelope, see robot.yaml).
   margin: 0.02                 # m, [0, 1]
-  # Beyond this whole-body-circle clearance the footprint points are not queried (speed only).
-  exact_check_distance: 0.5    # m, [0, 10]
+  # Beyond this clearance proven by the whole-body circle (or the four corners) the other
+  # footprint points are not queried, and the obstacle critic sees that lower bound. 0.15 (as
+  # ddp.yaml) instead of 0.5 cut dwa's and the mppi family's cycle 10 to 40 % with success within
+  # one to three of 60 worlds per speed (every 4th world; session notes of issue 5).
+  exact_check_distance: 0.15   # m, [0, 10]
   # Inside the margin already, rollouts that keep the current clearance minus this stay valid.
   escape_tolerance: 0.02       # m, [0, 0.5]
   # Steps the schedule leaves with the whole-body circle only (the last ones of a decremental

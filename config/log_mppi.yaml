@@ -9,7 +9,7 @@ limits:
   max_angular_velocity: 2.0    # rad/s, [0.01, 20]
 
 sampling:
-  samples: 1000                # [2, 100000]; as mppi.yaml
+  samples: 600                 # [2, 100000]; as mppi.yaml
   # log-MPPI_ros uses std [0.045, 0.047] and lambda 0.169 where its MPPI uses [0.152, 0.166] and
   # 0.572. We keep those ratios against our mppi.yaml (0.25 / 0.6, lambda 0.1): the NLN factor
   # exp(mu + sigma z) with mu = exp(v/2), sigma = sqrt(exp(v)(exp(v) - 1)), v = mean std, then gives

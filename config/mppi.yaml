@@ -8,9 +8,10 @@ limits:
   max_angular_velocity: 2.0    # rad/s, [0.01, 20]: the paper's normal-mode cap
 
 sampling:
-  # The paper's "MPPI" draws 600 samples of 20 steps; Nav2 recommends 1000-2000. A cycle of 1000
-  # x 20 costs about a millisecond here (benchmarks/planning_benchmarks.cpp).
-  samples: 1000                # [2, 100000]
+  # The paper's "MPPI" draws 600 samples of 20 steps (Nav2 recommends 1000-2000). 1000 gave the
+  # same success within one to three of 240 worlds per speed and cost 40 % more per cycle
+  # (benchmarks/planning_benchmarks.cpp, BM_Plan).
+  samples: 600                 # [2, 100000]
   # Per-step std of the perturbation. Nav2's defaults are vx 0.2, wz 0.4; the paper's code jitters
   # (0.1, 0.05) around uniformly drawn nominal pairs. White noise averages out over the horizon,
   # so w needs more spread than the paper's to explore turns around obstacles.
@@ -34,7 +35,7 @@ sampling:
 
 collision:
   margin: 0.02                 # m, [0, 1]; see dwa.yaml
-  exact_check_distance: 0.5    # m, [0, 10]
+  exact_check_distance: 0.15   # m, [0, 10]; see dwa.yaml
   escape_tolerance: 0.02       # m, [0, 0.5]
   circle_refinement_points: 4  # 0 or [4, 256]; see dwa.yaml
   sweep_subdivisions: 3        # [0, 8]; see dwa.yaml

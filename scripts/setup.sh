@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libtinyxml2-dev libcairo2-dev
+  libpcg-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   parallel
 )

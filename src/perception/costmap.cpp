@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "perception/feature_transform.hpp"
@@ -82,6 +83,20 @@ void RollingCostmap::update(const std::vector<Vec2>& points, Vec2 center) {
       cells_[c] = static_cast<std::uint8_t>((kInscribed - 1) * std::exp(-config_.cost_scaling * (d - config_.inscribed_radius)));
     }
   }
+}
+
+double RollingCostmap::cost_reach(std::uint8_t threshold) const {
+  const double half_diagonal = 0.5 * std::sqrt(2.0) * config_.resolution;
+  if (threshold == kFree) return std::numeric_limits<double>::infinity();  // every cell
+  if (threshold >= kLethal) return 2.0 * half_diagonal;
+  double centre_distance = config_.inscribed_radius;  // INSCRIBED and above
+  if (threshold < kInscribed) {
+    // (kInscribed - 1) exp(-s (d - inscribed)) >= threshold (the cast truncates, so >= holds as is).
+    centre_distance = config_.inflation_radius;
+    if (config_.cost_scaling > 0.0)
+      centre_distance = std::min(centre_distance, config_.inscribed_radius + std::log((kInscribed - 1.0) / threshold) / config_.cost_scaling);
+  }
+  return std::max(2.0 * half_diagonal, centre_distance + half_diagonal);
 }
 
 }  // namespace ddpnav

@@ -54,6 +54,21 @@ class RollingCostmap {
   bool in_collision(Vec2 p) const { return cost(p) >= kInscribed; }
   const CostmapConfig& config() const { return config_; }
 
+  /// How far (m) a point lying in a cell of at least `threshold` cost can be from the nearest
+  /// obstacle point: a cell diagonal for LETHAL (the cell holds one), else the distance below which
+  /// a cell centre gets that cost plus half a diagonal.
+  double cost_reach(std::uint8_t threshold) const;
+  /// Squared distance from the centre of p's cell to its nearest obstacle point, as the last
+  /// update's feature transform found it; +inf wherever that is farther than inflation_radius plus
+  /// three cells, and 0 (unknown, never "far") outside the window. The transform can overestimate
+  /// it by well under a cell.
+  float cell_obstacle_distance2(Vec2 p) const {
+    const double fx = std::floor((p.x - origin_.x) * inv_resolution_);
+    const double fy = std::floor((p.y - origin_.y) * inv_resolution_);
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) return 0.0f;
+    return distance_scratch_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(fx)];
+  }
+
  private:
   CostmapConfig config_;
   int size_ = 0;

@@ -115,12 +115,25 @@ void FootprintCollisionChecker::refine_with_points(const DistanceField& field, d
   k = std::min(k, footprint_points());
   if (k < kCorners) return;
   double c[kMaxPoints];
-  for (int i = 0; i < k; ++i) {
-    const Vec2 p = points_[static_cast<std::size_t>(i)];
-    c[i] = field.clearance({x + cos_yaw * p.x - sin_yaw * p.y, y + sin_yaw * p.x + cos_yaw * p.y});
+  const auto query = [&](int first, int end) {
+    for (int i = first; i < end; ++i) {
+      const Vec2 p = points_[static_cast<std::size_t>(i)];
+      c[i] = field.clearance({x + cos_yaw * p.x - sin_yaw * p.y, y + sin_yaw * p.x + cos_yaw * p.y});
+    }
+    r.queries += end - first;
+  };
+  // Corners first: where they alone prove exact_check_distance the other points could only raise
+  // a bound that no caller reads more precisely than that (as for the circle shortcut), and the
+  // corners settle most poses near, but not at, an obstacle for a quarter of the lookups.
+  query(0, kCorners);
+  const double by_corners = bound_from_points(c, kCorners, r.body);
+  if (k == kCorners || by_corners >= config_.exact_check_distance) {
+    r.body = by_corners;
+    return;
   }
-  r.queries += k;
-  r.body = bound_from_points(c, k, r.body);
+  query(kCorners, k);
+  // Both are lower bounds on the same clearance; neither always dominates the other.
+  r.body = std::max(by_corners, bound_from_points(c, k, r.body));
 }
 
 PoseClearance FootprintCollisionChecker::exact_pose_clearance(const DistanceField& field, const Pose2& pose) const {

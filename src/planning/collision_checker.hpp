@@ -16,7 +16,8 @@ struct CollisionCheckConfig {
   /// Required clearance (m) of the body, over every segment between checked states.
   double margin = 0.02;
   /// When the whole-body circle alone already proves at least this clearance (m), the footprint
-  /// points are not queried: far from obstacles they could only raise the bound, never lower it.
+  /// points are not queried, and when the four corners prove it the other points are not: far
+  /// from obstacles they could only raise the bound, never lower it.
   double exact_check_distance = 0.5;
   /// If the robot is already closer than `margin` (a disturbance pushed it there), rollouts that
   /// keep at least its current clearance minus this tolerance (m) stay valid, so it can back out.

@@ -189,9 +189,20 @@ CollisionStatistics RolloutEngine::check_costmap(const RollingCostmap& costmap, 
   CollisionStatistics stats;
   const int n = b.samples();
   const auto& pts = checker.points();
+  // No footprint point can lie on a cell of point_cost_threshold or more while the centre's cell is
+  // farther than this from every obstacle point (the points are within the circumscribed radius of
+  // the centre, the centre within half a diagonal of its cell's, plus a cell for the transform's
+  // overestimate): those states need the centre lookup alone. Exact; usable only where the
+  // costmap still holds distances (within its inflation radius).
+  const double skip_distance = checker.circumscribed_radius() + costmap.cost_reach(point_cost_threshold) +
+                               (0.5 * std::sqrt(2.0) + 1.0) * costmap.config().resolution;
+  const float skip_distance2 = skip_distance < costmap.config().inflation_radius
+                                   ? static_cast<float>(skip_distance * skip_distance)
+                                   : std::numeric_limits<float>::infinity();
   const auto hits = [&](double x, double y, double c, double sn, int k, int& queries) {
     bool hit = costmap.in_collision({x, y});
     queries = 1;
+    if (k > 0 && !hit && costmap.cell_obstacle_distance2({x, y}) > skip_distance2) return false;
     for (int i = 0; i < k && !hit; ++i) {
       const Vec2 p = pts[static_cast<std::size_t>(i)];
       hit = costmap.cost({x + c * p.x - sn * p.y, y + sn * p.x + c * p.y}) >= point_cost_threshold;

@@ -1,10 +1,12 @@
-// Random numbers for sampling planners: std::mt19937_64 (its output is fixed by the C++ standard) and
-// our own ziggurat normal sampler, so the same seed gives the same samples with any standard library.
+// Random numbers for sampling planners: PCG's pcg64 (O'Neill 2014; its output is fixed by its
+// definition, and it is about four times faster than std::mt19937_64, which took 5 % of a sweep)
+// and our own ziggurat normal sampler, so the same seed gives the same samples on any platform.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
-#include <random>
+
+#include <pcg_random.hpp>
 
 namespace ddpnav {
 
@@ -25,7 +27,7 @@ class NormalSampler {
   double normal_tail(bool negative);
   /// Finishes a ziggurat draw of layer i and value u in (-1, 1) (box test first).
   double outside_box(int i, double u);
-  std::mt19937_64 engine_;
+  pcg64 engine_;
 };
 
 }  // namespace ddpnav

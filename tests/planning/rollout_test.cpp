@@ -215,6 +215,55 @@ TEST(RolloutEngine, CostmapCheckLetsARobotInACollidingCellDriveOut) {
   EXPECT_LT(b.first_invalid[2], 5);
 }
 
+TEST(RolloutEngine, CostmapCheckSkipsFootprintPointsOnlyWhereNoneCanHit) {
+  // check_costmap leaves out the footprint points of states whose centre is far from every
+  // obstacle point; that must never change a verdict. Random rollouts through a random cylinder
+  // field, against a brute-force check of every point at every state, for several thresholds.
+  test::Scene scene;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> coord(-3.0, 3.0), radius(0.05, 0.3);
+  for (int i = 0; i < 25; ++i) {
+    const Vec2 c{coord(rng), coord(rng)};
+    if (c.norm() < 0.9) continue;  // the start stays clear
+    scene.add_circle(c, radius(rng));
+  }
+  scene.build();
+  const DiffDriveModel model(jackal_limits());
+  const RolloutEngine engine(model, FidelitySchedule::decremental(2.0, 20, 1.7, 16));
+  const FootprintCollisionChecker checker({0.508, 0.430}, 16);
+  constexpr int kSamples = 400;
+  RolloutBatch b;
+  b.allocate(kSamples, engine.steps());
+  b.set_samples(kSamples);
+  std::uniform_real_distribution<float> v(0.0f, 2.0f), w(-2.0f, 2.0f);
+  for (int s = 0; s < kSamples; ++s) {
+    b.v_cmd.row(s).setConstant(v(rng));
+    b.w_cmd.row(s).setConstant(w(rng));
+  }
+  engine.propagate({0.0, 0.0, 0.3, 1.0, 0.0}, b);
+  int collided = 0;
+  for (const std::uint8_t threshold : {RollingCostmap::kLethal, RollingCostmap::kInscribed, std::uint8_t{120}}) {
+    engine.check_costmap(scene.costmap, checker, threshold, {0.0, 0.0, 0.3, 1.0, 0.0}, b, 0.0);
+    for (int s = 0; s < kSamples; ++s) {
+      int expected = -1;
+      for (int t = 0; t < engine.steps() && expected < 0; ++t) {
+        const double x = b.x(s, t), y = b.y(s, t), c = b.cos_yaw(s, t), sn = b.sin_yaw(s, t);
+        bool hit = scene.costmap.in_collision({x, y});
+        const int k = std::min(engine.schedule().step(t).collision_points, checker.footprint_points());
+        for (int i = 0; i < k && !hit; ++i) {
+          const Vec2 p = checker.points()[static_cast<std::size_t>(i)];
+          hit = scene.costmap.cost({x + c * p.x - sn * p.y, y + sn * p.x + c * p.y}) >= threshold;
+        }
+        if (hit) expected = t;
+      }
+      EXPECT_EQ(b.first_invalid[s], expected) << "sample " << s << ", threshold " << int{threshold};
+      collided += expected >= 0;
+    }
+  }
+  EXPECT_GT(collided, kSamples / 4);  // the field is cluttered enough to test something
+  EXPECT_LT(collided, 3 * kSamples);
+}
+
 TEST(RolloutBatch, RejectsBadSizes) {
   RolloutBatch b;
   EXPECT_THROW(b.allocate(0, 5), std::invalid_argument);

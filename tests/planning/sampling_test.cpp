@@ -80,16 +80,19 @@ TEST(NormalSampler, SameSeedSameSequence) {
 }
 
 TEST(NormalSampler, FixedOutputForSeedOne) {
-  // mt19937_64's output is fixed by the standard (its 10000th value from the default seed is
-  // 9981545732273789042), and the ziggurat is ours: these values hold on every standard library.
-  std::mt19937_64 e;
+  // pcg64's output is fixed by its definition (its 10000th value from the default seed is
+  // 11135645891219275043), and the ziggurat is ours: these draws hold on every platform, so a
+  // change here changes every sampling planner's results.
+  pcg64 e;
   e.discard(9999);
-  EXPECT_EQ(e(), 9981545732273789042ULL);
+  EXPECT_EQ(e(), 11135645891219275043ULL);
   NormalSampler s(1);
-  const double first = s.normal();
+  std::vector<float> f(6);
+  s.fill_normal(f.data(), f.size());
+  const std::vector<float> expected{0.36364916f, 1.36295998f, -2.4248631f, 0.937112927f, 1.28299379f, -1.6919421f};
+  for (std::size_t i = 0; i < f.size(); ++i) EXPECT_FLOAT_EQ(f[i], expected[i]) << i;
   NormalSampler t(1);
-  EXPECT_EQ(first, t.normal());
-  EXPECT_TRUE(std::isfinite(first));
+  EXPECT_DOUBLE_EQ(t.normal(), 0.4253938891943736);
 }
 
 TEST(LogNormalFactor, MatchesLogMppiRos) {
