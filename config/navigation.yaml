@@ -38,14 +38,17 @@ navigator:
   keep_out_radius: 0.3          # m, [0.05, 5]: closes a gap up to 2 (0.3 + inflation_radius) wide
   keep_out_search: 1.5          # m, [0, 10]
   max_keep_outs: 8              # [1, 1000]
-  # The distance field and costmap cover local_reach_time * v_max + local_reach_margin around the
-  # robot (at most their half_extent below): the farthest a rollout can reach. 2.1 s = the longest
-  # shipped rollout horizon (2.0 s: mppi.yaml, log_mppi.yaml and ddp.yaml) plus the DDP system's
-  # 0.05 s actuation delay and slack; 0.5 m = the footprint's half diagonal (0.33 m, robot.yaml),
-  # the window's snapping to its cells (up to 0.05 m) and slack. At 1.0 / 1.5 / 2.0 m/s: 2.6 / 3.65 / 4.7 m, i.e. 104 / 146 / 188 cells a side
-  # instead of 240 (tests/navigation/navigator_test.cpp checks every planner's rollouts stay inside).
-  # Raise local_reach_time with any planner horizon.
+  # The distance field and costmap cover reach_time * v_max + local_reach_margin around the robot
+  # (at most their half_extent below): the farthest a rollout can reach. reach_time is the
+  # planner's own rollout reach (its horizon plus its actuation delay: dwa, mppi and log-mppi
+  # 1.05 s, dwa-ddp 1.85 s, mppi-ddp and log-mppi-ddp 2.05 s) plus local_reach_slack, or
+  # local_reach_time for a planner that reports none (the DDP system, whose modes differ:
+  # 2.0 s horizon + 0.05 s delay + slack). 0.5 m = the footprint's half diagonal (0.33 m,
+  # robot.yaml), the window's snapping to its cells (up to 0.05 m) and slack. At 1.5 m/s a 1 s
+  # planner's window is 2.15 m (86 cells a side), a 2 s one's 3.65 m (146); the full window is 240.
+  # tests/navigation/navigator_test.cpp checks every planner's rollouts stay inside.
   local_reach_time: 2.1         # s, [0.1, 60]
+  local_reach_slack: 0.05       # s, [0, 10]
   local_reach_margin: 0.5       # m, [0, 10]
   # The rolling costmap is Log-MPPI's collision input and costs as much as the distance field:
   # auto builds it only for planners that read it (Planner::uses_costmap(): log-mppi, log-mppi-ddp),

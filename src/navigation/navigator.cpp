@@ -24,6 +24,7 @@ NavigatorConfig NavigatorConfig::from_config(const ConfigNode& yaml) {
   c.keep_out_search = nav.get_double("keep_out_search", 0.0, 10.0);
   c.max_keep_outs = nav.get_int("max_keep_outs", 1, 1000);
   c.local_reach_time = nav.get_double("local_reach_time", 0.1, 60.0);
+  c.local_reach_slack = nav.get_double("local_reach_slack", 0.0, 10.0);
   c.local_reach_margin = nav.get_double("local_reach_margin", 0.0, 10.0);
   const std::string policy = nav.get_string("costmap", {"auto", "always", "never"});
   c.costmap = policy == "always" ? CostmapPolicy::always : policy == "never" ? CostmapPolicy::never : CostmapPolicy::automatic;
@@ -47,19 +48,20 @@ const char* to_string(ReplanReason reason) {
 
 namespace {
 
-// Rollouts never leave local_reach_time * v_max + margin around the robot, and the products answer
-// "free" outside their window: a larger window costs build time (cells) and buys nothing.
-double local_half_extent(const NavigatorConfig& c, double max_speed, double configured) {
-  return std::min(configured, c.local_reach_time * max_speed + c.local_reach_margin);
+// Rollouts never leave reach_time * v_max + margin around the robot, and the products answer
+// "free" outside their window: a larger window costs build time (cells) and buys nothing. A 1 s
+// baseline planner needs about a third of the cells of a 2 s one.
+double local_half_extent(const NavigatorConfig& c, double reach_time, double max_speed, double configured) {
+  return std::min(configured, reach_time * max_speed + c.local_reach_margin);
 }
-DistanceFieldConfig field_config(const ConfigNode& yaml, const NavigatorConfig& c, double max_speed) {
+DistanceFieldConfig field_config(const ConfigNode& yaml, const NavigatorConfig& c, double reach_time, double max_speed) {
   DistanceFieldConfig f = yaml.has("distance_field") ? DistanceFieldConfig::from_config(yaml.child("distance_field")) : DistanceFieldConfig{};
-  f.half_extent = std::max(local_half_extent(c, max_speed, f.half_extent), f.resolution);
+  f.half_extent = std::max(local_half_extent(c, reach_time, max_speed, f.half_extent), f.resolution);
   return f;
 }
-CostmapConfig costmap_config(const ConfigNode& yaml, const NavigatorConfig& c, double max_speed) {
+CostmapConfig costmap_config(const ConfigNode& yaml, const NavigatorConfig& c, double reach_time, double max_speed) {
   CostmapConfig m = yaml.has("costmap") ? CostmapConfig::from_config(yaml.child("costmap")) : CostmapConfig{};
-  m.half_extent = std::max(local_half_extent(c, max_speed, m.half_extent), m.resolution);
+  m.half_extent = std::max(local_half_extent(c, reach_time, max_speed, m.half_extent), m.resolution);
   return m;
 }
 
@@ -77,8 +79,9 @@ bool finite_pose(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.
 }  // namespace
 
 struct Navigator::Impl {
-  Impl(const RobotSpec& r, const NavigatorConfig& c, const ConfigNode& yaml, double speed)
-      : robot(r), config(c), max_speed(speed), field(field_config(yaml, c, speed)), costmap(costmap_config(yaml, c, speed)),
+  Impl(const RobotSpec& r, const NavigatorConfig& c, const ConfigNode& yaml, double reach_time, double speed)
+      : robot(r), config(c), max_speed(speed), field(field_config(yaml, c, reach_time, speed)),
+        costmap(costmap_config(yaml, c, reach_time, speed)),
         grid(grid_config(yaml)), global(global_config(c)) {
     points.reserve(4096);
     path.reserve(static_cast<std::size_t>(grid.width_cells() + grid.height_cells()) * 4);
@@ -200,7 +203,12 @@ Navigator::Navigator(std::unique_ptr<Planner> planner, const RobotSpec& robot, c
   if (config.replan_every_cycles < 1) throw std::invalid_argument("Navigator: replan_every_cycles must be >= 1");
   if (!(config.local_reach_time > 0.0) || !(config.local_reach_margin >= 0.0) || !(config.replan_deviation > 0.0))
     throw std::invalid_argument("Navigator: local_reach_time and replan_deviation must be > 0, local_reach_margin >= 0");
-  impl_ = std::make_unique<Impl>(robot, config, navigation_yaml, max_speed);
+  const double planner_reach = planner_->rollout_reach_time();
+  if (!std::isfinite(planner_reach) || planner_reach < 0.0)
+    throw std::invalid_argument("Navigator: planner '" + planner_->name() + "' reports a rollout reach time of " +
+                                std::to_string(planner_reach) + " s; it must be finite and >= 0");
+  const double reach_time = planner_reach > 0.0 ? planner_reach + config.local_reach_slack : config.local_reach_time;
+  impl_ = std::make_unique<Impl>(robot, config, navigation_yaml, reach_time, max_speed);
   impl_->use_costmap = config.costmap == CostmapPolicy::always ||
                        (config.costmap == CostmapPolicy::automatic && planner_->uses_costmap());
 }

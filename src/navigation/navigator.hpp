@@ -51,8 +51,11 @@ struct NavigatorConfig {
   double keep_out_search = 1.5;        // m along the path from the robot
   int max_keep_outs = 8;               // zones kept at once; the oldest go first
   // The distance field and costmap cover what a rollout can reach: half extent
-  // local_reach_time * max_speed + local_reach_margin (at most their configured half_extent).
+  // reach_time * max_speed + local_reach_margin (at most their configured half_extent), where
+  // reach_time is the planner's Planner::rollout_reach_time() plus local_reach_slack, or
+  // local_reach_time for a planner that does not report one.
   double local_reach_time = 2.1;       // s (the longest rollout horizon and the actuation delay)
+  double local_reach_slack = 0.05;     // s
   double local_reach_margin = 0.5;     // m (the footprint's half diagonal and some slack)
   CostmapPolicy costmap = CostmapPolicy::automatic;
   GlobalPlannerConfig global_planner;  // A* costs; its inflation_radius is global_inflation_radius

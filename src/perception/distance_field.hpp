@@ -76,7 +76,6 @@ class DistanceField {
   std::vector<std::int32_t> nearest_index_;  // per cell: index into points_, -1 none
   std::vector<Vec2> points_;
   std::vector<detail::LocalFeature> local_;  // points_ relative to origin_, for the propagation
-  std::vector<std::int32_t> scratch_;  // unused; kept for layout compatibility of the declared header
   std::vector<float> dist2_;           // per cell: squared distance from its centre to its feature
   detail::ActiveTiles tiles_;          // where the propagation runs: within max_distance of a point
 };
