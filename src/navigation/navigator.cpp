@@ -183,6 +183,7 @@ struct Navigator::Impl {
   std::vector<std::uint32_t> corridor;    // per grid cell: corridor_id when near the current path
   std::uint32_t corridor_id = 0;
   bool use_costmap = false;
+  bool use_field = true;
   std::vector<Vec2> keep_outs;            // centres of the keep-out zones, oldest first
   Vec2 anchor;                            // where the robot was when stuck_time started counting
   double anchor_stamp = 0.0;
@@ -209,6 +210,7 @@ Navigator::Navigator(std::unique_ptr<Planner> planner, const RobotSpec& robot, c
                                 std::to_string(planner_reach) + " s; it must be finite and >= 0");
   const double reach_time = planner_reach > 0.0 ? planner_reach + config.local_reach_slack : config.local_reach_time;
   impl_ = std::make_unique<Impl>(robot, config, navigation_yaml, reach_time, max_speed);
+  impl_->use_field = planner_->uses_distance_field();
   impl_->use_costmap = config.costmap == CostmapPolicy::always ||
                        (config.costmap == CostmapPolicy::automatic && planner_->uses_costmap());
 }
@@ -234,6 +236,7 @@ const std::vector<Vec2>& Navigator::global_path() const { return impl_->path; }
 const DistanceField& Navigator::distance_field() const { return impl_->field; }
 const RollingCostmap& Navigator::costmap() const { return impl_->costmap; }
 bool Navigator::builds_costmap() const { return impl_->use_costmap; }
+bool Navigator::builds_distance_field() const { return impl_->use_field; }
 const OccupancyGrid& Navigator::occupancy_grid() const { return impl_->grid; }
 const std::vector<Vec2>& Navigator::obstacle_points() const { return impl_->points; }
 
@@ -278,7 +281,7 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   }
 
   trace_.scan = scan_to_points(scan, pose, m.config.obstacle_range, m.points);
-  m.field.build(m.points, position);
+  if (m.use_field) m.field.build(m.points, position);
   if (m.use_costmap) m.costmap.update(m.points, position);
   m.grid.integrate_scan(scan, pose);
 
@@ -314,7 +317,7 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
 
   PlanningRequest request;
   request.odometry = &odom;
-  request.distance_field = &m.field;
+  request.distance_field = m.use_field ? &m.field : nullptr;
   request.costmap = m.use_costmap ? &m.costmap : nullptr;
   request.obstacle_points = &m.points;
   request.local_goal = local_goal;

@@ -98,8 +98,10 @@ class Navigator final : public Controller {
   void capture_rollouts(bool on);
   const std::vector<Vec2>& global_path() const;
   Planner& planner() { return *planner_; }
-  /// This cycle's perception products (odometry frame), for drawing and tests.
+  /// This cycle's perception products (odometry frame), for drawing and tests. The distance field
+  /// is built only for planners that read it (builds_distance_field()).
   const DistanceField& distance_field() const;
+  bool builds_distance_field() const;
   /// The costmap of the last cycle that built one (see builds_costmap()).
   const RollingCostmap& costmap() const;
   /// Whether each cycle builds the costmap: CostmapPolicy::always, or automatic and the planner

@@ -58,6 +58,9 @@ class Planner {
   /// Whether plan() reads PlanningRequest::costmap. The rolling costmap costs as much to build as
   /// the distance field, so the navigator builds it only for planners that say so.
   virtual bool uses_costmap() const { return false; }
+  /// Whether plan() reads PlanningRequest::distance_field; the navigator skips building it for
+  /// planners that do not (Log-MPPI and Log-MPPI-DDP check the costmap only).
+  virtual bool uses_distance_field() const { return true; }
   /// How far ahead in time (s) plan()'s rollouts reach, the actuation delay they start after
   /// included: the navigator sizes the distance field and costmap to it (at the speed setting).
   /// 0 = not known; the navigator then uses its local_reach_time.

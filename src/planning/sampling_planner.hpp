@@ -58,6 +58,7 @@ class SamplingPlanner : public Planner {
   const std::string& name() const override { return name_; }
   void reset() override;
   bool uses_costmap() const override { return source_ == CollisionSource::costmap; }
+  bool uses_distance_field() const override { return source_ == CollisionSource::distance_field; }
   double rollout_reach_time() const override { return engine_.schedule().horizon() + latency_.delay; }
 
   const FidelitySchedule& schedule() const { return engine_.schedule(); }

@@ -328,6 +328,43 @@ class NamedPlanner final : public Planner {
   bool reads_costmap_;
 };
 
+TEST(Navigator, BuildsTheDistanceFieldOnlyForPlannersThatReadItAndSizesItToTheirReach) {
+  // Log-MPPI checks the costmap only; every other shipped planner reads the distance field. The
+  // window follows the planner's rollout reach: a 1 s baseline at 1.5 m/s gets (1.0 + 0.05 delay
+  // + 0.05 slack) x 1.5 + 0.5 = 2.15 m, 86 cells a side; a 2 s one 146; the DDP system, which
+  // reports no reach, local_reach_time's 146.
+  const ConfigStore store(std::string(DDPNAV_SOURCE_DIR) + "/config");
+  const ConfigNode yaml = store.get("navigation");
+  const RobotSpec robot = RobotSpec::from_config(store.get("robot"));
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  testing::render_scan(std::vector<Circle>{{{1.5, 0.0}, 0.075}}, odom.pose, scan);
+  struct Case {
+    const char* name;
+    bool field;
+    int cells;  // of the product the planner reads
+  };
+  for (const Case& c : {Case{"dwa", true, 86}, Case{"mppi-ddp", true, 146}, Case{"ddp", true, 146},
+                        Case{"log-mppi", false, 86}, Case{"log-mppi-ddp", false, 146}}) {
+    PlannerOptions options;
+    options.max_speed = 1.5;
+    options.robot = robot;
+    Navigator nav(make_planner(c.name, store, options), robot, NavigatorConfig::from_config(yaml), yaml, 1.5);
+    nav.reset({5.0, 0.0});
+    const VelocityCommand cmd = nav.compute_command(scan, odom);
+    EXPECT_TRUE(std::isfinite(cmd.linear) && std::isfinite(cmd.angular)) << c.name;
+    EXPECT_EQ(nav.builds_distance_field(), c.field) << c.name;
+    EXPECT_EQ(nav.builds_costmap(), !c.field) << c.name;
+    if (c.field) {
+      EXPECT_EQ(nav.distance_field().cells_per_side(), c.cells) << c.name;
+      EXPECT_FALSE(nav.distance_field().empty()) << c.name;
+    } else {
+      EXPECT_EQ(nav.costmap().cells_per_side(), c.cells) << c.name;
+      EXPECT_TRUE(nav.distance_field().empty()) << c.name << ": built although unread";
+    }
+  }
+}
+
 TEST(Navigator, BuildsTheCostmapOnlyForPlannersThatReadIt) {
   const ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);
   const std::vector<Circle> post{{{1.5, 0.0}, 0.075}};
@@ -391,9 +428,13 @@ TEST(Navigator, EveryPlannersRolloutsStayInsideTheLocalProducts) {
       for (int cycle = 0; cycle < 40; ++cycle) {
         testing::render_scan(cylinders, odom.pose, scan);
         const VelocityCommand c = nav.compute_command(scan, odom);
-        const DistanceField& field = nav.distance_field();
-        const double x0 = field.origin().x, y0 = field.origin().y;
-        const double side = field.cells_per_side() * field.config().resolution;
+        // The product the planner reads: the distance field, or the costmap for Log-MPPI.
+        const bool field_built = nav.builds_distance_field();
+        ASSERT_TRUE(field_built || nav.builds_costmap()) << name;
+        const Vec2 origin = field_built ? nav.distance_field().origin() : nav.costmap().origin();
+        const double x0 = origin.x, y0 = origin.y;
+        const double side = field_built ? nav.distance_field().cells_per_side() * nav.distance_field().config().resolution
+                                        : nav.costmap().cells_per_side() * nav.costmap().config().resolution;
         const auto* rollouts = nav.last_cycle().diagnostics.rollouts;
         ASSERT_NE(rollouts, nullptr) << name;
         auto check = [&](const Pose2& p) {
