@@ -39,6 +39,11 @@ DistanceField::DistanceField(const DistanceFieldConfig& config) : config_(config
   points_.reserve(static_cast<std::size_t>(std::max(config.point_capacity, 16)));
   local_.reserve(points_.capacity());
   origin_ = {-config.half_extent, -config.half_extent};
+  inv_resolution_f_ = static_cast<float>(inv_resolution_);
+  size_f_ = static_cast<float>(size_);
+  max_distance_f_ = static_cast<float>(config.max_distance);
+  origin_xf_ = static_cast<float>(origin_.x);
+  origin_yf_ = static_cast<float>(origin_.y);
   tiles_.resize(detail::GridFrame{size_, size_, config.resolution, origin_});
 }
 
@@ -47,6 +52,8 @@ void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
   const double h = config_.resolution;
   const double half = 0.5 * size_ * h;
   origin_ = {std::floor((center.x - half) / h) * h, std::floor((center.y - half) / h) * h};
+  origin_xf_ = static_cast<float>(origin_.x);
+  origin_yf_ = static_cast<float>(origin_.y);
   const detail::GridFrame g{size_, size_, h, origin_};
   detail::clear_features(g, nearest_index_, dist2_);
   points_.clear();

@@ -47,6 +47,20 @@ class DistanceField {
     const double dx = p.x - points_[static_cast<std::size_t>(f)].x, dy = p.y - points_[static_cast<std::size_t>(f)].y;
     return std::min(std::sqrt(dx * dx + dy * dy), config_.max_distance);
   }
+  /// clearance() in float arithmetic, for rollout states (which are float): the grid-local
+  /// position against the float copy of the feature, as the propagation compares them. Differs
+  /// from clearance() by float rounding (micrometres in any odometry frame within kilometres).
+  float clearance(float x, float y) const {
+    const float lx = x - origin_xf_, ly = y - origin_yf_;
+    const float fx = lx * inv_resolution_f_, fy = ly * inv_resolution_f_;
+    // Compared as floats before the cast: casting NaN or a huge value to int would be undefined.
+    if (!(fx >= 0.0f && fy >= 0.0f && fx < size_f_ && fy < size_f_)) return max_distance_f_;
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);  // truncation = floor here
+    const std::int32_t f = nearest_index_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
+    if (f < 0) return max_distance_f_;
+    const float dx = lx - local_[static_cast<std::size_t>(f)].x, dy = ly - local_[static_cast<std::size_t>(f)].y;
+    return std::min(std::sqrt(dx * dx + dy * dy), max_distance_f_);
+  }
   /// Like clearance(), but takes the nearest of the features of the four cells whose centres
   /// surround p: about four times the memory traffic, and the overestimate drops several-fold.
   double clearance_refined(Vec2 p) const;
@@ -73,6 +87,8 @@ class DistanceField {
   Vec2 center_;
   std::size_t point_count_ = 0;
   double inv_resolution_ = 20.0;
+  // The same in float, for clearance(float, float); the origin is refreshed by every build.
+  float origin_xf_ = 0.0f, origin_yf_ = 0.0f, inv_resolution_f_ = 20.0f, size_f_ = 0.0f, max_distance_f_ = 3.0f;
   std::vector<std::int32_t> nearest_index_;  // per cell: index into points_, -1 none
   std::vector<Vec2> points_;
   std::vector<detail::LocalFeature> local_;  // points_ relative to origin_, for the propagation

@@ -67,7 +67,11 @@ FootprintCollisionChecker::FootprintCollisionChecker(const RectangleFootprint& f
   if (config.sweep_subdivisions < 0) throw std::invalid_argument("FootprintCollisionChecker: sweep_subdivisions must be >= 0");
   points_ = ordered_footprint_points(footprint, footprint_points);
   circumscribed_radius_ = footprint.circumscribed_radius();
-  for (const Vec2& p : points_) radii_.push_back(p.norm());
+  for (const Vec2& p : points_) {
+    radii_.push_back(p.norm());
+    points_x_.push_back(static_cast<float>(p.x));
+    points_y_.push_back(static_cast<float>(p.y));
+  }
   gaps_.assign(static_cast<std::size_t>(footprint_points) + 1, circumscribed_radius_);
   for (int k = kCorners; k <= footprint_points; ++k)
     gaps_[static_cast<std::size_t>(k)] = footprint_prefix_gap(footprint, points_, k);
@@ -94,7 +98,8 @@ double FootprintCollisionChecker::prefix_gap(int k) const {
 
 PoseClearance FootprintCollisionChecker::pose_clearance(const DistanceField& field, double x, double y, double yaw,
                                                         int k) const {
-  return pose_clearance_cs(field, x, y, std::cos(yaw), std::sin(yaw), k);
+  return pose_clearance_cs(field, static_cast<float>(x), static_cast<float>(y), static_cast<float>(std::cos(yaw)),
+                           static_cast<float>(std::sin(yaw)), k);
 }
 
 double FootprintCollisionChecker::bound_from_points(const double* c, int k, double circle) const {
@@ -110,15 +115,15 @@ double FootprintCollisionChecker::bound_from_points(const double* c, int k, doub
   return std::max(circle, bound);
 }
 
-void FootprintCollisionChecker::refine_with_points(const DistanceField& field, double x, double y, double cos_yaw,
-                                                   double sin_yaw, int k, PoseClearance& r) const {
+void FootprintCollisionChecker::refine_with_points(const DistanceField& field, float x, float y, float cos_yaw,
+                                                   float sin_yaw, int k, PoseClearance& r) const {
   k = std::min(k, footprint_points());
   if (k < kCorners) return;
   double c[kMaxPoints];
   const auto query = [&](int first, int end) {
     for (int i = first; i < end; ++i) {
-      const Vec2 p = points_[static_cast<std::size_t>(i)];
-      c[i] = field.clearance({x + cos_yaw * p.x - sin_yaw * p.y, y + sin_yaw * p.x + cos_yaw * p.y});
+      const float px = points_x_[static_cast<std::size_t>(i)], py = points_y_[static_cast<std::size_t>(i)];
+      c[i] = field.clearance(x + cos_yaw * px - sin_yaw * py, y + sin_yaw * px + cos_yaw * py);
     }
     r.queries += end - first;
   };

@@ -61,11 +61,12 @@ class FootprintCollisionChecker {
   /// less than the plain rule "min over points of c_i minus the prefix gap", and much tighter when
   /// the obstacle is near a checked point.
   PoseClearance pose_clearance(const DistanceField& field, double x, double y, double yaw, int k) const;
-  /// The same with the heading given as cos/sin (rollouts have them already). The centre lookup and
+  /// The same with the heading given as cos/sin (rollouts have them already), in float lookups
+  /// (DistanceField::clearance(float, float)): rollout states are float. The centre lookup and
   /// the whole-body-circle shortcut are inline; only the footprint points go out of line.
-  PoseClearance pose_clearance_cs(const DistanceField& field, double x, double y, double cos_yaw, double sin_yaw, int k) const {
+  PoseClearance pose_clearance_cs(const DistanceField& field, float x, float y, float cos_yaw, float sin_yaw, int k) const {
     PoseClearance r;
-    r.centre = field.clearance({x, y});
+    r.centre = field.clearance(x, y);
     r.queries = 1;
     r.body = r.centre - circumscribed_radius_;
     if (r.body >= config_.exact_check_distance) return r;
@@ -127,7 +128,7 @@ class FootprintCollisionChecker {
   double subdivide(const DistanceField& field, const Pose2& a, const PoseClearance& ca, const Pose2& b,
                    const PoseClearance& cb, int k, double required, int depth, int& queries) const;
   /// Adds the first k footprint points to r (whose centre and circle bound are set).
-  void refine_with_points(const DistanceField& field, double x, double y, double cos_yaw, double sin_yaw, int k,
+  void refine_with_points(const DistanceField& field, float x, float y, float cos_yaw, float sin_yaw, int k,
                           PoseClearance& r) const;
   /// Body bound from the point clearances c[0..k) (k >= 4, a prefix with its edge table) and the
   /// circle bound.
@@ -136,6 +137,7 @@ class FootprintCollisionChecker {
   RectangleFootprint footprint_;
   CollisionCheckConfig config_;
   std::vector<Vec2> points_;
+  std::vector<float> points_x_, points_y_;  // points_ in float, for the lookups
   std::vector<double> radii_;  // |point|: how far each point is from the centre
   std::vector<double> gaps_;  // gaps_[k] for k = 0..n; below 4 the circle radius
   struct Edge {

@@ -230,7 +230,8 @@ TEST(CollisionChecker, CircleStepsRefineWithCornersNearObstacles) {
   CollisionCheckConfig circle_only, refined;
   refined.circle_refinement_points = 4;
   const FootprintCollisionChecker a(kJackal, 16, circle_only), b(kJackal, 16, refined);
-  EXPECT_NEAR(a.pose_clearance(field, 0, 0, 0, 0).body, 0.315 - kJackal.circumscribed_radius(), 1e-9);
+  // Lookups are in float (rollout states are): micrometre agreement.
+  EXPECT_NEAR(a.pose_clearance(field, 0, 0, 0, 0).body, 0.315 - kJackal.circumscribed_radius(), 1e-6);
   EXPECT_NEAR(b.pose_clearance(field, 0, 0, 0, 0).body, 0.1, 1e-6);
   EXPECT_EQ(b.pose_clearance(field, 0, 0, 0, 0).queries, 5);
 }
