@@ -30,8 +30,9 @@ collision:
   margin: 0.02                 # m, [0, 1]
   # Beyond this clearance proven by the whole-body circle (or the four corners) the other
   # footprint points are not queried, and the obstacle critic sees that lower bound. 0.15 (as
-  # ddp.yaml) instead of 0.5 cut dwa's and the mppi family's cycle 10 to 40 % with success within
-  # one to three of 60 worlds per speed (every 4th world; session notes of issue 5).
+  # ddp.yaml) instead of 0.5 cut dwa's episodes 10 to 30 % and, with 600 samples, the mppi
+  # family's 35 to 55 %, with success within one to three of 60 worlds per speed (every 4th BARN
+  # world, 1 trial; issue 5's notes).
   exact_check_distance: 0.15   # m, [0, 10]
   # Inside the margin already, rollouts that keep the current clearance minus this stay valid.
   escape_tolerance: 0.02       # m, [0, 0.5]

@@ -8,9 +8,10 @@ limits:
   max_angular_velocity: 2.0    # rad/s, [0.01, 20]: the paper's normal-mode cap
 
 sampling:
-  # The paper's "MPPI" draws 600 samples of 20 steps (Nav2 recommends 1000-2000). 1000 gave the
-  # same success within one to three of 240 worlds per speed and cost 40 % more per cycle
-  # (benchmarks/planning_benchmarks.cpp, BM_Plan).
+  # The paper's "MPPI" draws 600 samples of 20 steps (Nav2 recommends 1000-2000). On every 4th
+  # BARN world (60 worlds x 3 speeds, 1 trial), 600 samples with exact_check_distance 0.15 came
+  # within one to three worlds of 1000 with 0.5 at every speed, at 35 to 55 % less compute per
+  # episode (issue 5's notes; BM_Plan in benchmarks/planning_benchmarks.cpp gives the cycle cost).
   samples: 600                 # [2, 100000]
   # Per-step std of the perturbation. Nav2's defaults are vx 0.2, wz 0.4; the paper's code jitters
   # (0.1, 0.05) around uniformly drawn nominal pairs. White noise averages out over the horizon,
