@@ -28,6 +28,24 @@ find_package(Threads REQUIRED)
 find_path(PCG_INCLUDE_DIR pcg_random.hpp REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# sqrt and friends never set errno here, so they compile to single instructions and vectorise.
+add_compile_options(-fno-math-errno)
+# Instruction set: x86-64-v3 (AVX2, FMA) when the build machine runs it, as Nav2's MPPI builds with
+# -mavx2 -mfma: sweeps are about 12 % faster than a baseline x86-64 build (docs/SCALING.md). One
+# binary gives identical results on every machine it runs on; a build for another instruction set
+# differs in the last bits (FMA contraction, vector widths), so shards of one sweep should share a
+# build. -DDDPNAV_PORTABLE=ON builds for baseline x86-64.
+option(DDPNAV_PORTABLE "Build for baseline x86-64, not the build machine's x86-64-v3" OFF)
+if(NOT DDPNAV_PORTABLE AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+  check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }"
+                        DDPNAV_HOST_RUNS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(DDPNAV_HOST_RUNS_X86_64_V3)
+    add_compile_options(-march=x86-64-v3)
+  endif()
+endif()
 # GCC 12 reports a false -Wrestrict inside libstdc++'s std::string concatenation (GCC bug 105651).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
