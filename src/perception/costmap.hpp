@@ -38,11 +38,8 @@ class RollingCostmap {
   void update(const std::vector<Vec2>& points, Vec2 center);
   /// Cost of the cell holding p; outside the window (or NaN): free.
   std::uint8_t cost(Vec2 p) const {
-    const double fx = std::floor((p.x - origin_.x) * inv_resolution_);
-    const double fy = std::floor((p.y - origin_.y) * inv_resolution_);
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) return kFree;  // also NaN
-    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-    return cells_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
+    std::size_t c;
+    return cell_index(p, c) ? cells_[c] : kFree;
   }
   /// Cell access for drawing and tests: cells_per_side() x cells_per_side(), row-major from origin().
   int cells_per_side() const { return size_; }
@@ -58,18 +55,31 @@ class RollingCostmap {
   /// obstacle point: a cell diagonal for LETHAL (the cell holds one), else the distance below which
   /// a cell centre gets that cost plus half a diagonal.
   double cost_reach(std::uint8_t threshold) const;
-  /// Squared distance from the centre of p's cell to its nearest obstacle point, as the last
-  /// update's feature transform found it; +inf wherever that is farther than inflation_radius plus
-  /// three cells, and 0 (unknown, never "far") outside the window. The transform can overestimate
-  /// it by well under a cell.
-  float cell_obstacle_distance2(Vec2 p) const {
-    const double fx = std::floor((p.x - origin_.x) * inv_resolution_);
-    const double fy = std::floor((p.y - origin_.y) * inv_resolution_);
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) return 0.0f;
-    return distance_scratch_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(fx)];
+  /// The cell holding p: its cost, and the squared distance from its centre to its nearest
+  /// obstacle point as the last update's feature transform found it (+inf wherever that is farther
+  /// than inflation_radius plus three cells; the transform can overestimate it by well under a
+  /// cell). Outside the window (or NaN): free, at distance 0 (unknown, never "far"). One index
+  /// computation for both, for rollout checks that need the two.
+  struct Cell {
+    std::uint8_t cost = kFree;
+    float obstacle_distance2 = 0.0f;
+  };
+  Cell cell_at(Vec2 p) const {
+    std::size_t c;
+    if (!cell_index(p, c)) return {};
+    return {cells_[c], distance_scratch_[c]};
   }
 
  private:
+  /// Row-major index of the cell holding p; false outside the window (or NaN).
+  bool cell_index(Vec2 p, std::size_t& index) const {
+    const double fx = std::floor((p.x - origin_.x) * inv_resolution_);
+    const double fy = std::floor((p.y - origin_.y) * inv_resolution_);
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) return false;
+    index = static_cast<std::size_t>(fy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(fx);
+    return true;
+  }
+
   CostmapConfig config_;
   int size_ = 0;
   Vec2 origin_;

@@ -200,9 +200,10 @@ CollisionStatistics RolloutEngine::check_costmap(const RollingCostmap& costmap, 
                                    ? static_cast<float>(skip_distance * skip_distance)
                                    : std::numeric_limits<float>::infinity();
   const auto hits = [&](double x, double y, double c, double sn, int k, int& queries) {
-    bool hit = costmap.in_collision({x, y});
+    const RollingCostmap::Cell centre = costmap.cell_at({x, y});
+    bool hit = centre.cost >= RollingCostmap::kInscribed;  // as in_collision()
     queries = 1;
-    if (k > 0 && !hit && costmap.cell_obstacle_distance2({x, y}) > skip_distance2) return false;
+    if (k > 0 && !hit && centre.obstacle_distance2 > skip_distance2) return false;
     for (int i = 0; i < k && !hit; ++i) {
       const Vec2 p = pts[static_cast<std::size_t>(i)];
       hit = costmap.cost({x + c * p.x - sn * p.y, y + sn * p.x + c * p.y}) >= point_cost_threshold;
