@@ -80,7 +80,7 @@ int command_bench(const GlobalOptions& global, const BenchCliOptions& cli) {
 int command_merge(const MergeOptions& options) { return merge_main(options.inputs, options.out_path, std::cerr); }
 
 int command_report(const GlobalOptions&, const ReportCliOptions& options) {
-  return report_main(options.files, options.markdown_path, options.html_path, std::cout, std::cerr);
+  return report_main(options.files, options.markdown_path, options.html_path, std::cout, std::cerr, options.require_complete);
 }
 
 }  // namespace ddpnav

@@ -49,6 +49,7 @@ struct ReportCliOptions {
   std::vector<std::string> files;
   std::string markdown_path;
   std::string html_path;
+  bool require_complete = false;  // exit 1 when the files lack planned episodes
 };
 
 int command_world(const GlobalOptions& global, const WorldOptions& options);

@@ -71,6 +71,8 @@ int main(int argc, char** argv) {
   report_cmd->add_option("files", report_options.files, "sweep files (.jsonl)")->required()->check(CLI::ExistingFile);
   report_cmd->add_option("--markdown", report_options.markdown_path, "write the Markdown tables here (default stdout)");
   report_cmd->add_option("--html", report_options.html_path, "write the self-contained HTML page here");
+  report_cmd->add_flag("--require-complete", report_options.require_complete,
+                       "exit status 1 (after writing the report) when planned episodes are missing");
 
   try {
     app.parse(argc, argv);

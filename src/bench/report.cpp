@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "bench/completeness.hpp"
 #include "bench/config_hash.hpp"
 #include "bench/paper_results.hpp"
 #include "bench/svg_plot.hpp"
@@ -79,6 +80,7 @@ struct Group {
   std::string hash, version;
   nlohmann::json config;
   std::vector<std::string> files;
+  std::vector<nlohmann::json> headers;  // for the completeness check
   std::vector<Episode> episodes;
   std::set<std::string> keys;
   std::size_t duplicates = 0;
@@ -625,6 +627,7 @@ ReportTexts make_report(const std::vector<std::string>& paths, const ReportOptio
       it = groups.end() - 1;
     }
     it->files.push_back(path);
+    it->headers.push_back(f.header);
     std::size_t index = 0;
     for (const auto& e : f.episodes) {
       ++index;
@@ -661,6 +664,15 @@ ReportTexts make_report(const std::vector<std::string>& paths, const ReportOptio
              duration_text(first && last ? std::optional<double>(*last - *first) : std::nullopt) +
              "; compute time (sum of per-episode wall times): " + duration_text(compute) + ".";
   paragraph(doc, summary);
+  // Partial results (shards still running or failed) are reported too, saying what is missing.
+  ReportTexts texts;
+  for (const auto& g : groups) {
+    const Completeness c = sweep_completeness(g.headers, g.keys);
+    const std::string who = groups.size() > 1 ? g.label + ": " : "";
+    paragraph(doc, who + completeness_text(c));
+    texts.complete = texts.complete && c.complete();
+    texts.completeness += (texts.completeness.empty() ? "" : "; ") + who + completeness_line(c);
+  }
   paragraph(doc, "Definitions: success, collision and timeout are percentages of all episodes; avg time is the mean "
                  "traversal time (from 0.1 m of motion, as the BARN harness) of successful episodes; score is the mean "
                  "harness score over all episodes (success * OT / clip(AT, 2 OT, 8 OT), failures 0). Columns labelled \"" +
@@ -703,11 +715,13 @@ ReportTexts make_report(const std::vector<std::string>& paths, const ReportOptio
     plots(html_doc, g);
   }
   paragraph(doc, "Plots (success and score against speed, episode time histograms) are in the HTML report.");
-  return {render_markdown(doc), render_html(html_doc, options.title)};
+  texts.markdown = render_markdown(doc);
+  texts.html = render_html(html_doc, options.title);
+  return texts;
 }
 
-void write_report(const std::vector<std::string>& files, const std::string& markdown_path, const std::string& html_path,
-                  std::ostream& markdown_out, const ReportOptions& options) {
+ReportTexts write_report(const std::vector<std::string>& files, const std::string& markdown_path, const std::string& html_path,
+                         std::ostream& markdown_out, const ReportOptions& options) {
   const ReportTexts texts = make_report(files, options);
   auto write = [](const std::string& path, const std::string& content) {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -719,13 +733,16 @@ void write_report(const std::vector<std::string>& files, const std::string& mark
   if (markdown_path.empty()) markdown_out << texts.markdown;
   else write(markdown_path, texts.markdown);
   if (!html_path.empty()) write(html_path, texts.html);
+  return texts;
 }
 
 int report_main(const std::vector<std::string>& files, const std::string& markdown_path, const std::string& html_path,
-                std::ostream& out, std::ostream& err) {
+                std::ostream& out, std::ostream& err, bool require_complete) {
   try {
-    write_report(files, markdown_path, html_path, out);
-    return kExitOk;
+    const ReportTexts texts = write_report(files, markdown_path, html_path, out);
+    if (texts.complete) return kExitOk;
+    err << "report: " << texts.completeness << '\n';
+    return require_complete ? kExitFailure : kExitOk;
   } catch (const SweepFileError& e) {
     err << "error: " << e.what() << '\n';
     return kExitBadInput;

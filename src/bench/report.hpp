@@ -18,6 +18,8 @@ struct ReportOptions {
 struct ReportTexts {
   std::string markdown;
   std::string html;
+  bool complete = true;      // every planned episode of every configuration is present (and that is known)
+  std::string completeness;  // one line per configuration: completeness_line
 };
 
 /// Reads the files (shards of one sweep are united by episode key; files of different
@@ -26,12 +28,14 @@ struct ReportTexts {
 ReportTexts make_report(const std::vector<std::string>& files, const ReportOptions& options = {});
 
 /// make_report, then writes the Markdown to `markdown_path` (or to `markdown_out` when empty) and
-/// the HTML to `html_path` (skipped when empty).
-void write_report(const std::vector<std::string>& files, const std::string& markdown_path, const std::string& html_path,
+/// the HTML to `html_path` (skipped when empty). Returns what it wrote.
+ReportTexts write_report(const std::vector<std::string>& files, const std::string& markdown_path, const std::string& html_path,
                   std::ostream& markdown_out, const ReportOptions& options = {});
 
-/// The whole `ddpnav report` after parsing: exit status 0, or 2 with a message on `err`.
+/// The whole `ddpnav report` after parsing: exit status 0, or 2 with a message on `err`. Partial
+/// results are reported (what is missing goes on `err` as one line too); with `require_complete`
+/// they give exit status 1 after the report is written.
 int report_main(const std::vector<std::string>& files, const std::string& markdown_path, const std::string& html_path,
-                std::ostream& out, std::ostream& err);
+                std::ostream& out, std::ostream& err, bool require_complete = false);
 
 }  // namespace ddpnav

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <unistd.h>
@@ -106,6 +107,18 @@ MergeSummary merge_sweep_files(const std::vector<std::string>& inputs, const std
   nlohmann::json header = files.front().header;
   if (header.contains("sweep") && header["sweep"].is_object()) header["sweep"]["shard"] = "1/1";
   header["merged_from"] = inputs;
+  // The shards merged (a merged header's own shard is 1/1), so a report can name the ones missing.
+  std::set<std::string> shards;
+  for (const auto& f : files) {
+    if (f.header.contains("merged_shards") && f.header["merged_shards"].is_array()) {
+      for (const auto& s : f.header["merged_shards"])
+        if (s.is_string()) shards.insert(s.get<std::string>());
+    } else if (f.header.contains("sweep") && f.header["sweep"].is_object() && f.header["sweep"].contains("shard") &&
+               f.header["sweep"]["shard"].is_string()) {
+      shards.insert(f.header["sweep"]["shard"].get<std::string>());
+    }
+  }
+  header["merged_shards"] = shards;
 
   const std::string tmp = output_path + ".merge-tmp-" + std::to_string(::getpid());
   {
