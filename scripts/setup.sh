@@ -9,6 +9,7 @@ packages=(
   libpcg-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   parallel
+  slurmctld slurmd slurm-client munge jq  # tests/scaleout: a private one-node Slurm cluster
 )
 
 missing=()

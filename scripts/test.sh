@@ -5,3 +5,4 @@ cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 ./scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
+./tests/scaleout/run.sh build/ddpnav

@@ -41,6 +41,7 @@ void add_bench_options(CLI::App& command, BenchCliOptions& options) {
                    "leave out (and list) barn:N absent from --barn-dir instead of failing");
   command.add_option("--render-dir", options.render_dir, "draw every episode as DIR/<world>_<planner>_<speed>_t<trial>.png");
   command.add_flag("--render-failures", options.render_failures_only, "with --render-dir: draw only collisions and timeouts");
+  command.add_flag("--dry-run", options.dry_run, "check the options and print the episode counts; run nothing");
 }
 
 int command_bench(const GlobalOptions& global, const BenchCliOptions& cli) {
@@ -59,6 +60,7 @@ int command_bench(const GlobalOptions& global, const BenchCliOptions& cli) {
   options.program_version = DDPNAV_VERSION;
   options.allowed_planners = planner_names();
   if (cli.quiet) options.progress = ProgressMode::none;
+  options.dry_run = cli.dry_run;
   const std::string barn_dir = global.barn_dir;
   if (!cli.render_dir.empty()) {
     std::error_code ec;

@@ -42,6 +42,7 @@ struct BenchCliOptions {
   bool skip_missing_worlds = false;   // barn:N absent from the barn dir: leave out (listed) instead of failing
   std::string render_dir;             // when set, a picture per episode goes here
   bool render_failures_only = false;  // ... or only for collisions and timeouts
+  bool dry_run = false;               // plan and check only
 };
 void add_bench_options(CLI::App& command, BenchCliOptions& options);
 

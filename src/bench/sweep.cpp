@@ -475,6 +475,13 @@ std::atomic<bool>& stop_on_interrupt_signal() {
 
 int bench_main(SweepOptions options, const EpisodeFn& episode, const ConfigStore& config, std::ostream& err) {
   try {
+    if (options.dry_run) {  // e.g. a cluster submit script checking the options before queueing tasks
+      const SweepPlan plan = plan_sweep(options);
+      err << "bench: dry run: " << plan.shard.size() << " episodes in shard " << options.shard.text() << " of "
+          << plan.all.size() << ", configuration " << configuration_hash(configuration_json(config), options.program_version)
+          << '\n';
+      return kExitOk;
+    }
     if (!options.stop) options.stop = &stop_on_interrupt_signal();
     const SweepSummary s = run_sweep(options, episode, config);
     std::ostringstream line;

@@ -68,6 +68,9 @@ struct SweepOptions {
 
   /// When set and true, no new episode starts; those running finish and are written.
   const std::atomic<bool>* stop = nullptr;
+
+  /// bench_main only: validate and plan, print the counts, run nothing and write no file.
+  bool dry_run = false;
 };
 
 /// The jobs of a sweep, before resuming.
@@ -116,7 +119,8 @@ inline constexpr int kExitBadInput = 2;    // bad options, worlds, configuration
 inline constexpr int kExitInterrupted = 130;
 
 /// The whole `ddpnav bench` after parsing: runs the sweep with Ctrl-C stopping it cleanly, prints a
-/// one-line summary to `err`, maps errors to exit statuses (messages on `err`).
+/// one-line summary to `err`, maps errors to exit statuses (messages on `err`). With
+/// options.dry_run it only plans (and checks the configuration) and says what it would run.
 int bench_main(SweepOptions options, const EpisodeFn& episode, const ConfigStore& config, std::ostream& err);
 
 /// The whole `ddpnav merge OUT IN...`: merge_sweep_files with a summary line, or exit status 2 and

@@ -549,3 +549,35 @@ TEST(SweepRealEpisodes, SameResultsWithOneOrTwoJobs) {
 
 }  // namespace
 }  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// --dry-run (a submit script checks the options before queueing work): counts, no file, no episode;
+// bad options still give exit status 2.
+TEST(Sweep, DryRunPlansAndWritesNothing) {
+  ScratchDir dir("dry_run");
+  const ConfigStore store(testing::make_config_dir(dir));
+  SweepOptions o = small_sweep(dir.file("never.jsonl"));
+  o.dry_run = true;
+  o.shard = {2, 3};
+  const std::size_t in_shard2 = plan_sweep(o).shard.size();
+  int episodes_run = 0;
+  const EpisodeFn counting = [&](const EpisodeJob& job) {
+    ++episodes_run;
+    return FakeEpisode{}(job);
+  };
+  std::ostringstream err;
+  EXPECT_EQ(bench_main(o, counting, store, err), kExitOk);
+  EXPECT_EQ(episodes_run, 0);
+  EXPECT_FALSE(std::filesystem::exists(o.out_path));
+  EXPECT_NE(err.str().find("dry run: " + std::to_string(in_shard2) + " episodes in shard 2/3 of 72"), std::string::npos)
+      << err.str();
+  o.planners = {"no-such-planner"};
+  std::ostringstream err2;
+  EXPECT_EQ(bench_main(o, counting, store, err2), kExitBadInput);
+  EXPECT_NE(err2.str().find("no-such-planner"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ddpnav
