@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   parallel
   slurmctld slurmd slurm-client munge jq  # tests/scaleout: a private one-node Slurm cluster
+  openssh-server openssh-client           # tests/scaleout: GNU parallel to a host over ssh
 )
 
 missing=()
