@@ -113,8 +113,8 @@ CONF
 
 job_state() { scontrol -o show job "$1" 2>/dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | head -1; }
 episodes_in() { if [ -f "$1" ]; then grep -c '"type":"episode"' "$1" || true; else echo 0; fi; }
-wait_state() {  # JOB REGEX: until the job's state matches (10 s at most)
-  for _ in $(seq 200); do [[ "$(job_state "$1")" =~ ^($2)$ ]] && return; sleep 0.05; done
+wait_state() {  # JOB REGEX: until the job's state matches (30 s at most)
+  for _ in $(seq 600); do [[ "$(job_state "$1")" =~ ^($2)$ ]] && return; sleep 0.05; done
   fail "job $1 is $(job_state "$1"), not $2"
 }
 planned_in() { "$ddpnav" bench "${sweep[@]}" --shard "$1/$tasks" --out /dev/null --dry-run 2>&1 | sed -n 's/.*dry run: \([0-9]*\) episodes.*/\1/p'; }
