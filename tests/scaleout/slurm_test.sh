@@ -4,7 +4,8 @@
 # scripts/slurm/submit.sh. One task is killed with SIGKILL part-way and requeued, another is
 # requeued while it runs (Slurm's own SIGTERM); both must resume their files. The merged result must
 # equal a single-process run episode for episode (timing fields aside), with no episode lost or run
-# twice. Everything it starts is stopped by PID on exit, failure included. About 40 s on 2 cores.
+# twice. Bad submit.sh input must be refused (one line, exit 2, nothing queued). Everything it
+# starts is stopped by PID on exit, failure included. 38 to 48 s on 2 cores.
 #
 #   tests/scaleout/slurm_test.sh [path/to/ddpnav]      (KEEP=1 keeps the scratch folder)
 set -euo pipefail
@@ -134,6 +135,16 @@ t_single=$(now)
 note "single process, --jobs $(nproc): $(secs "$t_cluster" "$t_single") s"
 declare -A planned
 for t in $(seq "$tasks"); do planned[$t]=$(planned_in "$t"); done
+
+# Bad input: one line on stderr, exit status 2, nothing queued.
+for bad_args in "--tasks 0 ${sweep[*]}" "--tasks 2 ${sweep[*]} --shard 1/2" "--tasks 2 ${sweep[*]} --jobs 4" \
+    "--tasks 2 --worlds gen:1-2 --planners no-such --speeds 1.0" "--tasks 2 ${sweep[*]} -- --array=1-3"; do
+  # shellcheck disable=SC2086  # the cases are word lists
+  if "$repo/scripts/slurm/submit.sh" --out "$S/bad" $bad_args 2>"$S/bad.err"; then fail "submit.sh accepted: $bad_args"; else rc=$?; fi
+  ((rc == 2)) && [ "$(wc -l <"$S/bad.err")" = 1 ] || fail "submit.sh $bad_args: exit $rc, stderr: $(cat "$S/bad.err")"
+done
+[ -z "$(squeue -h -o %i)" ] || fail "a refused submission queued jobs"
+rm -rf "$S/bad"
 
 out="$S/run"
 ids="$("$repo/scripts/slurm/submit.sh" --out "$out" --tasks "$tasks" "${sweep[@]}" -- --cpus-per-task=1 --partition=debug)"
