@@ -11,7 +11,76 @@ inline double approach(double current, double target, double max_step) {
   return current + std::clamp(target - current, -max_step, max_step);
 }
 
+// One step of DiffDriveModel::step for a whole column; the previous state comes in as expressions
+// so that step 0 can read the scalar start state without a copy.
+template <class PV, class PW, class PYaw, class PX, class PY>
+void diff_drive_column(MotionBatch& b, int t, int n, float dt, bool full, const VelocityLimits& lim, const PV& v_prev,
+                       const PW& w_prev, const PYaw& yaw_prev, const PX& x_prev, const PY& y_prev) {
+  const float v_lo = static_cast<float>(lim.min_linear_velocity), v_hi = static_cast<float>(lim.max_linear_velocity);
+  const float w_hi = static_cast<float>(lim.max_angular_velocity);
+  auto v_target = b.v_cmd.col(t).head(n).max(v_lo).min(v_hi);
+  auto w_target = b.w_cmd.col(t).head(n).max(-w_hi).min(w_hi);
+  auto v = b.v.col(t).head(n);
+  auto w = b.w.col(t).head(n);
+  if (full) {
+    const float dv = static_cast<float>(lim.max_linear_acceleration) * dt;
+    const float dw = static_cast<float>(lim.max_angular_acceleration) * dt;
+    v = v_prev + (v_target - v_prev).max(-dv).min(dv);
+    w = w_prev + (w_target - w_prev).max(-dw).min(dw);
+  } else {
+    v = v_target;
+    w = w_target;
+  }
+  auto yaw = b.yaw.col(t).head(n);
+  yaw = yaw_prev + w * dt;
+  auto c = b.cos_yaw.col(t).head(n);
+  auto s = b.sin_yaw.col(t).head(n);
+  c = yaw.cos();
+  s = yaw.sin();
+  b.x.col(t).head(n) = x_prev + v * c * dt;
+  b.y.col(t).head(n) = y_prev + v * s * dt;
+}
+
 }  // namespace
+
+void MotionModel::propagate(const MotionState& start, const FidelitySchedule& schedule, MotionBatch& b,
+                            int samples) const {
+  const int steps = schedule.steps();
+  for (int s = 0; s < samples; ++s) {
+    MotionState st = start;
+    for (int t = 0; t < steps; ++t) {
+      const StepFidelity& f = schedule.step(t);
+      step(st, {b.v_cmd(s, t), b.w_cmd(s, t)}, f.interval, f.full_dynamics);
+      b.x(s, t) = static_cast<float>(st.x);
+      b.y(s, t) = static_cast<float>(st.y);
+      b.yaw(s, t) = static_cast<float>(st.yaw);
+      b.v(s, t) = static_cast<float>(st.v);
+      b.w(s, t) = static_cast<float>(st.w);
+    }
+  }
+  for (int t = 0; t < steps; ++t) {
+    b.cos_yaw.col(t).head(samples) = b.yaw.col(t).head(samples).cos();
+    b.sin_yaw.col(t).head(samples) = b.yaw.col(t).head(samples).sin();
+  }
+}
+
+void DiffDriveModel::propagate(const MotionState& start, const FidelitySchedule& schedule, MotionBatch& b,
+                               int n) const {
+  if (n == 0) return;
+  using Col = Eigen::ArrayXf;
+  for (int t = 0; t < schedule.steps(); ++t) {
+    const StepFidelity& f = schedule.step(t);
+    const auto dt = static_cast<float>(f.interval);
+    if (t == 0) {
+      diff_drive_column(b, t, n, dt, f.full_dynamics, limits_, Col::Constant(n, static_cast<float>(start.v)),
+                        Col::Constant(n, static_cast<float>(start.w)), Col::Constant(n, static_cast<float>(start.yaw)),
+                        Col::Constant(n, static_cast<float>(start.x)), Col::Constant(n, static_cast<float>(start.y)));
+    } else {
+      diff_drive_column(b, t, n, dt, f.full_dynamics, limits_, b.v.col(t - 1).head(n), b.w.col(t - 1).head(n),
+                        b.yaw.col(t - 1).head(n), b.x.col(t - 1).head(n), b.y.col(t - 1).head(n));
+    }
+  }
+}
 
 MotionControl DiffDriveModel::clamp(const MotionControl& u) const {
   return {std::clamp(u.v, limits_.min_linear_velocity, limits_.max_linear_velocity),

@@ -2,7 +2,10 @@
 // the Jackal; the kinematic bicycle proves the interface admits car-like robots.
 #pragma once
 
+#include <Eigen/Core>
+
 #include "geometry/geometry.hpp"
+#include "model/fidelity_schedule.hpp"
 #include "model/robot_spec.hpp"
 
 namespace ddpnav {
@@ -23,6 +26,15 @@ struct MotionControl {
   double w_or_steering = 0.0;
 };
 
+/// A batch of control sequences and the states they lead to, as structure-of-arrays: every array is
+/// capacity x steps, column-major, so column t (time step t) is contiguous over the samples. States
+/// are those at the END of step t, with cos/sin of the heading (what collision checks and costs read).
+struct MotionBatch {
+  // Controls (inputs): diff drive (v, w) targets; car-like (v, steering) targets.
+  Eigen::ArrayXXf v_cmd, w_cmd;
+  Eigen::ArrayXXf x, y, yaw, v, w, cos_yaw, sin_yaw;
+};
+
 class MotionModel {
  public:
   virtual ~MotionModel() = default;
@@ -31,6 +43,12 @@ class MotionModel {
   virtual void step(MotionState& s, const MotionControl& u, double dt, bool full_dynamics) const = 0;
   /// Clamps a control into the model's limits.
   virtual MotionControl clamp(const MotionControl& u) const = 0;
+  /// Integrates the first `samples` control rows of `batch` from `start` under `schedule` (one column
+  /// per step, batch.x.cols() == schedule.steps()). The base steps each sample through step() in
+  /// double and stores floats; a model may override it with a vectorised form of the same step
+  /// (DiffDriveModel does), which is what the rollout engine calls for every model.
+  virtual void propagate(const MotionState& start, const FidelitySchedule& schedule, MotionBatch& batch,
+                         int samples) const;
 };
 
 /// Unicycle with acceleration-limited first-order velocity tracking (heading updated first, as in
@@ -40,6 +58,9 @@ class DiffDriveModel final : public MotionModel {
   explicit DiffDriveModel(const VelocityLimits& limits) : limits_(limits) {}
   void step(MotionState& s, const MotionControl& u, double dt, bool full_dynamics) const override;
   MotionControl clamp(const MotionControl& u) const override;
+  /// step() for a whole column of samples at once, in float (the rollouts' precision).
+  void propagate(const MotionState& start, const FidelitySchedule& schedule, MotionBatch& batch,
+                 int samples) const override;
   const VelocityLimits& limits() const { return limits_; }
 
  private:

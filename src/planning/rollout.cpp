@@ -24,7 +24,7 @@ void RolloutBatch::set_samples(int n) {
 }
 
 RolloutEngine::RolloutEngine(const MotionModel& model, FidelitySchedule schedule)
-    : model_(&model), diff_drive_(dynamic_cast<const DiffDriveModel*>(&model)), schedule_(std::move(schedule)) {
+    : model_(&model), schedule_(std::move(schedule)) {
   if (schedule_.steps() < 1) throw std::invalid_argument("RolloutEngine: the schedule has no steps");
   intervals_.resize(schedule_.steps());
   for (int t = 0; t < schedule_.steps(); ++t) intervals_[t] = static_cast<float>(schedule_.step(t).interval);
@@ -34,90 +34,7 @@ void RolloutEngine::propagate(const RolloutStart& start, RolloutBatch& batch) co
   if (batch.steps() != steps())
     throw std::invalid_argument("RolloutEngine: batch has " + std::to_string(batch.steps()) + " steps, schedule " +
                                 std::to_string(steps()));
-  if (diff_drive_ != nullptr)
-    propagate_diff_drive(*diff_drive_, start, batch);
-  else
-    propagate_generic(start, batch);
-}
-
-namespace {
-
-// One step of DiffDriveModel::step for a whole column; the previous state comes in as expressions
-// so that step 0 can read the scalar start state without a copy.
-template <class PV, class PW, class PYaw, class PX, class PY>
-void diff_drive_column(RolloutBatch& b, int t, int n, float dt, bool full, const VelocityLimits& lim, const PV& v_prev,
-                       const PW& w_prev, const PYaw& yaw_prev, const PX& x_prev, const PY& y_prev) {
-  const float v_lo = static_cast<float>(lim.min_linear_velocity), v_hi = static_cast<float>(lim.max_linear_velocity);
-  const float w_hi = static_cast<float>(lim.max_angular_velocity);
-  auto v_target = b.v_cmd.col(t).head(n).max(v_lo).min(v_hi);
-  auto w_target = b.w_cmd.col(t).head(n).max(-w_hi).min(w_hi);
-  auto v = b.v.col(t).head(n);
-  auto w = b.w.col(t).head(n);
-  if (full) {
-    const float dv = static_cast<float>(lim.max_linear_acceleration) * dt;
-    const float dw = static_cast<float>(lim.max_angular_acceleration) * dt;
-    v = v_prev + (v_target - v_prev).max(-dv).min(dv);
-    w = w_prev + (w_target - w_prev).max(-dw).min(dw);
-  } else {
-    v = v_target;
-    w = w_target;
-  }
-  auto yaw = b.yaw.col(t).head(n);
-  yaw = yaw_prev + w * dt;
-  auto c = b.cos_yaw.col(t).head(n);
-  auto s = b.sin_yaw.col(t).head(n);
-  c = yaw.cos();
-  s = yaw.sin();
-  b.x.col(t).head(n) = x_prev + v * c * dt;
-  b.y.col(t).head(n) = y_prev + v * s * dt;
-}
-
-}  // namespace
-
-void RolloutEngine::propagate_diff_drive(const DiffDriveModel& model, const RolloutStart& start,
-                                         RolloutBatch& b) const {
-  const int n = b.samples();
-  if (n == 0) return;
-  const auto& lim = model.limits();
-  using Col = Eigen::ArrayXf;
-  for (int t = 0; t < steps(); ++t) {
-    const float dt = intervals_[t];
-    const bool full = schedule_.step(t).full_dynamics;
-    if (t == 0) {
-      diff_drive_column(b, t, n, dt, full, lim, Col::Constant(n, static_cast<float>(start.v)),
-                        Col::Constant(n, static_cast<float>(start.w)), Col::Constant(n, static_cast<float>(start.yaw)),
-                        Col::Constant(n, static_cast<float>(start.x)), Col::Constant(n, static_cast<float>(start.y)));
-    } else {
-      diff_drive_column(b, t, n, dt, full, lim, b.v.col(t - 1).head(n), b.w.col(t - 1).head(n),
-                        b.yaw.col(t - 1).head(n), b.x.col(t - 1).head(n), b.y.col(t - 1).head(n));
-    }
-  }
-}
-
-void RolloutEngine::propagate_generic(const RolloutStart& start, RolloutBatch& b) const {
-  const int n = b.samples();
-  for (int s = 0; s < n; ++s) {
-    MotionState st;
-    st.x = start.x;
-    st.y = start.y;
-    st.yaw = start.yaw;
-    st.v = start.v;
-    st.w = start.w;
-    st.steering = start.steering;
-    for (int t = 0; t < steps(); ++t) {
-      const StepFidelity& f = schedule_.step(t);
-      model_->step(st, {b.v_cmd(s, t), b.w_cmd(s, t)}, f.interval, f.full_dynamics);
-      b.x(s, t) = static_cast<float>(st.x);
-      b.y(s, t) = static_cast<float>(st.y);
-      b.yaw(s, t) = static_cast<float>(st.yaw);
-      b.v(s, t) = static_cast<float>(st.v);
-      b.w(s, t) = static_cast<float>(st.w);
-    }
-  }
-  for (int t = 0; t < steps(); ++t) {
-    b.cos_yaw.col(t).head(n) = b.yaw.col(t).head(n).cos();
-    b.sin_yaw.col(t).head(n) = b.yaw.col(t).head(n).sin();
-  }
+  model_->propagate(start, schedule_, batch, batch.samples());
 }
 
 CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChecker& checker, const DistanceField& field,

@@ -13,17 +13,13 @@
 
 namespace ddpnav {
 
-/// The state a rollout starts from (odometry frame, measured velocities).
-struct RolloutStart {
-  double x = 0.0, y = 0.0, yaw = 0.0;
-  double v = 0.0, w = 0.0;
-  double steering = 0.0;  // car-like models only
-};
+/// The state a rollout starts from (odometry frame, measured velocities): the motion model's state.
+using RolloutStart = MotionState;
 
-/// One batch: every array is capacity x steps, column-major, so column t (time step t) is contiguous
-/// over the samples and the engine's loops run over time while vector operations run over the batch.
-/// Only the first `samples` rows are meaningful in a cycle. States are those at the END of step t.
-struct RolloutBatch {
+/// One batch: the motion model's controls and states (MotionBatch: capacity x steps, column-major,
+/// so the engine's loops run over time while vector operations run over the batch) plus what the
+/// collision pass adds. Only the first `samples` rows are meaningful in a cycle.
+struct RolloutBatch : MotionBatch {
   /// Sizes the arrays; allocates only when capacity or steps change.
   void allocate(int capacity, int steps);
   int capacity() const { return static_cast<int>(v_cmd.rows()); }
@@ -34,10 +30,6 @@ struct RolloutBatch {
   bool valid(int s) const { return first_invalid[s] < 0; }
   int valid_count() const { return valid_count_; }
 
-  // Controls (inputs): diff drive (v, w) targets; car-like (v, steering) targets.
-  Eigen::ArrayXXf v_cmd, w_cmd;
-  // States after each step, and cos/sin of the heading (shared by collision checks and costs).
-  Eigen::ArrayXXf x, y, yaw, v, w, cos_yaw, sin_yaw;
   // Conservative clearance (m) over the motion of step t (from the state before it to the state after).
   Eigen::ArrayXXf clearance;
   // Per sample: the smallest clearance over the checked steps, and the first invalid step (-1: valid).
@@ -60,16 +52,16 @@ struct CollisionStatistics {
 
 class RolloutEngine {
  public:
-  /// `model` must outlive the engine. A DiffDriveModel is integrated vectorised over the batch; any
-  /// other model (e.g. the bicycle) is stepped one state at a time through MotionModel::step.
+  /// `model` must outlive the engine; its MotionModel::propagate integrates the batch (vectorised
+  /// for the diff drive, one state at a time for models without a batch form, e.g. the bicycle).
   RolloutEngine(const MotionModel& model, FidelitySchedule schedule);
 
   const FidelitySchedule& schedule() const { return schedule_; }
   int steps() const { return schedule_.steps(); }
   const MotionModel& model() const { return *model_; }
 
-  /// Integrates the first batch.samples() control rows from `start`. Controls are clamped into the
-  /// model's limits on the way (the batch's control arrays are left as given).
+  /// Integrates the first batch.samples() control rows from `start` (MotionModel::propagate). Controls
+  /// are clamped into the model's limits on the way (the batch's control arrays are left as given).
   void propagate(const RolloutStart& start, RolloutBatch& batch) const;
 
   /// Footprint checks on the distance field: per step, the schedule's collision_points prefix at the
@@ -91,11 +83,7 @@ class RolloutEngine {
   const Eigen::ArrayXf& intervals() const { return intervals_; }
 
  private:
-  void propagate_diff_drive(const DiffDriveModel& model, const RolloutStart& start, RolloutBatch& batch) const;
-  void propagate_generic(const RolloutStart& start, RolloutBatch& batch) const;
-
   const MotionModel* model_;
-  const DiffDriveModel* diff_drive_;  // non-null when the fast path applies
   FidelitySchedule schedule_;
   Eigen::ArrayXf intervals_;
 };
