@@ -101,9 +101,7 @@ DdpSystemConfig DdpSystemConfig::from_config(const ConfigNode& y) {
     throw ConfigError(sd.file() + ": key '" + sd.qualified("full_speed_clearance") +
                       "': must be >= slowdown.min_speed_clearance");
 
-  const ConfigNode lat = y.child("latency");
-  c.latency.delay = lat.get_double("delay", 0.0, 1.0);
-  c.latency.velocity_time_constant = lat.get_double("velocity_time_constant", 0.0, 2.0);
+  c.latency = ActuationLatency::from_config(y.child("latency"));
 
   const ConfigNode col = y.child("collision");
   c.exact_check_distance = col.get_double("exact_check_distance", 0.0, 10.0);

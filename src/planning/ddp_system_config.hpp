@@ -6,6 +6,7 @@
 #include <string>
 
 #include "config/config.hpp"
+#include "model/actuation_latency.hpp"
 
 namespace ddpnav {
 
@@ -90,13 +91,6 @@ struct DdpSlowdownParameters {
   double min_speed_fraction = 0.4;    // of the mode's max speed
 };
 
-/// The command of this cycle takes effect only after the actuation delay, while the previous one
-/// still drives the robot: rollouts start from the state predicted over that delay.
-struct DdpLatencyParameters {
-  double delay = 0.05;                   // s from sensing to the new command acting; 0 = off
-  double velocity_time_constant = 0.05;  // s, first-order velocity lag of the base; 0 = none
-};
-
 struct DdpSystemConfig {
   // Schedule section, handed to FidelitySchedule::from_config (decremental T = 2.0, K = 20, p = 1.7).
   ConfigNode schedule;
@@ -107,7 +101,9 @@ struct DdpSystemConfig {
   DdpTransitionParameters transitions;
   DdpRecoveryParameters recovery;
   DdpSlowdownParameters slowdown;
-  DdpLatencyParameters latency;
+  // The command of this cycle takes effect only after the actuation delay, while the previous one
+  // still drives the robot: rollouts start from the state predicted over that delay.
+  ActuationLatency latency{0.05, 0.05};
   double exact_check_distance = 0.5;  // m: beyond this circle clearance the footprint points are skipped
   double escape_tolerance = 0.02;     // m: see CollisionCheckConfig
   double compute_budget_ms = 0.0;     // wall-clock budget per cycle; 0 = off (reproducible)

@@ -115,29 +115,15 @@ double DdpSystemPlanner::speed_cap(const ModeSetup& mode, double body_clearance)
 }
 
 DdpSystemPlanner::Start DdpSystemPlanner::predict_start(const Odometry& odom, const DistanceField& field) const {
+  // The last command acts until this cycle's command arrives.
+  MotionState m{odom.pose.x, odom.pose.y, odom.pose.yaw, odom.linear_velocity, odom.angular_velocity, 0.0};
+  config_.latency.predict(m, {last_command_.linear, last_command_.angular}, options_.robot.limits);
   Start s;
-  s.x = odom.pose.x;
-  s.y = odom.pose.y;
-  s.yaw = odom.pose.yaw;
-  s.v = odom.linear_velocity;
-  s.w = odom.angular_velocity;
-  const auto& lat = config_.latency;
-  if (lat.delay > 0.0) {
-    // The last command acts until this cycle's command arrives: first-order lag under the
-    // acceleration limits, integrated in small steps.
-    const VelocityLimits& lim = options_.robot.limits;
-    const int n = std::max(1, static_cast<int>(std::ceil(lat.delay / 0.01)));
-    const double h = lat.delay / n;
-    const double gain = lat.velocity_time_constant > 0.0 ? 1.0 - std::exp(-h / lat.velocity_time_constant) : 1.0;
-    for (int i = 0; i < n; ++i) {
-      s.v += std::clamp((last_command_.linear - s.v) * gain, -lim.max_linear_acceleration * h, lim.max_linear_acceleration * h);
-      s.w += std::clamp((last_command_.angular - s.w) * gain, -lim.max_angular_acceleration * h,
-                        lim.max_angular_acceleration * h);
-      s.yaw += s.w * h;
-      s.x += s.v * std::cos(s.yaw) * h;
-      s.y += s.v * std::sin(s.yaw) * h;
-    }
-  }
+  s.x = m.x;
+  s.y = m.y;
+  s.yaw = m.yaw;
+  s.v = m.v;
+  s.w = m.w;
   s.body_clearance = pose_clearance(field, {s.x, s.y, s.yaw}).body;
   return s;
 }

@@ -65,27 +65,6 @@ bool rollout_start_from(const Odometry& odometry, RolloutStart& start) {
   return true;
 }
 
-LatencyCompensation LatencyCompensation::from_config(const ConfigNode& section) {
-  LatencyCompensation l;
-  l.delay = section.get_double("delay", 0.0, 1.0);
-  l.velocity_time_constant = section.get_double("velocity_time_constant", 0.0, 2.0);
-  return l;
-}
-
-void LatencyCompensation::predict(RolloutStart& s, const VelocityCommand& u) const {
-  if (delay <= 0.0) return;
-  const int n = std::max(1, static_cast<int>(std::ceil(delay / 0.01)));
-  const double dt = delay / n;
-  const double a = velocity_time_constant > 0.0 ? 1.0 - std::exp(-dt / velocity_time_constant) : 1.0;
-  for (int i = 0; i < n; ++i) {
-    s.v += a * (u.linear - s.v);
-    s.w += a * (u.angular - s.w);
-    s.yaw += s.w * dt;
-    s.x += s.v * std::cos(s.yaw) * dt;
-    s.y += s.v * std::sin(s.yaw) * dt;
-  }
-}
-
 SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const std::string& variant,
                                  const PlannerOptions& options, CollisionSource source,
                                  const std::vector<std::string>& allowed_critics, int capacity)
@@ -104,7 +83,7 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
     costmap_escape_time_ = yaml.child("collision").get_double("escape_time", 0.0, 10.0);
   }
   max_diagnostic_rollouts_ = yaml.child("diagnostics").get_int("max_rollouts", 0, 100000);
-  latency_ = LatencyCompensation::from_config(yaml.child("latency"));
+  latency_ = ActuationLatency::from_config(yaml.child("latency"));
   batch_.allocate(capacity, engine_.steps());
   costs_.allocate(capacity);
   context_.batch = &batch_;
@@ -129,7 +108,7 @@ bool SamplingPlanner::begin_cycle(const PlanningRequest& request, PlanDiagnostic
   diagnostics.best_cost = 0.0;
   diagnostics.chosen.clear();
   if (!rollout_start_from(*request.odometry, start_)) return false;
-  latency_.predict(start_, previous_command_);
+  latency_.predict(start_, {previous_command_.linear, previous_command_.angular}, model_.limits());
   const bool goal_ok = std::isfinite(request.local_goal.x) && std::isfinite(request.local_goal.y);
   if (!goal_ok) return false;
   context_.start = start_;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "model/actuation_latency.hpp"
 #include "model/fidelity_schedule.hpp"
 #include "model/motion_model.hpp"
 #include "model/robot_spec.hpp"
@@ -38,17 +39,6 @@ struct PlannerLimits {
 /// The rollout start from odometry; false when the pose is not finite (the planner must stop).
 /// Non-finite velocities are read as 0.
 bool rollout_start_from(const Odometry& odometry, RolloutStart& start);
-
-/// The command planned now acts only after the actuation delay; until then the last command drives
-/// the robot (reached with a first-order lag). Rollouts start from the state predicted over it.
-struct LatencyCompensation {
-  double delay = 0.0;                   // s, 0 = plan from the measured state
-  double velocity_time_constant = 0.0;  // s, 0 = velocities jump to the command
-  /// Reads a planner's `latency` section (delay, velocity_time_constant).
-  static LatencyCompensation from_config(const ConfigNode& section);
-  /// `start` advanced by `delay` under `command`.
-  void predict(RolloutStart& start, const VelocityCommand& command) const;
-};
 
 /// Which collision input a planner uses.
 enum class CollisionSource { distance_field, costmap };
@@ -108,7 +98,7 @@ class SamplingPlanner : public Planner {
   RolloutStart start_;
   CostContext context_;
   CollisionStatistics collision_stats_;
-  LatencyCompensation latency_;
+  ActuationLatency latency_;
   VelocityCommand previous_command_;
   int max_diagnostic_rollouts_ = 0;
 };
