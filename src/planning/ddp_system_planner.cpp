@@ -40,7 +40,8 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
       model_(options.robot.limits),
       engine_(model_, FidelitySchedule::from_config(config.schedule, options.robot.footprint_points)),
       modes_(config.transitions, {}, config.recovery.max_time),
-      rng_(options.seed) {
+      rng_(options.seed),
+      costs_(std::max({config.high_speed.samples, config.low_speed.samples, config.recovery_mode.samples})) {
   if (!finite(options.max_speed) || options.max_speed <= 0.0)
     throw std::invalid_argument("ddp: max_speed must be finite and > 0, got " + std::to_string(options.max_speed));
   const VelocityLimits& lim = options.robot.limits;
@@ -69,13 +70,13 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
   batch_.allocate(capacity, K);
   check_batch_.allocate(kValidationRows, K);
   noise_.assign(static_cast<std::size_t>(capacity) * static_cast<std::size_t>(K) * 2, 0.0f);
-  for (auto* v : {&nominal_v_, &nominal_w_, &mean_v_, &mean_w_, &total_cost_}) v->assign(static_cast<std::size_t>(capacity), 0.0);
-  raw_cost_.assign(static_cast<std::size_t>(capacity), DdpCostVector{});
+  for (auto* v : {&nominal_v_, &nominal_w_, &mean_v_, &mean_w_}) v->assign(static_cast<std::size_t>(capacity), 0.0);
+  path_measure_.assign(static_cast<std::size_t>(capacity), DdpPathMeasure{});
   valid_index_.reserve(static_cast<std::size_t>(capacity));
   dt_.resize(static_cast<std::size_t>(K));
   for (int t = 0; t < K; ++t) dt_[static_cast<std::size_t>(t)] = engine_.schedule().step(t).interval;
   last_quarter_begin_ = std::min(K - 1, (3 * K) / 4);
-  for (int q = 1; q <= 4; ++q) {
+  for (int q = 1; q <= DdpPathMeasure::kMaxCheckpoints; ++q) {
     const int t = std::max(0, (q * K) / 4 - 1);
     if (checkpoints_.empty() || checkpoints_.back() != t) checkpoints_.push_back(t);
   }
@@ -302,22 +303,25 @@ double DdpSystemPlanner::front_clearance(const DistanceField& field, const Start
 // ---------------------------------------------------------------------------------------------
 // Sampling
 
-DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSetup& mode, const Start& start, Vec2 goal,
-                                                                    const DistanceField& field,
-                                                                    PlanDiagnostics& diagnostics) {
-  SampleOutcome out;
-  const int K = engine_.steps();
-  const double horizon = engine_.schedule().horizon();
+int DdpSystemPlanner::sample_budget(const ModeSetup& mode) const {
   int S = std::min(mode.params.samples, batch_.capacity());
   if (config_.compute_budget_ms > 0.0 && sample_time_ms_ > 0.0) {
     const int affordable = static_cast<int>(0.9 * config_.compute_budget_ms / sample_time_ms_);
     S = std::clamp(affordable, std::min(S, kMinBudgetSamples), S);
   }
-  const auto t0 = std::chrono::steady_clock::now();
+  return S;
+}
 
+double DdpSystemPlanner::top_speed(const ModeSetup& mode, const Start& start) const {
+  return std::max(std::min(mode.v_max, speed_cap(mode, start.body_clearance)), mode.v_min);
+}
+
+void DdpSystemPlanner::fill_controls(const ModeSetup& mode, const Start& start, int S) {
+  const int K = engine_.steps();
+  const double horizon = engine_.schedule().horizon();
   // Dynamic window around the measured velocity, inside the mode's limits and the clearance speed cap.
   const auto& sp = config_.sampling;
-  const double v_top = std::max(std::min(mode.v_max, speed_cap(mode, start.body_clearance)), mode.v_min);
+  const double v_top = top_speed(mode, start);
   const double v_lo = std::clamp(start.v - sp.window_linear, mode.v_min, v_top);
   const double v_hi = std::clamp(start.v + sp.window_linear, mode.v_min, v_top);
   const double w_lo = std::clamp(start.w - sp.window_angular, -mode.w_max, mode.w_max);
@@ -377,26 +381,49 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
     mean_v_[static_cast<std::size_t>(s)] = sum_v / sum_t;
     mean_w_[static_cast<std::size_t>(s)] = sum_w / sum_t;
   }
+}
 
-  batch_.set_samples(S);
-  const RolloutStart rs{start.x, start.y, start.yaw, start.v, start.w, 0.0};
-  engine_.propagate(rs, batch_);
-  engine_.check_collisions(*mode.checker, field, rs, batch_);
-  out.evaluated = S;
+void DdpSystemPlanner::measure_path(int s, int end, const CheckpointReach& reach) {
+  DdpPathMeasure& m = path_measure_[static_cast<std::size_t>(s)];
+  m.count = 0;
+  m.end_arc = 0.0;
+  for (int t : checkpoints_) {
+    const int tt = std::min(t, end - 1);
+    double d, arc;
+    project_on_path({batch_.x(s, tt), batch_.y(s, tt)}, reach[static_cast<std::size_t>(m.count)], d, arc);
+    m.distance[static_cast<std::size_t>(m.count++)] = d;
+    if (tt == end - 1) {
+      m.end_arc = arc;
+      break;
+    }
+  }
+}
 
-  // Raw cost terms of the collision-free samples that travel far enough.
-  const auto& cp = config_.costs;
-  const double inv_influence = 1.0 / cp.obstacle_influence;
-  const double heading_skip2 = cp.heading_min_distance * cp.heading_min_distance;
+void DdpSystemPlanner::score_samples(const ModeSetup& mode, const Start& start, Vec2 goal, int S) {
+  const int K = engine_.steps();
   // Path points beyond what a checkpoint can reach (its travel bound plus a margin for the path's
   // offset and curvature) cannot be its nearest: the projection searches only that far.
-  std::array<double, 8> checkpoint_reach{};
-  for (std::size_t i = 0; i < checkpoints_.size() && i < checkpoint_reach.size(); ++i) {
+  const double v_top = top_speed(mode, start);
+  CheckpointReach reach{};
+  for (std::size_t i = 0; i < checkpoints_.size(); ++i) {
     const StepFidelity& st = engine_.schedule().step(checkpoints_[i]);
-    checkpoint_reach[i] = std::max(std::abs(v_top), std::abs(mode.v_min)) * (st.start_time + st.interval) + kPathSearchSlack;
+    reach[i] = std::max(std::abs(v_top), std::abs(mode.v_min)) * (st.start_time + st.interval) + kPathSearchSlack;
   }
+  DdpCriticContext c;
+  c.batch = &batch_;
+  c.intervals = dt_.data();
+  c.horizon = engine_.schedule().horizon();
+  c.goal = goal;
+  c.previous_command = last_command_;
+  c.linear_scale = std::max(mode.v_max, 0.1);
+  c.angular_scale = std::max(mode.w_max, 0.1);
+  c.nominal_v = nominal_v_.data();
+  c.nominal_w = nominal_w_.data();
+  c.heading_begin = last_quarter_begin_;
+  c.path_valid = path_valid_;
+  c.path = path_measure_.data();
+  c.costs = config_.costs;
   valid_index_.clear();
-  const double truncated_step_cost = 1.0 / cp.obstacle_floor - inv_influence;
   for (int s = 0; s < S; ++s) {
     // A collision found at or after the hard horizon truncates the sample instead of rejecting it:
     // there the schedule checks few points and takes long steps, a coarse bound that should guide
@@ -404,177 +431,132 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
     const int first_invalid = batch_.first_invalid[s];
     if (first_invalid >= 0 && first_invalid < mode.hard_steps) continue;
     const int end = first_invalid < 0 ? K : first_invalid;
-    double length = 0.0, angular = 0.0, obstacle = truncated_step_cost * (K - end);
-    for (int t = 0; t < end; ++t) {
-      const double dt = dt_[static_cast<std::size_t>(t)];
-      length += std::abs(batch_.v(s, t)) * dt;
-      angular += std::abs(batch_.w(s, t)) * dt;
-      const double c = std::max(static_cast<double>(batch_.clearance(s, t)), cp.obstacle_floor);
-      if (c < cp.obstacle_influence) obstacle += 1.0 / c - inv_influence;
-    }
-    if (length < mode.params.min_length) continue;
-    // Goal proximity is the closest approach over the horizon, so that a rollout driving through a
-    // near goal is not beaten by one that stops on it; the heading term is the paper's mean over
-    // the last quarter, ignoring poses already close to the goal (the bearing flips there).
-    double goal_cost = std::numeric_limits<double>::max(), heading = 0.0;
-    const int heading_begin = std::min(last_quarter_begin_, end - 1);
-    for (int t = 0; t < end; ++t) {
-      const double dx = goal.x - batch_.x(s, t), dy = goal.y - batch_.y(s, t);
-      const double d2 = dx * dx + dy * dy;
-      goal_cost = std::min(goal_cost, d2);
-      if (t < heading_begin || d2 < heading_skip2) continue;
-      const double d = std::sqrt(d2);
-      // 1 - cos of the bearing error: monotone in |error| and free of atan2.
-      heading += 0.5 * (1.0 - (batch_.cos_yaw(s, t) * dx + batch_.sin_yaw(s, t) * dy) / d);
-    }
-    goal_cost = std::sqrt(goal_cost);
-    heading /= std::max(1, end - heading_begin);
-    double path_cost = 0.0, progress = 0.0;
-    if (path_valid_) {
-      int counted = 0;
-      for (int t : checkpoints_) {
-        const int tt = std::min(t, end - 1);
-        double d, arc;
-        project_on_path({batch_.x(s, tt), batch_.y(s, tt)}, checkpoint_reach[static_cast<std::size_t>(counted)], d, arc);
-        path_cost += d;
-        ++counted;
-        if (tt == end - 1) {
-          progress = -arc;
-          break;
-        }
-      }
-      path_cost /= counted;
-    }
-    const double dv = (nominal_v_[static_cast<std::size_t>(s)] - last_command_.linear) / std::max(mode.v_max, 0.1);
-    const double dw = (nominal_w_[static_cast<std::size_t>(s)] - last_command_.angular) / std::max(mode.w_max, 0.1);
-    DdpCostVector& c = raw_cost_[static_cast<std::size_t>(s)];
-    c[static_cast<int>(DdpCostTerm::goal)] = goal_cost;
-    c[static_cast<int>(DdpCostTerm::obstacle)] = obstacle;
-    c[static_cast<int>(DdpCostTerm::path)] = path_cost;
-    c[static_cast<int>(DdpCostTerm::progress)] = progress;
-    c[static_cast<int>(DdpCostTerm::smoothness)] = dv * dv + dw * dw;
-    c[static_cast<int>(DdpCostTerm::heading)] = heading;
-    c[static_cast<int>(DdpCostTerm::angular)] = angular / horizon;
+    if (travelled_length(batch_, dt_.data(), s, end) < mode.params.min_length) continue;
+    if (path_valid_) measure_path(s, end, reach);
+    costs_.score(c, s, end);
     valid_index_.push_back(s);
   }
-  out.valid = static_cast<int>(valid_index_.size());
-
   // Min-max normalisation over the valid samples (with a floor on the range per term), weighted sum.
-  DdpCostVector lo, range;
-  lo.fill(std::numeric_limits<double>::max());
-  DdpCostVector hi;
-  hi.fill(std::numeric_limits<double>::lowest());
-  for (int s : valid_index_)
-    for (int i = 0; i < kDdpCostTerms; ++i) {
-      lo[i] = std::min(lo[i], raw_cost_[static_cast<std::size_t>(s)][i]);
-      hi[i] = std::max(hi[i], raw_cost_[static_cast<std::size_t>(s)][i]);
-    }
-  const DdpCostVector& weight = mode.params.weights;
-  for (int i = 0; i < kDdpCostTerms; ++i) range[i] = std::max(hi[i] - lo[i], cp.normalization_floor[i]);
-  auto term = [&](int s, int i) {
-    return range[i] > 0.0 ? weight[i] * (raw_cost_[static_cast<std::size_t>(s)][i] - lo[i]) / range[i] : 0.0;
-  };
+  costs_.normalise(valid_index_, mode.params.weights, config_.costs.normalization_floor);
+}
+
+void DdpSystemPlanner::fill_rollouts(const Start& start, int S, std::vector<TrajectorySample>& r) {
+  const int K = engine_.steps();
+  rollouts_filled_ = true;
+  r.resize(static_cast<std::size_t>(S));
+  for (int s = 0; s < S; ++s) {
+    auto& sample = r[static_cast<std::size_t>(s)];
+    sample.poses.resize(static_cast<std::size_t>(K) + 1);
+    sample.poses[0] = {start.x, start.y, start.yaw};
+    for (int t = 0; t < K; ++t) sample.poses[static_cast<std::size_t>(t) + 1] = {batch_.x(s, t), batch_.y(s, t), batch_.yaw(s, t)};
+    sample.valid = false;
+    sample.cost = 0.0;
+  }
   for (int s : valid_index_) {
-    double j = 0.0;
-    for (int i = 0; i < kDdpCostTerms; ++i) j += term(s, i);
-    total_cost_[static_cast<std::size_t>(s)] = j;
+    r[static_cast<std::size_t>(s)].valid = true;
+    r[static_cast<std::size_t>(s)].cost = costs_.total(s);
   }
+}
 
-  if (diagnostics.rollouts != nullptr) {
-    rollouts_filled_ = true;
-    auto& r = *diagnostics.rollouts;
-    r.resize(static_cast<std::size_t>(S));
-    for (int s = 0; s < S; ++s) {
-      auto& sample = r[static_cast<std::size_t>(s)];
-      sample.poses.resize(static_cast<std::size_t>(K) + 1);
-      sample.poses[0] = {start.x, start.y, start.yaw};
-      for (int t = 0; t < K; ++t) sample.poses[static_cast<std::size_t>(t) + 1] = {batch_.x(s, t), batch_.y(s, t), batch_.yaw(s, t)};
-      sample.valid = false;
-      sample.cost = 0.0;
-    }
-    for (int s : valid_index_) {
-      r[static_cast<std::size_t>(s)].valid = true;
-      r[static_cast<std::size_t>(s)].cost = total_cost_[static_cast<std::size_t>(s)];
-    }
+int DdpSystemPlanner::first_safe_row(const ModeSetup& mode, const Start& start) const {
+  const int K = engine_.steps();
+  for (int row = 0; row < kValidationRows; ++row) {
+    const int first_invalid = check_batch_.first_invalid[row];
+    if (first_invalid >= 0 && first_invalid < mode.hard_steps) continue;
+    if (memory_.empty()) return row;
+    // The field knows only the current scan; remembered points cover the laser's blind rear.
+    // Checked over the hard horizon only, as the field: a later contact truncates a rollout
+    // instead of vetoing it, and in a tight gap nearly every 2 s rollout touches something
+    // late (checking all K steps here braked the robot at every narrow gap).
+    const double required = std::min(mode.params.margin, start.memory_clearance - config_.escape_tolerance);
+    const int end = first_invalid < 0 ? K : first_invalid;
+    const int checked = std::min(end, std::max(1, mode.hard_steps));
+    bool clear = true;
+    for (int t = 0; t < checked && clear; ++t)
+      clear = memory_clearance({check_batch_.x(row, t), check_batch_.y(row, t), check_batch_.yaw(row, t)}) >= required;
+    if (clear) return row;
   }
+  return -1;
+}
 
-  if (!valid_index_.empty()) {
-    // The N best, weighted by exp(-(J - Jmin) / lambda), optionally times the paper's rank factor.
-    const int N = std::min<int>(config_.selection.best_count, static_cast<int>(valid_index_.size()));
-    std::partial_sort(valid_index_.begin(), valid_index_.begin() + N, valid_index_.end(), [&](int a, int b) {
-      const double ja = total_cost_[static_cast<std::size_t>(a)], jb = total_cost_[static_cast<std::size_t>(b)];
-      return ja < jb || (ja == jb && a < b);
-    });
-    const int best = valid_index_[0];
-    const double j_min = total_cost_[static_cast<std::size_t>(best)];
-    double wsum = 0.0, v_avg = 0.0, w_avg = 0.0;
-    for (int k = 0; k < N; ++k) {
-      const int s = valid_index_[static_cast<std::size_t>(k)];
-      double wk = std::exp(-(total_cost_[static_cast<std::size_t>(s)] - j_min) / config_.selection.temperature);
-      if (config_.selection.rank_factor) {
-        const double r = static_cast<double>(N - k) / N;
-        wk *= r * r;
-      }
-      const double vs = mean_v_[static_cast<std::size_t>(s)];
-      const double ws = mean_w_[static_cast<std::size_t>(s)];
-      wsum += wk;
-      v_avg += wk * vs;
-      w_avg += wk * ws;
+void DdpSystemPlanner::select_command(const ModeSetup& mode, const Start& start, const DistanceField& field,
+                                      SampleOutcome& out, PlanDiagnostics& diagnostics) {
+  const int K = engine_.steps();
+  // The N best, weighted by exp(-(J - Jmin) / lambda), optionally times the paper's rank factor.
+  const std::vector<double>& total = costs_.totals();
+  const int N = std::min<int>(config_.selection.best_count, static_cast<int>(valid_index_.size()));
+  std::partial_sort(valid_index_.begin(), valid_index_.begin() + N, valid_index_.end(), [&](int a, int b) {
+    const double ja = total[static_cast<std::size_t>(a)], jb = total[static_cast<std::size_t>(b)];
+    return ja < jb || (ja == jb && a < b);
+  });
+  const int best = valid_index_[0];
+  const double j_min = total[static_cast<std::size_t>(best)];
+  double wsum = 0.0, v_avg = 0.0, w_avg = 0.0;
+  for (int k = 0; k < N; ++k) {
+    const int s = valid_index_[static_cast<std::size_t>(k)];
+    double wk = std::exp(-(total[static_cast<std::size_t>(s)] - j_min) / config_.selection.temperature);
+    if (config_.selection.rank_factor) {
+      const double r = static_cast<double>(N - k) / N;
+      wk *= r * r;
     }
-    v_avg /= wsum;
-    w_avg /= wsum;
-    const double best_v = mean_v_[static_cast<std::size_t>(best)];
-    const double best_w = mean_w_[static_cast<std::size_t>(best)];
-
-    // An average of safe rollouts need not be safe (two ways round an obstacle): re-verify the
-    // averaged command, then the best sample's own command, then the best sample itself.
-    check_batch_.set_samples(kValidationRows);
-    for (int t = 0; t < K; ++t) {
-      check_batch_.v_cmd(0, t) = static_cast<float>(v_avg);
-      check_batch_.w_cmd(0, t) = static_cast<float>(w_avg);
-      check_batch_.v_cmd(1, t) = static_cast<float>(best_v);
-      check_batch_.w_cmd(1, t) = static_cast<float>(best_w);
-      check_batch_.v_cmd(2, t) = batch_.v_cmd(best, t);
-      check_batch_.w_cmd(2, t) = batch_.w_cmd(best, t);
-    }
-    engine_.propagate(rs, check_batch_);
-    engine_.check_collisions(*mode.checker, field, rs, check_batch_);
-    int chosen = -1;
-    for (int row = 0; row < kValidationRows && chosen < 0; ++row) {
-      const int first_invalid = check_batch_.first_invalid[row];
-      if (first_invalid >= 0 && first_invalid < mode.hard_steps) continue;
-      if (!memory_.empty()) {
-        // The field knows only the current scan; remembered points cover the laser's blind rear.
-        // Checked over the hard horizon only, as the field: a later contact truncates a rollout
-        // instead of vetoing it, and in a tight gap nearly every 2 s rollout touches something
-        // late (checking all K steps here braked the robot at every narrow gap).
-        const double required = std::min(mode.params.margin, start.memory_clearance - config_.escape_tolerance);
-        const int end = first_invalid < 0 ? K : first_invalid;
-        const int checked = std::min(end, std::max(1, mode.hard_steps));
-        bool clear = true;
-        for (int t = 0; t < checked && clear; ++t)
-          clear = memory_clearance({check_batch_.x(row, t), check_batch_.y(row, t), check_batch_.yaw(row, t)}) >= required;
-        if (!clear) continue;
-      }
-      chosen = row;
-    }
-    if (chosen >= 0) {
-      out.found = true;
-      if (chosen == 0) out.command = {v_avg, w_avg};
-      else if (chosen == 1) out.command = {best_v, best_w};
-      else out.command = {batch_.v_cmd(best, 0), batch_.w_cmd(best, 0)};
-      out.best_cost = j_min;
-      for (int i = 0; i < kDdpCostTerms; ++i) out.best_terms[i] = term(best, i);
-      diagnostics.chosen.resize(static_cast<std::size_t>(K) + 1);
-      diagnostics.chosen[0] = {start.x, start.y, start.yaw};
-      for (int t = 0; t < K; ++t)
-        diagnostics.chosen[static_cast<std::size_t>(t) + 1] = {check_batch_.x(chosen, t), check_batch_.y(chosen, t),
-                                                               check_batch_.yaw(chosen, t)};
-    } else {
-      out.valid = 0;
-    }
+    wsum += wk;
+    v_avg += wk * mean_v_[static_cast<std::size_t>(s)];
+    w_avg += wk * mean_w_[static_cast<std::size_t>(s)];
   }
+  v_avg /= wsum;
+  w_avg /= wsum;
+  const double best_v = mean_v_[static_cast<std::size_t>(best)];
+  const double best_w = mean_w_[static_cast<std::size_t>(best)];
 
+  // An average of safe rollouts need not be safe (two ways round an obstacle): re-verify the
+  // averaged command, then the best sample's own command, then the best sample itself.
+  check_batch_.set_samples(kValidationRows);
+  for (int t = 0; t < K; ++t) {
+    check_batch_.v_cmd(0, t) = static_cast<float>(v_avg);
+    check_batch_.w_cmd(0, t) = static_cast<float>(w_avg);
+    check_batch_.v_cmd(1, t) = static_cast<float>(best_v);
+    check_batch_.w_cmd(1, t) = static_cast<float>(best_w);
+    check_batch_.v_cmd(2, t) = batch_.v_cmd(best, t);
+    check_batch_.w_cmd(2, t) = batch_.w_cmd(best, t);
+  }
+  const RolloutStart rs{start.x, start.y, start.yaw, start.v, start.w, 0.0};
+  engine_.propagate(rs, check_batch_);
+  engine_.check_collisions(*mode.checker, field, rs, check_batch_);
+  const int chosen = first_safe_row(mode, start);
+  if (chosen < 0) {
+    out.valid = 0;
+    return;
+  }
+  out.found = true;
+  if (chosen == 0) out.command = {v_avg, w_avg};
+  else if (chosen == 1) out.command = {best_v, best_w};
+  else out.command = {batch_.v_cmd(best, 0), batch_.w_cmd(best, 0)};
+  out.best_cost = j_min;
+  for (int i = 0; i < kDdpCostTerms; ++i) out.best_terms[static_cast<std::size_t>(i)] = costs_.term(best, i);
+  diagnostics.chosen.resize(static_cast<std::size_t>(K) + 1);
+  diagnostics.chosen[0] = {start.x, start.y, start.yaw};
+  for (int t = 0; t < K; ++t)
+    diagnostics.chosen[static_cast<std::size_t>(t) + 1] = {check_batch_.x(chosen, t), check_batch_.y(chosen, t),
+                                                           check_batch_.yaw(chosen, t)};
+}
+
+DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSetup& mode, const Start& start, Vec2 goal,
+                                                                    const DistanceField& field,
+                                                                    PlanDiagnostics& diagnostics) {
+  SampleOutcome out;
+  const int S = sample_budget(mode);
+  const auto t0 = std::chrono::steady_clock::now();
+  fill_controls(mode, start, S);
+  batch_.set_samples(S);
+  const RolloutStart rs{start.x, start.y, start.yaw, start.v, start.w, 0.0};
+  engine_.propagate(rs, batch_);
+  engine_.check_collisions(*mode.checker, field, rs, batch_);
+  out.evaluated = S;
+  // Raw cost terms of the collision-free samples that travel far enough, normalised and summed.
+  score_samples(mode, start, goal, S);
+  out.valid = static_cast<int>(valid_index_.size());
+  if (diagnostics.rollouts != nullptr) fill_rollouts(start, S, *diagnostics.rollouts);
+  if (!valid_index_.empty()) select_command(mode, start, field, out, diagnostics);
   const double elapsed = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (S > 0) sample_time_ms_ = elapsed / S;
   return out;

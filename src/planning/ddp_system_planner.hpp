@@ -2,6 +2,7 @@
 // rolled out under the decremental fidelity schedule, scored, the best N averaged; plus speed modes.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 #include "model/fidelity_schedule.hpp"
 #include "model/motion_model.hpp"
 #include "planning/collision_checker.hpp"
+#include "planning/ddp_critics.hpp"
 #include "planning/ddp_system_config.hpp"
 #include "planning/ddp_system_modes.hpp"
 #include "planning/planner.hpp"
@@ -71,8 +73,27 @@ class DdpSystemPlanner final : public Planner {
   Start predict_start(const Odometry& odom, const DistanceField& field) const;
   /// Body clearance bound at a pose with every footprint point.
   PoseClearance pose_clearance(const DistanceField& field, const Pose2& pose) const;
+  using CheckpointReach = std::array<double, DdpPathMeasure::kMaxCheckpoints>;
+  /// One sampling pass of a mode: controls, rollouts, collision check, critics, best-N selection and
+  /// re-verification of the chosen command.
   SampleOutcome sample_and_select(const ModeSetup& mode, const Start& start, Vec2 goal, const DistanceField& field,
                                   PlanDiagnostics& diagnostics);
+  /// Samples this cycle: the mode's count, cut by the compute budget when one is set.
+  int sample_budget(const ModeSetup& mode) const;
+  /// The highest forward speed sampled: the mode's, capped by the clearance slowdown.
+  double top_speed(const ModeSetup& mode, const Start& start) const;
+  /// Control sequences of the first S rows of batch_, their nominal commands and command-window means.
+  void fill_controls(const ModeSetup& mode, const Start& start, int S);
+  /// Path distance at the checkpoints and the arc reached, for sample s scored over `end` steps.
+  void measure_path(int s, int end, const CheckpointReach& reach);
+  /// valid_index_ = the samples worth scoring; their raw costs, normalised totals in costs_.
+  void score_samples(const ModeSetup& mode, const Start& start, Vec2 goal, int S);
+  void fill_rollouts(const Start& start, int S, std::vector<TrajectorySample>& rollouts);
+  /// Best-N weighted command, re-verified (check_batch_); fills out and the chosen trajectory.
+  void select_command(const ModeSetup& mode, const Start& start, const DistanceField& field, SampleOutcome& out,
+                      PlanDiagnostics& diagnostics);
+  /// The first row of check_batch_ that is clear over the hard horizon (field and memory), or -1.
+  int first_safe_row(const ModeSetup& mode, const Start& start) const;
   VelocityCommand run_recovery(const Start& start, Vec2 goal, const DistanceField& field, double dt,
                                PlanDiagnostics& diagnostics);
   void update_local_path(const PlanningRequest& request, Vec2 robot);
@@ -109,8 +130,9 @@ class DdpSystemPlanner final : public Planner {
   RolloutBatch batch_;
   RolloutBatch check_batch_;  // the few candidate commands that are re-verified before sending
   std::vector<float> noise_;
-  std::vector<double> nominal_v_, nominal_w_, mean_v_, mean_w_, total_cost_;
-  std::vector<DdpCostVector> raw_cost_;
+  std::vector<double> nominal_v_, nominal_w_, mean_v_, mean_w_;
+  DdpCostFunction costs_;
+  std::vector<DdpPathMeasure> path_measure_;
   std::vector<int> valid_index_;
   std::vector<double> dt_;          // schedule intervals
   int last_quarter_begin_ = 0;
