@@ -8,6 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "planning/selection.hpp"
+
 namespace ddpnav {
 namespace {
 
@@ -72,6 +74,7 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
   noise_.assign(static_cast<std::size_t>(capacity) * static_cast<std::size_t>(K) * 2, 0.0f);
   for (auto* v : {&nominal_v_, &nominal_w_, &mean_v_, &mean_w_}) v->assign(static_cast<std::size_t>(capacity), 0.0);
   path_measure_.assign(static_cast<std::size_t>(capacity), DdpPathMeasure{});
+  selection_weight_.assign(static_cast<std::size_t>(capacity), 0.0);
   valid_index_.reserve(static_cast<std::size_t>(capacity));
   dt_.resize(static_cast<std::size_t>(K));
   for (int t = 0; t < K; ++t) dt_[static_cast<std::size_t>(t)] = engine_.schedule().step(t).interval;
@@ -483,25 +486,18 @@ void DdpSystemPlanner::select_command(const ModeSetup& mode, const Start& start,
                                       SampleOutcome& out, PlanDiagnostics& diagnostics) {
   const int K = engine_.steps();
   // The N best, weighted by exp(-(J - Jmin) / lambda), optionally times the paper's rank factor.
-  const std::vector<double>& total = costs_.totals();
-  const int N = std::min<int>(config_.selection.best_count, static_cast<int>(valid_index_.size()));
-  std::partial_sort(valid_index_.begin(), valid_index_.begin() + N, valid_index_.end(), [&](int a, int b) {
-    const double ja = total[static_cast<std::size_t>(a)], jb = total[static_cast<std::size_t>(b)];
-    return ja < jb || (ja == jb && a < b);
-  });
+  const int N = select_best_n(costs_.totals().data(), valid_index_.data(), static_cast<int>(valid_index_.size()),
+                              config_.selection.best_count, config_.selection.temperature,
+                              config_.selection.rank_factor, selection_weight_.data());
   const int best = valid_index_[0];
-  const double j_min = total[static_cast<std::size_t>(best)];
+  const double j_min = costs_.total(best);
   double wsum = 0.0, v_avg = 0.0, w_avg = 0.0;
   for (int k = 0; k < N; ++k) {
-    const int s = valid_index_[static_cast<std::size_t>(k)];
-    double wk = std::exp(-(total[static_cast<std::size_t>(s)] - j_min) / config_.selection.temperature);
-    if (config_.selection.rank_factor) {
-      const double r = static_cast<double>(N - k) / N;
-      wk *= r * r;
-    }
+    const auto s = static_cast<std::size_t>(valid_index_[static_cast<std::size_t>(k)]);
+    const double wk = selection_weight_[static_cast<std::size_t>(k)];
     wsum += wk;
-    v_avg += wk * mean_v_[static_cast<std::size_t>(s)];
-    w_avg += wk * mean_w_[static_cast<std::size_t>(s)];
+    v_avg += wk * mean_v_[s];
+    w_avg += wk * mean_w_[s];
   }
   v_avg /= wsum;
   w_avg /= wsum;

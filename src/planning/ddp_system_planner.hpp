@@ -133,6 +133,7 @@ class DdpSystemPlanner final : public Planner {
   std::vector<double> nominal_v_, nominal_w_, mean_v_, mean_w_;
   DdpCostFunction costs_;
   std::vector<DdpPathMeasure> path_measure_;
+  std::vector<double> selection_weight_;  // best-N weights, by rank
   std::vector<int> valid_index_;
   std::vector<double> dt_;          // schedule intervals
   int last_quarter_begin_ = 0;

@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include "planning/selection.hpp"
+
 namespace ddpnav {
 namespace {
 
@@ -67,6 +69,7 @@ MppiPlanner::MppiPlanner(std::string name, const ConfigNode& yaml, const std::st
   noise_v_.setZero(sampling_.samples);
   noise_w_.setZero(sampling_.samples);
   order_.resize(static_cast<std::size_t>(sampling_.samples));
+  best_weight_.setZero(sampling_.samples);
   mean_batch_.allocate(1, K);
 }
 
@@ -159,19 +162,9 @@ bool MppiPlanner::update_mean() {
     int valid = 0;
     for (int s = 0; s < n; ++s)
       if (std::isfinite(total[s])) order_[static_cast<std::size_t>(valid++)] = s;
-    const int N = std::min(sampling_.best_n, valid);
-    std::partial_sort(order_.begin(), order_.begin() + N, order_.begin() + valid, [&](int a, int b) {
-      return total[a] < total[b] || (total[a] == total[b] && a < b);
-    });
-    for (int k = 0; k < N; ++k) {
-      const int s = order_[static_cast<std::size_t>(k)];
-      float wk = std::exp(-(total[s] - s_min) * inv_lambda);
-      if (sampling_.rank_weighting) {
-        const float r = static_cast<float>(N - k) / static_cast<float>(N);
-        wk *= r * r;
-      }
-      w[s] = wk;
-    }
+    const int N = select_best_n(total.data(), order_.data(), valid, sampling_.best_n,
+                                static_cast<float>(sampling_.temperature), sampling_.rank_weighting, best_weight_.data());
+    for (int k = 0; k < N; ++k) w[order_[static_cast<std::size_t>(k)]] = best_weight_[k];
   }
   const float sum = w.sum();
   if (!(sum > 0.0f)) return false;

@@ -70,6 +70,7 @@ class MppiPlanner final : public SamplingPlanner {
   Eigen::ArrayXf weights_;
   Eigen::ArrayXf lognormal_scratch_, noise_v_, noise_w_;
   std::vector<int> order_;
+  Eigen::ArrayXf best_weight_;  // best_n weights, by rank
   RolloutBatch mean_batch_;  // the averaged sequence, rolled out and checked before it is sent
 };
 
