@@ -30,6 +30,8 @@ cleanup() {
   exit "$rc"
 }
 trap cleanup EXIT
+trap 'exit 143' TERM INT  # a killed test still runs cleanup
+trap 'echo "parallel_hosts_test: FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
 mkdir -p "$S/bin"
 ln -s "$ddpnav" "$S/bin/ddpnav"  # the recipe calls ddpnav from PATH, as on a host that installed it
 export PATH="$S/bin:$PATH"

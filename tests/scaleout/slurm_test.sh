@@ -32,18 +32,33 @@ chmod 755 "$S"  # munged (as munge) must reach its folder inside
 pids=()         # daemons, in start order; stopped in reverse
 export SLURM_CONF="$S/slurm.conf"
 
+# This cluster's job steps: slurmstepd processes that inherited our SLURM_CONF from our slurmd.
+our_steps() {
+  local p
+  for p in $(pgrep -x slurmstepd); do
+    tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qxF "SLURM_CONF=$SLURM_CONF" && echo "$p"
+  done
+  return 0
+}
+
 cleanup() {
   local rc=$?
   trap - EXIT
   set +e
   if ((${#pids[@]})) && squeue -h >/dev/null 2>&1; then
     scancel --quiet "--user=$(id -un)" 2>/dev/null
-    for _ in $(seq 100); do [ -z "$(squeue -h -o %i 2>/dev/null)" ] && break; sleep 0.1; done
+    for _ in $(seq 300); do [ -z "$(squeue -h -o %i 2>/dev/null)$(our_steps)" ] && break; sleep 0.1; done
   fi
   for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill -TERM "${pids[i]}" 2>/dev/null; done
   for p in "${pids[@]}"; do
     for _ in $(seq 50); do kill -0 "$p" 2>/dev/null || break; sleep 0.1; done
     kill -0 "$p" 2>/dev/null && kill -KILL "$p"
+  done
+  # Job steps that outlived the daemons (slurmstepd ignores SIGTERM) and the tasks under them.
+  for p in $(our_steps); do
+    echo "slurm_test: stopping a leftover job step, PID $p" >&2
+    for c in $(pgrep -P "$p"); do kill -KILL "$c" 2>/dev/null; done
+    kill -KILL "$p" 2>/dev/null
   done
   if ((rc != 0)); then
     for f in "$S"/slurmctld.log "$S"/slurmd.log "$S"/run/logs/*.log; do
@@ -54,6 +69,8 @@ cleanup() {
   exit "$rc"
 }
 trap cleanup EXIT
+trap 'exit 143' TERM INT  # a killed test still runs cleanup
+trap 'echo "slurm_test: FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
 
 
 start_cluster() {
