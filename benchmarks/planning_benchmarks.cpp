@@ -11,7 +11,7 @@
 
 #include "barn_scene.hpp"
 #include "model/robot_spec.hpp"
-#include "planning/planner.hpp"
+#include "planning/planner_registry.hpp"
 #include "planning/sampling_planner.hpp"
 
 namespace ddpnav {

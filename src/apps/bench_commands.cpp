@@ -7,7 +7,7 @@
 #include "bench/report.hpp"
 #include "bench/sweep.hpp"
 #include "bench/sweep_file.hpp"
-#include "planning/planner.hpp"
+#include "planning/planner_registry.hpp"
 
 namespace ddpnav {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "model/robot_spec.hpp"
 #include "navigation/navigator.hpp"
-#include "planning/planner.hpp"
+#include "planning/planner_registry.hpp"
 #include "render/renderer.hpp"
 #include "sim/simulation_config.hpp"
 
@@ -94,7 +94,7 @@ nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config,
             {"time", sim_time},
             {"pose", pose_json(odom.pose)},
             {"velocity", {odom.linear_velocity, odom.angular_velocity}},
-            {"mode", c.diagnostics.mode},
+            {"mode", to_string(c.diagnostics.mode)},
             {"command", {command.linear, command.angular}},
             {"local_goal", {c.local_goal.x, c.local_goal.y}},
             {"global_path_found", c.global_path_found},

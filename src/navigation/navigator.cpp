@@ -248,17 +248,13 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   trace_.replan_reason = ReplanReason::none;
   trace_.command_sanitized = false;
   PlanDiagnostics& diag = trace_.diagnostics;
-  diag.samples_evaluated = diag.samples_valid = 0;
-  diag.best_cost = 0.0;
-  diag.best_cost_terms.clear();
-  diag.chosen.clear();
-  diag.fallback = false;
+  diag.clear();
   diag.rollouts = m.capture ? &m.rollouts : nullptr;
 
   const Pose2& pose = odom.pose;
   if (!m.have_goal || !finite_pose(pose)) {
     // No goal, or odometry we cannot place the robot with: stand still rather than guess.
-    diag.mode = m.have_goal ? "bad_odometry" : "no_goal";
+    diag.mode = m.have_goal ? PlanMode::bad_odometry : PlanMode::no_goal;
     diag.fallback = true;
     trace_.command = {};
     return trace_.command;
@@ -330,8 +326,8 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
     cmd = {};
     trace_.command_sanitized = true;
   }
-  const double v_max = std::min(m.max_speed, m.robot.limits.max_linear_velocity);
-  const double v_min = m.robot.limits.min_linear_velocity;
+  const double v_max = std::min({m.max_speed, m.robot.limits.max_linear_velocity, planner_->speed_limit()});
+  const double v_min = std::max(m.robot.limits.min_linear_velocity, -planner_->speed_limit());
   const double w_max = m.robot.limits.max_angular_velocity;
   const VelocityCommand clamped{std::clamp(cmd.linear, v_min, v_max), std::clamp(cmd.angular, -w_max, w_max)};
   if (!(clamped == cmd)) trace_.command_sanitized = true;

@@ -28,6 +28,16 @@ constexpr double kPathSearchSlack = 1.0;  // m beyond a checkpoint's travel boun
 
 bool finite(double v) { return std::isfinite(v); }
 
+PlanMode plan_mode(DdpMode mode) {
+  switch (mode) {
+    case DdpMode::high_speed: return PlanMode::high_speed;
+    case DdpMode::low_speed: return PlanMode::low_speed;
+    case DdpMode::brake: return PlanMode::brake;
+    case DdpMode::recovery: return PlanMode::recovery;
+  }
+  return PlanMode::brake;
+}
+
 double ramp(double x, double lo, double hi) {
   if (hi <= lo) return x >= hi ? 1.0 : 0.0;
   return std::clamp((x - lo) / (hi - lo), 0.0, 1.0);
@@ -316,7 +326,7 @@ int DdpSystemPlanner::sample_budget(const ModeSetup& mode) const {
 }
 
 double DdpSystemPlanner::top_speed(const ModeSetup& mode, const Start& start) const {
-  return std::max(std::min(mode.v_max, speed_cap(mode, start.body_clearance)), mode.v_min);
+  return std::max(std::min({mode.v_max, speed_cap(mode, start.body_clearance), speed_limit()}), mode.v_min);
 }
 
 void DdpSystemPlanner::fill_controls(const ModeSetup& mode, const Start& start, int S) {
@@ -682,10 +692,11 @@ VelocityCommand DdpSystemPlanner::finish(VelocityCommand c, PlanDiagnostics& dia
     c = {0.0, 0.0};
     fallback = true;
   }
-  c.linear = std::clamp(c.linear, std::max(lim.min_linear_velocity, -v_max_), v_max_);
+  const double v_cap = std::min(v_max_, speed_limit());  // the runtime speed limit binds both ways
+  c.linear = std::clamp(c.linear, std::max(lim.min_linear_velocity, -v_cap), v_cap);
   c.angular = std::clamp(c.angular, -lim.max_angular_velocity, lim.max_angular_velocity);
   diagnostics.fallback = diagnostics.fallback || fallback;
-  diagnostics.mode = to_string(modes_.mode());
+  diagnostics.mode = plan_mode(modes_.mode());
   if (diagnostics.rollouts != nullptr && !rollouts_filled_) diagnostics.rollouts->clear();
   last_command_ = c;
   last_mode_ = modes_.mode();
@@ -698,16 +709,25 @@ VelocityCommand DdpSystemPlanner::plan(const PlanningRequest& request, PlanDiagn
   diagnostics.best_cost = 0.0;
   diagnostics.best_cost_terms.clear();
   diagnostics.fallback = false;
+  diagnostics.missing_input = nullptr;
   diagnostics.chosen.clear();
   // The rollouts are resized (not cleared) when a sampling pass fills them, so their pose buffers
   // are reused; finish() empties them after a cycle that sampled nothing.
   rollouts_filled_ = false;
 
-  if (request.odometry == nullptr || request.distance_field == nullptr) return finish({0.0, 0.0}, diagnostics, true);
+  if (request.odometry == nullptr || request.distance_field == nullptr) {
+    const VelocityCommand stop = finish({0.0, 0.0}, diagnostics, true);
+    diagnostics.mode = PlanMode::missing_input;
+    diagnostics.missing_input = request.odometry == nullptr ? "odometry" : "distance field";
+    return stop;
+  }
   const Odometry& odom = *request.odometry;
   if (!finite(odom.pose.x) || !finite(odom.pose.y) || !finite(odom.pose.yaw) || !finite(odom.linear_velocity) ||
-      !finite(odom.angular_velocity))
-    return finish({0.0, 0.0}, diagnostics, true);
+      !finite(odom.angular_velocity)) {
+    const VelocityCommand stop = finish({0.0, 0.0}, diagnostics, true);
+    diagnostics.mode = PlanMode::bad_odometry;
+    return stop;
+  }
 
   double dt = finite(request.time_step) && request.time_step > 0.0 ? request.time_step : 0.05;
   if (have_stamp_ && finite(odom.stamp) && odom.stamp > last_stamp_) dt = std::min(odom.stamp - last_stamp_, 1.0);

@@ -1,10 +1,10 @@
 // The one interface every local planner implements (DWA, MPPI, Log-MPPI, the DDP system, each under
-// any fidelity schedule), and the registry that builds them by name for the command line.
+// any fidelity schedule). The registry that builds them by name is planning/planner_registry.hpp.
+// In Nav2's words (docs/ROS.md): our Planner is Nav2's controller (nav2_core::Controller).
 #pragma once
 
 #include <cstdint>
-#include <functional>
-#include <memory>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,9 +35,28 @@ struct TrajectorySample {
   bool valid = true;
 };
 
+/// What mode a cycle ran in. The first five are planning modes; the rest say why the cycle sent a
+/// stop without planning (every planner stops, never throws, on a missing or unusable input).
+enum class PlanMode : std::uint8_t {
+  normal,         // DWA and the MPPI family
+  high_speed,     // the DDP system's modes (DdpMode)
+  low_speed,
+  brake,
+  recovery,
+  no_goal,        // the navigator has no goal
+  bad_odometry,   // the odometry pose is not finite
+  bad_goal,       // the local goal is not finite
+  missing_input,  // a required input is absent: PlanDiagnostics::missing_input names it
+};
+/// The mode's name as traces print it ("normal", "high_speed", "missing_input", ...).
+const char* to_string(PlanMode mode);
+/// True for the modes that mean "stopped without planning" (no_goal and after).
+bool is_input_stop(PlanMode mode);
+
 /// What a cycle produced, beyond the command: enough to explain a decision.
 struct PlanDiagnostics {
-  std::string mode;                 // planner mode ("normal", "low_speed", "brake", "recovery", ...)
+  PlanMode mode = PlanMode::normal;
+  const char* missing_input = nullptr;  // mode missing_input: "odometry", "distance field", "costmap"
   int samples_evaluated = 0;
   int samples_valid = 0;
   double best_cost = 0.0;
@@ -45,6 +64,11 @@ struct PlanDiagnostics {
   bool fallback = false;            // true when no valid sample existed and a safe fallback was sent
   std::vector<TrajectorySample>* rollouts = nullptr;  // when non-null, filled with (a subset of) rollouts
   std::vector<Pose2> chosen;        // predicted trajectory of the command
+
+  /// Back to a fresh cycle's state (mode normal, nothing missing, no samples, no fallback), keeping
+  /// the vectors' storage so that a running loop does not allocate. `rollouts` is left as it is:
+  /// it is the caller's request to capture them.
+  void clear();
 };
 
 class Planner {
@@ -65,6 +89,17 @@ class Planner {
   /// included: the navigator sizes the distance field and costmap to it (at the speed setting).
   /// 0 = not known; the navigator then uses its local_reach_time.
   virtual double rollout_reach_time() const { return 0.0; }
+
+  /// A runtime speed limit (m/s), as Nav2's Controller::setSpeedLimit: from the next cycle on, the
+  /// command's linear speed, forward or reverse, stays within it (rollouts are sampled under it
+  /// too), on top of the speed setting the planner was built with. 0 or +inf removes the limit
+  /// (Nav2's NO_SPEED_LIMIT is 0). Throws std::invalid_argument for a negative or NaN limit.
+  void set_speed_limit(double limit);
+  /// The limit in force; +inf when there is none.
+  double speed_limit() const { return speed_limit_; }
+
+ private:
+  double speed_limit_ = std::numeric_limits<double>::infinity();
 };
 
 struct PlannerOptions {
@@ -72,22 +107,5 @@ struct PlannerOptions {
   std::uint64_t seed = 1;      // sampling seed: same seed, same decisions
   RobotSpec robot;
 };
-
-/// Names accepted by make_planner, in a stable order.
-const std::vector<std::string>& planner_names();
-/// Builds a planner by name from the configuration store (one YAML per planner family).
-/// Throws ConfigError for a bad configuration and std::invalid_argument for an unknown name.
-std::unique_ptr<Planner> make_planner(const std::string& name, const ConfigStore& config, const PlannerOptions& options);
-
-/// Builds one planner; `name` is the registry name it was asked for.
-using PlannerFactory =
-    std::function<std::unique_ptr<Planner>(const std::string& name, const ConfigStore& config, const PlannerOptions& options)>;
-/// Installs the factory for a name of planner_names() (the hook for "ddp", which has none until the
-/// DDP system planner registers itself). Throws std::invalid_argument for a name not in the list.
-void register_planner(const std::string& name, PlannerFactory factory);
-
-/// Throws ConfigError listing keys of `yaml` that no planner read, except those under
-/// `schedule.<variant>` sections of other variants (each planner reads only its own schedule).
-void reject_unused_planner_keys(const ConfigNode& yaml, const std::string& variant);
 
 }  // namespace ddpnav

@@ -7,7 +7,7 @@
 #include "planning/ddp_system_planner.hpp"
 #include "planning/dwa_planner.hpp"
 #include "planning/mppi_planner.hpp"
-#include "planning/planner.hpp"
+#include "planning/planner_registry.hpp"
 
 namespace ddpnav {
 namespace {

@@ -82,6 +82,7 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
     costmap_point_threshold_ = static_cast<std::uint8_t>(yaml.child("collision").get_int("point_cost_threshold", 1, 254));
     costmap_escape_time_ = yaml.child("collision").get_double("escape_time", 0.0, 10.0);
   }
+  built_limits_ = limits_;
   max_diagnostic_rollouts_ = yaml.child("diagnostics").get_int("max_rollouts", 0, 100000);
   latency_ = ActuationLatency::from_config(yaml.child("latency"));
   batch_.allocate(capacity, engine_.steps());
@@ -96,21 +97,36 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
 void SamplingPlanner::reset() { previous_command_ = {}; }
 
 bool SamplingPlanner::begin_cycle(const PlanningRequest& request, PlanDiagnostics& diagnostics) {
-  if (request.odometry == nullptr) throw std::invalid_argument(name_ + ": planning request without odometry");
-  if (source_ == CollisionSource::distance_field && request.distance_field == nullptr)
-    throw std::invalid_argument(name_ + ": planning request without a distance field");
-  if (source_ == CollisionSource::costmap && request.costmap == nullptr)
-    throw std::invalid_argument(name_ + ": planning request without a costmap");
-  diagnostics.mode = "normal";
+  diagnostics.mode = PlanMode::normal;
+  diagnostics.missing_input = nullptr;
   diagnostics.fallback = false;
   diagnostics.samples_evaluated = 0;
   diagnostics.samples_valid = 0;
   diagnostics.best_cost = 0.0;
   diagnostics.chosen.clear();
-  if (!rollout_start_from(*request.odometry, start_)) return false;
+  // A missing input is a stop reported in diagnostics, never an exception (as in the DDP system).
+  const char* missing = request.odometry == nullptr ? "odometry"
+                        : source_ == CollisionSource::distance_field && request.distance_field == nullptr ? "distance field"
+                        : source_ == CollisionSource::costmap && request.costmap == nullptr ? "costmap"
+                                                                                               : nullptr;
+  if (missing != nullptr) {
+    diagnostics.mode = PlanMode::missing_input;
+    diagnostics.missing_input = missing;
+    return false;
+  }
+  // The runtime speed limit narrows this cycle's box: samples and the command stay inside it.
+  limits_.max_linear_velocity = std::min(built_limits_.max_linear_velocity, speed_limit());
+  limits_.min_linear_velocity = std::max(built_limits_.min_linear_velocity, -speed_limit());
+  if (!rollout_start_from(*request.odometry, start_)) {
+    diagnostics.mode = PlanMode::bad_odometry;
+    return false;
+  }
   latency_.predict(start_, {previous_command_.linear, previous_command_.angular}, model_.limits());
   const bool goal_ok = std::isfinite(request.local_goal.x) && std::isfinite(request.local_goal.y);
-  if (!goal_ok) return false;
+  if (!goal_ok) {
+    diagnostics.mode = PlanMode::bad_goal;
+    return false;
+  }
   context_.start = start_;
   context_.local_goal = request.local_goal;
   context_.global_goal = request.global_goal;

@@ -66,7 +66,8 @@ class SamplingPlanner : public Planner {
                   CollisionSource source, const std::vector<std::string>& allowed_critics, int capacity);
 
   /// Checks the request, reads the start state and prepares the local path. False: the planner
-  /// cannot plan this cycle and must send a safe stop (the caller fills diagnostics via stop()).
+  /// cannot plan this cycle (an input is missing or not finite: diagnostics.mode says which) and
+  /// must send a safe stop (the caller fills diagnostics via stop()).
   bool begin_cycle(const PlanningRequest& request, PlanDiagnostics& diagnostics);
   /// Propagates, collision-checks and scores the first `samples` rows of batch_.
   void evaluate(const PlanningRequest& request, int samples);
@@ -85,7 +86,8 @@ class SamplingPlanner : public Planner {
 
   std::string name_;
   PlannerOptions options_;
-  PlannerLimits limits_;
+  PlannerLimits limits_;        // this cycle's box: built_limits_ narrowed by the speed limit
+  PlannerLimits built_limits_;  // the box the planner was built with
   DiffDriveModel model_;
   RolloutEngine engine_;
   FootprintCollisionChecker checker_;

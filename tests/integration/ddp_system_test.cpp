@@ -11,7 +11,7 @@
 #include "bench/episode_job.hpp"
 #include "model/robot_spec.hpp"
 #include "navigation/navigator.hpp"
-#include "planning/planner.hpp"
+#include "planning/planner_registry.hpp"
 #include "sim/episode.hpp"
 #include "sim/simulation_config.hpp"
 #include "sim/world.hpp"
@@ -38,7 +38,7 @@ DdpEpisode run_ddp(const World& world, double max_speed, std::uint64_t seed = 1)
                       navigation_yaml, max_speed);
   DdpEpisode e;
   const auto observer = [&](int, double, const Odometry&, const VelocityCommand& c) {
-    e.modes.insert(navigator.last_cycle().diagnostics.mode);
+    e.modes.insert(to_string(navigator.last_cycle().diagnostics.mode));
     e.max_keep_outs = std::max(e.max_keep_outs, navigator.last_cycle().keep_outs);
     const bool finite = std::isfinite(c.linear) && std::isfinite(c.angular);
     if (!finite || c.linear > max_speed + 1e-9 || c.linear < robot.limits.min_linear_velocity - 1e-9 ||

@@ -10,7 +10,7 @@
 #include "bench/episode_job.hpp"
 #include "model/robot_spec.hpp"
 #include "navigation/navigator.hpp"
-#include "planning/planner.hpp"
+#include "planning/planner_registry.hpp"
 #include "sim/episode.hpp"
 #include "sim/simulation_config.hpp"
 #include "sim/world.hpp"

@@ -47,7 +47,7 @@ class SeekPlanner final : public Planner {
     const Pose2& p = r.odometry->pose;
     const Vec2 to = r.local_goal - p.position();
     const double err = wrap_angle(std::atan2(to.y, to.x) - p.yaw);
-    d.mode = "seek";
+    d.mode = PlanMode::normal;
     // Touch every perception product the way a planner would.
     const double clear = r.distance_field->clearance(p.position());
     const bool blocked = r.costmap->in_collision(p.position());

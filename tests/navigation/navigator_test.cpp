@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "planning/planner_registry.hpp"
 #include "synthetic_world.hpp"
 
 namespace ddpnav {
@@ -23,7 +24,7 @@ class SeekPlanner final : public Planner {
     const Pose2& p = r.odometry->pose;
     const Vec2 to = r.local_goal - p.position();
     const double err = wrap_angle(std::atan2(to.y, to.x) - p.yaw);
-    d.mode = "seek";
+    d.mode = PlanMode::normal;
     d.samples_evaluated = 1;
     last_clearance = r.distance_field->clearance(p.position());
     last_request_path = r.global_path;
@@ -173,7 +174,7 @@ TEST(Navigator, BadSensorValuesAreSurvivedBadGeometryIsReported) {
   LaserScan scan = testing::make_jackal_scan();
   Odometry odom;
   EXPECT_EQ(nav.compute_command(scan, odom), VelocityCommand{});  // no goal yet: stand still
-  EXPECT_EQ(nav.last_cycle().diagnostics.mode, "no_goal");
+  EXPECT_EQ(nav.last_cycle().diagnostics.mode, PlanMode::no_goal);
   nav.reset({5.0, 0.0});
   for (std::size_t i = 0; i < scan.ranges.size(); ++i)
     scan.ranges[i] = i % 3 == 0 ? std::numeric_limits<float>::quiet_NaN() : (i % 3 == 1 ? -1.0f : 0.01f);
@@ -183,7 +184,7 @@ TEST(Navigator, BadSensorValuesAreSurvivedBadGeometryIsReported) {
   EXPECT_EQ(nav.last_cycle().scan.dropped_below_min, 240);
   odom.pose.x = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(nav.compute_command(scan, odom), VelocityCommand{});
-  EXPECT_EQ(nav.last_cycle().diagnostics.mode, "bad_odometry");
+  EXPECT_EQ(nav.last_cycle().diagnostics.mode, PlanMode::bad_odometry);
   odom.pose.x = 0.0;
   scan.angle_increment = 0.0;
   EXPECT_THROW(nav.compute_command(scan, odom), ScanError);

@@ -15,6 +15,7 @@
 #include "planning/ddp_system_config.hpp"
 #include "planning/ddp_system_modes.hpp"
 #include "planning/ddp_system_planner.hpp"
+#include "planning/planner_registry.hpp"
 #include "planning_test_util.hpp"
 
 namespace ddpnav {
@@ -186,7 +187,7 @@ TEST(DdpSystemPlanner, FreeSpaceDrivesToTheGoal) {
   const VelocityCommand first = planner.plan(loop.sense(), loop.diagnostics);
   EXPECT_GT(first.linear, 0.5);
   EXPECT_LT(std::abs(first.angular), 0.3);
-  EXPECT_EQ(loop.diagnostics.mode, "high_speed");
+  EXPECT_EQ(loop.diagnostics.mode, PlanMode::high_speed);
   loop.apply(first);
   int cycles = 1;
   for (; cycles < 400 && distance(loop.state.pose().position(), loop.goal) > 0.3; ++cycles)
@@ -243,11 +244,11 @@ TEST(DdpSystemPlanner, NoValidSampleGivesASafeStopThenOnlySafeMoves) {
   EXPECT_EQ(first.angular, 0.0);
   EXPECT_TRUE(loop.diagnostics.fallback);
   EXPECT_EQ(loop.diagnostics.samples_valid, 0);
-  EXPECT_EQ(loop.diagnostics.mode, "brake");
+  EXPECT_EQ(loop.diagnostics.mode, PlanMode::brake);
   bool saw_recovery = false;
   for (int i = 0; i < 200; ++i) {
     const VelocityCommand c = planner.plan(loop.sense(), loop.diagnostics);
-    saw_recovery = saw_recovery || loop.diagnostics.mode == "recovery";
+    saw_recovery = saw_recovery || loop.diagnostics.mode == PlanMode::recovery;
     loop.apply(c);
     ASSERT_GT(body_clearance(ring, loop.state.pose(), o.robot.footprint), 0.0) << "cycle " << i;
     EXPECT_LT(distance(loop.state.pose().position(), {0.0, 0.0}), 0.06) << "cycle " << i;
@@ -367,7 +368,7 @@ TEST(DdpSystemPlanner, DiagnosticsExplainTheDecision) {
   loop.diagnostics.rollouts = &rollouts;
   planner.plan(loop.sense(), loop.diagnostics);
   const PlanDiagnostics& d = loop.diagnostics;
-  EXPECT_EQ(d.mode, "high_speed");
+  EXPECT_EQ(d.mode, PlanMode::high_speed);
   EXPECT_EQ(d.samples_evaluated, cfg.high_speed.samples);
   EXPECT_GT(d.samples_valid, 0);
   EXPECT_LT(d.samples_valid, d.samples_evaluated);  // the wall rules some out
@@ -408,7 +409,7 @@ TEST(DdpSystemPlanner, SteadyStateCycleMakesNoHeapAllocation) {
     std::vector<TrajectorySample> rollouts;
     if (capture) loop.diagnostics.rollouts = &rollouts;
     loop.apply(planner.plan(loop.sense(), loop.diagnostics));
-    std::vector<std::string> seen_modes{loop.diagnostics.mode};
+    std::vector<PlanMode> seen_modes{loop.diagnostics.mode};
     long allocations = 0;
     bool sampled_before = true;
     for (int i = 0; i < 40; ++i) {

@@ -3,11 +3,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "planning/dwa_planner.hpp"
 #include "planning/mppi_planner.hpp"
-#include "planning/planner.hpp"
+#include "planning/planner_registry.hpp"
 #include "planning/sampling_planner.hpp"
 #include "planning_test_util.hpp"
 
@@ -247,21 +248,118 @@ TEST(Planners, NonFiniteOdometryGivesSafeStop) {
   }
 }
 
-TEST(Planners, MissingInputsAreClearErrors) {
-  auto dwa = make("dwa");
+TEST(Planners, MissingInputsAreAReportedStop) {
+  // One contract for every planner, the DDP system included: a missing input is a zero command
+  // with fallback set and the input named in diagnostics, never an exception.
+  struct Case {
+    const char* planner;
+    bool drop_odometry, drop_field, drop_costmap;
+    const char* missing;
+  };
+  const Case cases[] = {
+      {"dwa", false, true, false, "distance field"},   {"dwa", true, false, false, "odometry"},
+      {"mppi-ddp", false, true, false, "distance field"}, {"log-mppi", false, false, true, "costmap"},
+      {"log-mppi-ddp", true, false, false, "odometry"}, {"ddp", false, true, false, "distance field"},
+      {"ddp", true, false, false, "odometry"},
+  };
+  for (const Case& c : cases) {
+    auto planner = make(c.planner);
+    Scene scene;
+    scene.straight_path();
+    scene.build();
+    PlanDiagnostics diag;
+    planner->plan(scene.request(), diag);  // a normal cycle first: the stop must not keep its state
+    PlanningRequest r = scene.request();
+    if (c.drop_odometry) r.odometry = nullptr;
+    if (c.drop_field) r.distance_field = nullptr;
+    if (c.drop_costmap) r.costmap = nullptr;
+    VelocityCommand cmd{1.0, 1.0};
+    ASSERT_NO_THROW(cmd = planner->plan(r, diag)) << c.planner;
+    EXPECT_EQ(cmd.linear, 0.0) << c.planner;
+    EXPECT_EQ(cmd.angular, 0.0) << c.planner;
+    EXPECT_TRUE(diag.fallback) << c.planner;
+    EXPECT_EQ(diag.mode, PlanMode::missing_input) << c.planner << " " << to_string(diag.mode);
+    ASSERT_NE(diag.missing_input, nullptr) << c.planner;
+    EXPECT_STREQ(diag.missing_input, c.missing) << c.planner;
+    EXPECT_TRUE(is_input_stop(diag.mode));
+    // The input back: planning resumes and the report is gone.
+    planner->plan(scene.request(), diag);
+    EXPECT_FALSE(is_input_stop(diag.mode)) << c.planner << " " << to_string(diag.mode);
+    EXPECT_EQ(diag.missing_input, nullptr) << c.planner;
+  }
+  // Log-MPPI reads only the costmap: no distance field is no problem.
   auto log_mppi = make("log-mppi");
   Scene scene;
   scene.build();
   PlanningRequest r = scene.request();
-  PlanDiagnostics diag;
   r.distance_field = nullptr;
-  EXPECT_THROW(dwa->plan(r, diag), std::invalid_argument);
-  EXPECT_NO_THROW(log_mppi->plan(r, diag));  // Log-MPPI needs only the costmap
-  r.costmap = nullptr;
-  EXPECT_THROW(log_mppi->plan(r, diag), std::invalid_argument);
-  r = scene.request();
-  r.odometry = nullptr;
-  EXPECT_THROW(dwa->plan(r, diag), std::invalid_argument);
+  PlanDiagnostics diag;
+  log_mppi->plan(r, diag);
+  EXPECT_EQ(diag.mode, PlanMode::normal);
+}
+
+TEST(Planners, RuntimeSpeedLimitCapsEveryPlanner) {
+  for (const auto& name : planner_names()) {
+    auto planner = make(name, 2.0);
+    EXPECT_EQ(planner->speed_limit(), std::numeric_limits<double>::infinity()) << name;
+    planner->set_speed_limit(0.4);
+    Scene scene;
+    scene.goal = {8.0, 0.0};
+    scene.straight_path();
+    IdealRobot robot;
+    double fastest = 0.0;
+    PlanDiagnostics diag;
+    for (int i = 0; i < 40; ++i) {
+      scene.odometry = robot.odometry();
+      scene.build();
+      const VelocityCommand c = planner->plan(scene.request(), diag);
+      expect_within_limits(c, 0.4, name);
+      fastest = std::max(fastest, c.linear);
+      robot.step(c);
+    }
+    EXPECT_GT(fastest, 0.3) << name << ": the limit caps the speed, it does not stop the robot";
+    // 0 lifts the limit (Nav2's NO_SPEED_LIMIT): the planner speeds up beyond it again.
+    planner->set_speed_limit(0.0);
+    EXPECT_EQ(planner->speed_limit(), std::numeric_limits<double>::infinity()) << name;
+    for (int i = 0; i < 40; ++i) {
+      scene.odometry = robot.odometry();
+      scene.build();
+      const VelocityCommand c = planner->plan(scene.request(), diag);
+      fastest = std::max(fastest, c.linear);
+      robot.step(c);
+    }
+    EXPECT_GT(fastest, 0.6) << name;
+    EXPECT_THROW(planner->set_speed_limit(-1.0), std::invalid_argument) << name;
+    EXPECT_THROW(planner->set_speed_limit(std::nan("")), std::invalid_argument) << name;
+  }
+}
+
+TEST(PlanDiagnostics, ClearResetsAllButTheRolloutRequest) {
+  PlanDiagnostics d;
+  std::vector<TrajectorySample> rollouts;
+  d.rollouts = &rollouts;
+  d.mode = PlanMode::missing_input;
+  d.missing_input = "costmap";
+  d.samples_evaluated = d.samples_valid = 7;
+  d.best_cost = 3.0;
+  d.best_cost_terms = {{"goal", 1.0}};
+  d.fallback = true;
+  d.chosen.resize(20);
+  const auto capacity = d.chosen.capacity();
+  d.clear();
+  EXPECT_EQ(d.mode, PlanMode::normal);
+  EXPECT_EQ(d.missing_input, nullptr);
+  EXPECT_EQ(d.samples_evaluated + d.samples_valid, 0);
+  EXPECT_EQ(d.best_cost, 0.0);
+  EXPECT_TRUE(d.best_cost_terms.empty());
+  EXPECT_FALSE(d.fallback);
+  EXPECT_TRUE(d.chosen.empty());
+  EXPECT_EQ(d.chosen.capacity(), capacity);  // storage kept: a running loop does not allocate
+  EXPECT_EQ(d.rollouts, &rollouts);
+  EXPECT_STREQ(to_string(PlanMode::high_speed), "high_speed");
+  EXPECT_STREQ(to_string(PlanMode::bad_odometry), "bad_odometry");
+  EXPECT_FALSE(is_input_stop(PlanMode::recovery));
+  EXPECT_TRUE(is_input_stop(PlanMode::no_goal));
 }
 
 TEST(Planners, CommandsFiniteAndWithinLimitsOverRandomScenes) {
@@ -342,7 +440,7 @@ TEST(Planners, DiagnosticsExplainTheChoice) {
     PlanDiagnostics diag;
     diag.rollouts = &rollouts;
     planner->plan(scene.request(), diag);
-    EXPECT_EQ(diag.mode, "normal");
+    EXPECT_EQ(diag.mode, PlanMode::normal);
     EXPECT_GT(diag.samples_evaluated, 100) << name;
     EXPECT_GT(diag.samples_valid, 0) << name;
     EXPECT_FALSE(diag.best_cost_terms.empty()) << name;
