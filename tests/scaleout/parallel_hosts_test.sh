@@ -12,11 +12,10 @@
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 ddpnav="$(realpath "${1:-$repo/build/ddpnav}")"
-t_begin=$(date +%s.%N)
-fail() {
-  echo "parallel_hosts_test: FAIL: $*" >&2
-  exit 1
-}
+test_name=parallel_hosts_test
+# shellcheck source=lib.sh
+. "$repo/tests/scaleout/lib.sh"
+t_begin=$(now)
 command -v parallel >/dev/null || fail "GNU parallel not found: run scripts/setup.sh"
 command -v jq >/dev/null || fail "jq not found: run scripts/setup.sh"
 [ -x "$ddpnav" ] || fail "no ddpnav at $ddpnav (build first)"
@@ -31,7 +30,7 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 143' TERM INT  # a killed test still runs cleanup
-trap 'echo "parallel_hosts_test: FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
+trap 'echo "$test_name: FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
 mkdir -p "$S/bin"
 ln -s "$ddpnav" "$S/bin/ddpnav"  # the recipe calls ddpnav from PATH, as on a host that installed it
 export PATH="$S/bin:$PATH"
@@ -111,9 +110,11 @@ for k in $(seq "$shards"); do [ -s "results/part_$k.jsonl" ] || fail "no results
 
 # shellcheck disable=SC2086  # $sweep is a list of options
 ddpnav bench $sweep --jobs 2 --quiet --out single.jsonl
-strip='select(.type=="episode") | del(.timing, .plan_ms_median, .plan_ms_max)'  # volatile_episode_fields
-diff <(jq -cS "$strip" single.jsonl | sort) <(jq -cS "$strip" results/all.jsonl | sort) >diff.txt ||
-  fail "the recipe's merged file differs from the single run: $(head -c 2000 diff.txt)"
+same_episodes single.jsonl results/all.jsonl
+# The comparison itself notices one changed field of one episode.
+jq -c 'if .type == "episode" and .trial == 0 and .world == "gen:1" and .planner == "dwa" then .time += 0.001 else . end' \
+  results/all.jsonl >tampered.jsonl
+if (same_episodes single.jsonl tampered.jsonl) 2>/dev/null; then fail "same_episodes missed a changed episode"; fi
 [ "$(jq -c 'select(.type=="episode")' single.jsonl | wc -l)" = 16 ] || fail "the single run does not hold 16 episodes"
 grep -q "Complete: all 16 planned episodes are present." results/report.md || fail "the recipe's report is not complete"
 
@@ -121,5 +122,5 @@ grep -q "Complete: all 16 planned episodes are present." results/report.md || fa
 cp results/all.jsonl first.jsonl
 bash -euo pipefail -c "sweep='$sweep' shards=$shards threads=$threads; $recipe" >again.log 2>&1 || fail "the rerun failed"
 [ "$(grep -c '(0 run now' again.log)" = "$shards" ] || fail "the rerun ran episodes: $(grep 'run now' again.log)"
-diff <(jq -cS "$strip" first.jsonl) <(jq -cS "$strip" results/all.jsonl) >/dev/null || fail "the rerun changed the merged file"
-echo "parallel_hosts_test: PASS (hosts: $(paste -sd ' ' hosts.txt)) in $(awk -v a="$t_begin" -v b="$(date +%s.%N)" 'BEGIN {printf "%.1f", b - a}') s" >&2
+same_episodes first.jsonl results/all.jsonl
+note "PASS (hosts: $(paste -sd ' ' hosts.txt)) in $(secs "$t_begin" "$(now)") s"

@@ -11,13 +11,11 @@
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 ddpnav="$(realpath "${1:-$repo/build/ddpnav}")"
-t_begin=$(date +%s.%N)
+test_name=slurm_test
+# shellcheck source=lib.sh
+. "$repo/tests/scaleout/lib.sh"
+t_begin=$(now)
 
-fail() {
-  echo "slurm_test: FAIL: $*" >&2
-  exit 1
-}
-note() { echo "slurm_test: $*" >&2; }
 for c in slurmctld slurmd sbatch scontrol squeue sinfo scancel munge munged setpriv jq; do
   command -v "$c" >/dev/null || fail "$c not found: run scripts/setup.sh"
 done
@@ -70,7 +68,7 @@ cleanup() {
 }
 trap cleanup EXIT
 trap 'exit 143' TERM INT  # a killed test still runs cleanup
-trap 'echo "slurm_test: FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
+trap 'echo "$test_name: FAIL: line $LINENO: $BASH_COMMAND" >&2' ERR
 
 
 start_cluster() {
@@ -136,8 +134,6 @@ wait_state() {  # JOB REGEX: until the job's state matches (30 s at most)
   fail "job $1 is $(job_state "$1"), not $2"
 }
 planned_in() { "$ddpnav" bench "${sweep[@]}" --shard "$1/$tasks" --out /dev/null --dry-run 2>&1 | sed -n 's/.*dry run: \([0-9]*\) episodes.*/\1/p'; }
-now() { date +%s.%N; }
-secs() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.1f", b - a}'; }
 
 start_cluster
 t_cluster=$(now)
@@ -241,13 +237,8 @@ for t in $(seq "$tasks"); do
   ((lines == keys && keys == planned[$t])) || fail "shard $t: $lines lines, $keys keys, ${planned[$t]} planned"
 done
 
-# The merged file equals the single-process run, episode for episode, without the timing fields
-# (volatile_episode_fields in src/bench/sweep_file.cpp: timing, plan_ms_median, plan_ms_max).
-strip='select(.type=="episode") | del(.timing, .plan_ms_median, .plan_ms_max)'
-diff <(jq -cS "$strip" "$single" | sort) <(jq -cS "$strip" "$out/merged.jsonl" | sort) >"$S/diff.txt" ||
-  fail "merged differs from the single run: $(head -c 2000 "$S/diff.txt")"
-[ "$(jq -r 'select(.type=="header") | .config_hash' "$single")" = "$(jq -r 'select(.type=="header") | .config_hash' "$out/merged.jsonl")" ] ||
-  fail "config_hash differs"
+# The merged file equals the single-process run, episode for episode, without the timing fields.
+same_episodes "$single" "$out/merged.jsonl"
 [ "$(jq -c 'select(.type=="episode")' "$single" | wc -l)" = 32 ] || fail "the single run does not hold 32 episodes"
 
 [ "$(cat "$out"/logs/task_*.log | grep -c 'array_task.sh: shard')" = 6 ] || fail "expected 6 task starts (4 + 2 restarts)"
