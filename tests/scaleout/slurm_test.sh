@@ -5,7 +5,8 @@
 # requeued while it runs (Slurm's own SIGTERM); both must resume their files. The merged result must
 # equal a single-process run episode for episode (timing fields aside), with no episode lost or run
 # twice. Bad submit.sh input must be refused (one line, exit 2, nothing queued). Everything it
-# starts is stopped by PID on exit, failure included. 38 to 48 s on 2 cores.
+# starts is stopped by PID on exit, failure included. It then reruns one index the way
+# docs/SCALING.md says for a failed task. 35 to 55 s on 2 cores.
 #
 #   tests/scaleout/slurm_test.sh [path/to/ddpnav]      (KEEP=1 keeps the scratch folder)
 set -euo pipefail
@@ -204,11 +205,16 @@ while ((${#victims[@]} < 2)); do
 done
 [ "$(job_state "$merge")" = PENDING ] || fail "merge job started before the requeued tasks ran ($(job_state "$merge"))"
 
-for _ in $(seq 1200); do
-  s=$(job_state "$merge")
-  [[ "$s" == COMPLETED || "$s" == FAILED || "$s" == CANCELLED || "$s" == TIMEOUT ]] && break
-  sleep 0.1
-done
+wait_end() {  # JOB: until it has ended (2 minutes at most); prints its final state
+  local s
+  for _ in $(seq 1200); do
+    s=$(job_state "$1")
+    [[ "$s" == COMPLETED || "$s" == FAILED || "$s" == CANCELLED || "$s" == TIMEOUT ]] && break
+    sleep 0.1
+  done
+  echo "$s"
+}
+s=$(wait_end "$merge")
 t_done=$(now)
 [ "$s" = COMPLETED ] || fail "merge job $merge ended $s: $(cat "$out/logs/merge.log" 2>/dev/null)"
 note "submit to merged report: $(secs "$t_submit" "$t_done") s"
@@ -259,4 +265,16 @@ compute=$(jq -s '[.[] | select(.type=="episode") | .timing.wall_s] | add' "$out"
 printf '%s\n' "${startup[@]}" | awk -v q="$(secs "$t_submit" "$first_start")" -v w="$(secs "$t_submit" "$t_done")" \
   -v c="$compute" -v n="$(nproc)" '{s += $1; if ($1 > m) m = $1; k++}
   END {printf "slurm_test: overhead: submission to first task %.2f s; batch script start to first episode %.2f s mean, %.2f s max over %d task starts; submission to merged report %.1f s for %.1f s of episode compute on %d CPUs\n", q, s / k, m, k, w, c, n}' >&2
+# Rerunning one index the way docs/SCALING.md says (for a task that failed): it keeps shard 3/4
+# although its array has one task, finds the shard complete and runs nothing; the merge again
+# gives the same file.
+cp "$out/merged.jsonl" "$S/merged_first.jsonl"
+a=$(sbatch --parsable --array=3 --requeue --open-mode=append --output="$out/logs/task_%a.log" \
+  --cpus-per-task=1 "$repo/scripts/slurm/array_task.sh" "$out")
+m=$(sbatch --parsable --dependency=afterany:"$a" --output="$out/logs/merge.log" "$repo/scripts/slurm/merge_task.sh" "$out")
+[ "$(wait_end "$m")" = COMPLETED ] || fail "the second merge job did not complete: $(tail -3 "$out/logs/merge.log")"
+tail -n 1 "$out/logs/task_3.log" | grep -q "8/8 episodes in .*shard_3.jsonl (0 run now, 8 resumed)" ||
+  fail "the rerun of index 3 did not find shard 3/4 complete: $(tail -n 2 "$out/logs/task_3.log")"
+same_episodes "$S/merged_first.jsonl" "$out/merged.jsonl"
+
 note "PASS in $(secs "$t_begin" "$(now)") s"
