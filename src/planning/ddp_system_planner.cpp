@@ -53,6 +53,7 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
       engine_(model_, FidelitySchedule::from_config(config.schedule, options.robot.footprint_points)),
       modes_(config.transitions, {}, config.recovery.max_time),
       rng_(options.seed),
+      sampling_(config.sampling, config.selection.command_horizon),
       costs_(std::max({config.high_speed.samples, config.low_speed.samples, config.recovery_mode.samples})) {
   if (!finite(options.max_speed) || options.max_speed <= 0.0)
     throw std::invalid_argument("ddp: max_speed must be finite and > 0, got " + std::to_string(options.max_speed));
@@ -81,8 +82,7 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
   const int capacity = std::max({high_.params.samples, low_.params.samples, recovery_.params.samples});
   batch_.allocate(capacity, K);
   check_batch_.allocate(kValidationRows, K);
-  noise_.assign(static_cast<std::size_t>(capacity) * static_cast<std::size_t>(K) * 2, 0.0f);
-  for (auto* v : {&nominal_v_, &nominal_w_, &mean_v_, &mean_w_}) v->assign(static_cast<std::size_t>(capacity), 0.0);
+  sampling_.allocate(capacity, K);
   path_measure_.assign(static_cast<std::size_t>(capacity), DdpPathMeasure{});
   selection_weight_.assign(static_cast<std::size_t>(capacity), 0.0);
   valid_index_.reserve(static_cast<std::size_t>(capacity));
@@ -330,70 +330,18 @@ double DdpSystemPlanner::top_speed(const ModeSetup& mode, const Start& start) co
 }
 
 void DdpSystemPlanner::fill_controls(const ModeSetup& mode, const Start& start, int S) {
-  const int K = engine_.steps();
-  const double horizon = engine_.schedule().horizon();
-  // Dynamic window around the measured velocity, inside the mode's limits and the clearance speed cap.
-  const auto& sp = config_.sampling;
-  const double v_top = top_speed(mode, start);
-  const double v_lo = std::clamp(start.v - sp.window_linear, mode.v_min, v_top);
-  const double v_hi = std::clamp(start.v + sp.window_linear, mode.v_min, v_top);
-  const double w_lo = std::clamp(start.w - sp.window_angular, -mode.w_max, mode.w_max);
-  const double w_hi = std::clamp(start.w + sp.window_angular, -mode.w_max, mode.w_max);
-  const double a_lat = mode.params.max_lateral_acceleration;
-  auto w_bound = [&](double v) {
-    return a_lat > 0.0 ? std::min(mode.w_max, a_lat / std::max(std::abs(v), 1e-3)) : mode.w_max;
-  };
-
-  rng_.fill_normal(noise_.data(), static_cast<std::size_t>(S) * static_cast<std::size_t>(K) * 2);
-  for (int s = 0; s < S; ++s) {
-    double v, w;
-    bool noisy = true;
-    if (sp.warm_start && s == 0) {
-      v = std::clamp(last_command_.linear, v_lo, v_hi);
-      w = std::clamp(last_command_.angular, w_lo, w_hi);
-      noisy = false;
-    } else if (sp.warm_start && s == 1) {
-      v = v_hi;
-      w = std::clamp(0.0, w_lo, w_hi);
-      noisy = false;
-    } else {
-      v = v_lo + (v_hi - v_lo) * rng_.uniform();
-      w = w_lo + (w_hi - w_lo) * rng_.uniform();
-    }
-    const double wb = w_bound(v);
-    w = std::clamp(w, -wb, wb);
-    // Two-segment samples: a second turn rate from a switch time on (often straight), so that
-    // "turn, then go straight through the gap" is in the sample set; one arc cannot express it.
-    double w_second = w, t_switch = horizon + 1.0;
-    if (noisy && sp.switch_fraction > 0.0 && rng_.uniform() < sp.switch_fraction) {
-      t_switch = sp.switch_time_min + (sp.switch_time_max - sp.switch_time_min) * rng_.uniform();
-      w_second = rng_.uniform() < sp.straighten_fraction ? 0.0 : wb * (2.0 * rng_.uniform() - 1.0);
-    }
-    nominal_v_[static_cast<std::size_t>(s)] = v;
-    nominal_w_[static_cast<std::size_t>(s)] = w;
-    const float* n = noise_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(K) * 2;
-    double sum_v = 0.0, sum_w = 0.0, sum_t = 0.0;
-    for (int t = 0; t < K; ++t) {
-      const StepFidelity& step = engine_.schedule().step(t);
-      const double w_nominal = step.start_time >= t_switch ? w_second : w;
-      double vt = v, wt = w_nominal;
-      if (noisy) {
-        vt = std::clamp(v + sp.linear_stddev * n[2 * t], mode.v_min, v_top);
-        wt = std::clamp(w_nominal + sp.angular_stddev * n[2 * t + 1], -wb, wb);
-      }
-      batch_.v_cmd(s, t) = static_cast<float>(vt);
-      batch_.w_cmd(s, t) = static_cast<float>(wt);
-      // The command is the time-weighted mean over the command window (the whole horizon in the
-      // paper's code); step 0 always counts.
-      if (t == 0 || step.start_time < config_.selection.command_horizon - 1e-9) {
-        sum_v += vt * step.interval;
-        sum_w += wt * step.interval;
-        sum_t += step.interval;
-      }
-    }
-    mean_v_[static_cast<std::size_t>(s)] = sum_v / sum_t;
-    mean_w_[static_cast<std::size_t>(s)] = sum_w / sum_t;
-  }
+  // The dynamic window around the measured velocity, inside the mode's limits and the clearance
+  // speed cap.
+  SamplingRequest r;
+  r.schedule = &engine_.schedule();
+  r.v_min = mode.v_min;
+  r.v_max = top_speed(mode, start);
+  r.w_max = mode.w_max;
+  r.v = start.v;
+  r.w = start.w;
+  r.previous = last_command_;
+  r.max_lateral_acceleration = mode.params.max_lateral_acceleration;
+  sampling_.sample(r, rng_, batch_, S);
 }
 
 void DdpSystemPlanner::measure_path(int s, int end, const CheckpointReach& reach) {
@@ -430,8 +378,8 @@ void DdpSystemPlanner::score_samples(const ModeSetup& mode, const Start& start, 
   c.previous_command = last_command_;
   c.linear_scale = std::max(mode.v_max, 0.1);
   c.angular_scale = std::max(mode.w_max, 0.1);
-  c.nominal_v = nominal_v_.data();
-  c.nominal_w = nominal_w_.data();
+  c.nominal_v = sampling_.nominal_v().data();
+  c.nominal_w = sampling_.nominal_w().data();
   c.heading_begin = last_quarter_begin_;
   c.path_valid = path_valid_;
   c.path = path_measure_.data();
@@ -501,18 +449,20 @@ void DdpSystemPlanner::select_command(const ModeSetup& mode, const Start& start,
                               config_.selection.rank_factor, selection_weight_.data());
   const int best = valid_index_[0];
   const double j_min = costs_.total(best);
+  const std::vector<double>& mean_v = sampling_.command_v();
+  const std::vector<double>& mean_w = sampling_.command_w();
   double wsum = 0.0, v_avg = 0.0, w_avg = 0.0;
   for (int k = 0; k < N; ++k) {
     const auto s = static_cast<std::size_t>(valid_index_[static_cast<std::size_t>(k)]);
     const double wk = selection_weight_[static_cast<std::size_t>(k)];
     wsum += wk;
-    v_avg += wk * mean_v_[s];
-    w_avg += wk * mean_w_[s];
+    v_avg += wk * mean_v[s];
+    w_avg += wk * mean_w[s];
   }
   v_avg /= wsum;
   w_avg /= wsum;
-  const double best_v = mean_v_[static_cast<std::size_t>(best)];
-  const double best_w = mean_w_[static_cast<std::size_t>(best)];
+  const double best_v = mean_v[static_cast<std::size_t>(best)];
+  const double best_w = mean_w[static_cast<std::size_t>(best)];
 
   // An average of safe rollouts need not be safe (two ways round an obstacle): re-verify the
   // averaged command, then the best sample's own command, then the best sample itself.
@@ -571,6 +521,46 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
 // ---------------------------------------------------------------------------------------------
 // Recovery
 
+bool DdpSystemPlanner::start_reverse(const DistanceField& field, const Start& start) {
+  if (!reverse_clear(field, start)) return false;
+  RecoveryState& rs = recovery_state_;
+  rs.reversing = true;
+  rs.reverse_time = 0.0;
+  rs.reverse_start = {start.x, start.y};
+  return true;
+}
+
+bool DdpSystemPlanner::rotate_toward(double heading_error, const DistanceField& field, const Start& start, double dt) {
+  RecoveryState& rs = recovery_state_;
+  if (rs.direction == 0) {
+    rs.direction = heading_error >= 0.0 ? 1 : -1;
+    rs.best_error = std::abs(heading_error);
+    rs.rotate_time = 0.0;
+  }
+  // Turning that stops closing the heading error (blocked, or the path moved) tries the other
+  // way; progress restarts the clock, so a half turn is never cut short.
+  if (std::abs(heading_error) < rs.best_error - kRotationProgress) {
+    rs.best_error = std::abs(heading_error);
+    rs.rotate_time = 0.0;
+    rs.flips = 0;
+  }
+  rs.rotate_time += dt;
+  if (rs.rotate_time >= config_.recovery.rotate_flip_time) {
+    rs.direction = -rs.direction;
+    rs.rotate_time = 0.0;
+    rs.best_error = std::abs(heading_error);
+    ++rs.flips;
+  }
+  if (!rotation_clear(field, start, rs.direction)) {
+    if (!rotation_clear(field, start, -rs.direction)) return false;
+    rs.direction = -rs.direction;
+    rs.rotate_time = 0.0;
+    rs.best_error = std::abs(heading_error);
+    ++rs.flips;
+  }
+  return true;
+}
+
 VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, const DistanceField& field, double dt,
                                                PlanDiagnostics& diagnostics) {
   RecoveryState& rs = recovery_state_;
@@ -588,56 +578,19 @@ VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, co
 
   const Vec2 target = path_point_at(rp.path_lookahead, goal);
   const double heading_error = wrap_angle(std::atan2(target.y - start.y, target.x - start.x) - start.yaw);
-  auto start_reverse = [&]() -> bool {
-    if (!reverse_clear(field, start)) return false;
-    rs.reversing = true;
-    rs.reverse_time = 0.0;
-    rs.reverse_start = {start.x, start.y};
-    return true;
-  };
-  auto rotate = [&]() -> bool {
-    if (rs.direction == 0) {
-      rs.direction = heading_error >= 0.0 ? 1 : -1;
-      rs.best_error = std::abs(heading_error);
-      rs.rotate_time = 0.0;
-    }
-    // Turning that stops closing the heading error (blocked, or the path moved) tries the other
-    // way; progress restarts the clock, so a half turn is never cut short.
-    if (std::abs(heading_error) < rs.best_error - kRotationProgress) {
-      rs.best_error = std::abs(heading_error);
-      rs.rotate_time = 0.0;
-      rs.flips = 0;
-    }
-    rs.rotate_time += dt;
-    if (rs.rotate_time >= rp.rotate_flip_time) {
-      rs.direction = -rs.direction;
-      rs.rotate_time = 0.0;
-      rs.best_error = std::abs(heading_error);
-      ++rs.flips;
-    }
-    if (!rotation_clear(field, start, rs.direction)) {
-      if (!rotation_clear(field, start, -rs.direction)) return false;
-      rs.direction = -rs.direction;
-      rs.rotate_time = 0.0;
-      rs.best_error = std::abs(heading_error);
-      ++rs.flips;
-    }
-    return true;
-  };
-
   const bool blocked = front_clearance(field, start) < rp.front_blocked_distance;
-  if (blocked && start_reverse()) return {-rp.reverse_speed, 0.0};
+  if (blocked && start_reverse(field, start)) return {-rp.reverse_speed, 0.0};
 
   if (std::abs(heading_error) > rp.aligned_heading) {
     // Turning both ways without closing the error (each way blocked after a few degrees, so the
     // sense keeps flipping): room to turn must be made by backing up first.
-    if (rs.flips >= kMaxRotationFlips && start_reverse()) {
+    if (rs.flips >= kMaxRotationFlips && start_reverse(field, start)) {
       rs.flips = 0;
       rs.direction = 0;
       return {-rp.reverse_speed, 0.0};
     }
-    if (rotate()) return {0.0, rs.direction * rp.rotate_speed};
-    if (start_reverse()) return {-rp.reverse_speed, 0.0};
+    if (rotate_toward(heading_error, field, start, dt)) return {0.0, rs.direction * rp.rotate_speed};
+    if (start_reverse(field, start)) return {-rp.reverse_speed, 0.0};
   } else {
     rs.direction = 0;
     rs.rotate_time = 0.0;
@@ -650,8 +603,8 @@ VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, co
     return o.command;
   }
   rs.successes = 0;
-  if (start_reverse()) return {-rp.reverse_speed, 0.0};
-  if (rotate()) return {0.0, rs.direction * rp.rotate_speed};
+  if (start_reverse(field, start)) return {-rp.reverse_speed, 0.0};
+  if (rotate_toward(heading_error, field, start, dt)) return {0.0, rs.direction * rp.rotate_speed};
   diagnostics.fallback = true;
   return {0.0, 0.0};
 }

@@ -19,6 +19,7 @@
 #include "planning/planner.hpp"
 #include "planning/rollout.hpp"
 #include "planning/sampling.hpp"
+#include "planning/sampling_distribution.hpp"
 
 namespace ddpnav {
 
@@ -82,7 +83,8 @@ class DdpSystemPlanner final : public Planner {
   int sample_budget(const ModeSetup& mode) const;
   /// The highest forward speed sampled: the mode's, capped by the clearance slowdown.
   double top_speed(const ModeSetup& mode, const Start& start) const;
-  /// Control sequences of the first S rows of batch_, their nominal commands and command-window means.
+  /// Control sequences of the first S rows of batch_ (sampling_ keeps their nominal commands and
+  /// command-window means).
   void fill_controls(const ModeSetup& mode, const Start& start, int S);
   /// Path distance at the checkpoints and the arc reached, for sample s scored over `end` steps.
   void measure_path(int s, int end, const CheckpointReach& reach);
@@ -94,8 +96,13 @@ class DdpSystemPlanner final : public Planner {
                       PlanDiagnostics& diagnostics);
   /// The first row of check_batch_ that is clear over the hard horizon (field and memory), or -1.
   int first_safe_row(const ModeSetup& mode, const Start& start) const;
+  /// Recovery: back up when the front is blocked, turn in place toward the path, else sample.
   VelocityCommand run_recovery(const Start& start, Vec2 goal, const DistanceField& field, double dt,
                                PlanDiagnostics& diagnostics);
+  /// Starts a back-up when the way back is clear.
+  bool start_reverse(const DistanceField& field, const Start& start);
+  /// One cycle of turning in place toward heading_error; false when neither sense is clear.
+  bool rotate_toward(double heading_error, const DistanceField& field, const Start& start, double dt);
   void update_local_path(const PlanningRequest& request, Vec2 robot);
   Vec2 path_point_at(double arc_length, Vec2 fallback) const;
   /// Distance from p to the local path (its first max_arc metres) and the arc coordinate of the
@@ -129,8 +136,7 @@ class DdpSystemPlanner final : public Planner {
   // Per-cycle buffers, sized once at construction (capacity = the largest sample count).
   RolloutBatch batch_;
   RolloutBatch check_batch_;  // the few candidate commands that are re-verified before sending
-  std::vector<float> noise_;
-  std::vector<double> nominal_v_, nominal_w_, mean_v_, mean_w_;
+  DynamicWindowSampling sampling_;
   DdpCostFunction costs_;
   std::vector<DdpPathMeasure> path_measure_;
   std::vector<double> selection_weight_;  // best-N weights, by rank

@@ -23,6 +23,17 @@ const std::vector<std::string>& log_mppi_critics() {
 
 MppiSampling read_sampling(const ConfigNode& yaml) { return MppiSampling::from_config(yaml.child("sampling")); }
 
+// Gaussian or normal x log-normal per-step noise, Ornstein-Uhlenbeck correlated when tau > 0.
+std::unique_ptr<SamplingDistribution> make_distribution(const MppiSampling& s) {
+  std::unique_ptr<StepNoise> noise;
+  if (s.noise == NoiseKind::normal_log_normal)
+    noise = std::make_unique<NormalLogNormalNoise>(LogNormalFactor::from_normal_std(s.linear_std, s.angular_std));
+  else
+    noise = std::make_unique<GaussianNoise>();
+  if (s.noise_correlation_time > 0.0) noise = std::make_unique<OuCorrelatedNoise>(std::move(noise), s.noise_correlation_time);
+  return std::make_unique<MeanPerturbation>(std::move(noise), s.linear_std, s.angular_std, s.include_stop_sample);
+}
+
 }  // namespace
 
 MppiSampling MppiSampling::from_config(const ConfigNode& section) {
@@ -41,23 +52,13 @@ MppiSampling MppiSampling::from_config(const ConfigNode& section) {
   return s;
 }
 
-LogNormalFactor LogNormalFactor::from_normal_std(double linear_std, double angular_std) {
-  const double v = 0.5 * (linear_std + angular_std);
-  LogNormalFactor f;
-  f.mu = std::exp(0.5 * v);
-  f.sigma = std::sqrt(std::exp(v) * (std::exp(v) - 1.0));
-  return f;
-}
-
-double LogNormalFactor::effective_std(double normal_std) const { return normal_std * std::exp(mu + sigma * sigma); }
-
 MppiPlanner::MppiPlanner(std::string name, const ConfigNode& yaml, const std::string& variant,
                          const PlannerOptions& options, bool log_mppi)
     : SamplingPlanner(std::move(name), yaml, variant, options,
                       log_mppi ? CollisionSource::costmap : CollisionSource::distance_field,
                       log_mppi ? log_mppi_critics() : mppi_critics(), read_sampling(yaml).samples),
       sampling_(read_sampling(yaml)),
-      log_normal_(LogNormalFactor::from_normal_std(sampling_.linear_std, sampling_.angular_std)),
+      distribution_(make_distribution(sampling_)),
       rng_(options.seed) {
   const int K = engine_.steps();
   mean_v_.setZero(K);
@@ -65,9 +66,7 @@ MppiPlanner::MppiPlanner(std::string name, const ConfigNode& yaml, const std::st
   shifted_v_.setZero(K);
   shifted_w_.setZero(K);
   weights_.setZero(sampling_.samples);
-  lognormal_scratch_.setZero(sampling_.samples);
-  noise_v_.setZero(sampling_.samples);
-  noise_w_.setZero(sampling_.samples);
+  distribution_->allocate(sampling_.samples, K);
   order_.resize(static_cast<std::size_t>(sampling_.samples));
   best_weight_.setZero(sampling_.samples);
   mean_batch_.allocate(1, K);
@@ -105,45 +104,14 @@ void MppiPlanner::warm_start(double elapsed) {
 }
 
 void MppiPlanner::sample_controls(int n) {
-  const int K = batch_.steps();
-  const float v_lo = static_cast<float>(limits_.min_linear_velocity), v_hi = static_cast<float>(limits_.max_linear_velocity);
-  const float w_hi = static_cast<float>(limits_.max_angular_velocity);
-  const bool nln = sampling_.noise == NoiseKind::normal_log_normal;
-  const float mu = static_cast<float>(log_normal_.mu), sigma = static_cast<float>(log_normal_.sigma);
-  auto ln = lognormal_scratch_.head(n);
-  auto nv = noise_v_.head(n);
-  auto nw = noise_w_.head(n);
-  const double tau = sampling_.noise_correlation_time;
-  for (int t = 0; t < K; ++t) {
-    auto vc = batch_.v_cmd.col(t).head(n);
-    auto wc = batch_.w_cmd.col(t).head(n);
-    rng_.fill_normal(vc.data(), static_cast<std::size_t>(n));
-    rng_.fill_normal(wc.data(), static_cast<std::size_t>(n));
-    if (nln) {
-      rng_.fill_normal(ln.data(), static_cast<std::size_t>(n));
-      vc *= (mu + sigma * ln).exp();
-      rng_.fill_normal(ln.data(), static_cast<std::size_t>(n));
-      wc *= (mu + sigma * ln).exp();
-    }
-    if (tau > 0.0) {
-      // Ornstein-Uhlenbeck in time: the same correlation per second under any schedule.
-      const float a = t == 0 ? 0.0f : static_cast<float>(std::exp(-schedule().step(t).interval / tau));
-      const float b = std::sqrt(1.0f - a * a);
-      nv = a * nv + b * vc;
-      nw = a * nw + b * wc;
-      vc = nv;
-      wc = nw;
-    }
-    vc = (mean_v_[t] + static_cast<float>(sampling_.linear_std) * vc).max(v_lo).min(v_hi);
-    wc = (mean_w_[t] + static_cast<float>(sampling_.angular_std) * wc).max(-w_hi).min(w_hi);
-    // Sample 0 is the mean itself; the last one (optionally) a full stop.
-    vc[0] = std::clamp(mean_v_[t], v_lo, v_hi);
-    wc[0] = std::clamp(mean_w_[t], -w_hi, w_hi);
-    if (sampling_.include_stop_sample && n > 1) {
-      vc[n - 1] = std::clamp(0.0f, v_lo, v_hi);
-      wc[n - 1] = 0.0f;
-    }
-  }
+  SamplingRequest r;
+  r.schedule = &schedule();
+  r.v_min = limits_.min_linear_velocity;
+  r.v_max = limits_.max_linear_velocity;
+  r.w_max = limits_.max_angular_velocity;
+  r.mean_v = mean_v_.data();
+  r.mean_w = mean_w_.data();
+  distribution_->sample(r, rng_, batch_, n);
 }
 
 bool MppiPlanner::update_mean() {

@@ -3,9 +3,11 @@
 // averaged. Log-MPPI checks collisions on the rolling costmap with a binary obstacle cost.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "planning/sampling.hpp"
+#include "planning/sampling_distribution.hpp"
 #include "planning/sampling_planner.hpp"
 
 namespace ddpnav {
@@ -30,18 +32,6 @@ struct MppiSampling {
   static MppiSampling from_config(const ConfigNode& section);
 };
 
-/// Log-normal factor parameters of the NLN noise (log-MPPI_ros `Normal2LogN(0, mean(std))`, with the
-/// corrected log-normal variance): the factor is exp(mu + sigma z), z ~ N(0, 1).
-struct LogNormalFactor {
-  double mu = 0.0;
-  double sigma = 0.0;
-  /// From the mean of the normal stds v: mu = exp(v / 2), sigma = sqrt(exp(v) (exp(v) - 1)), i.e.
-  /// the mean and standard deviation of a log-normal whose underlying normal has variance v.
-  static LogNormalFactor from_normal_std(double linear_std, double angular_std);
-  /// Standard deviation of the product std * N(0,1) * factor: std * exp(mu + sigma^2).
-  double effective_std(double normal_std) const;
-};
-
 class MppiPlanner final : public SamplingPlanner {
  public:
   /// `yaml` is mppi.yaml (distance-field footprint checks) or log_mppi.yaml (costmap, NLN noise:
@@ -63,12 +53,11 @@ class MppiPlanner final : public SamplingPlanner {
   bool update_mean();
 
   MppiSampling sampling_;
-  LogNormalFactor log_normal_;
+  std::unique_ptr<SamplingDistribution> distribution_;
   NormalSampler rng_;
   bool initialised_ = false;
   Eigen::ArrayXf mean_v_, mean_w_, shifted_v_, shifted_w_;
   Eigen::ArrayXf weights_;
-  Eigen::ArrayXf lognormal_scratch_, noise_v_, noise_w_;
   std::vector<int> order_;
   Eigen::ArrayXf best_weight_;  // best_n weights, by rank
   RolloutBatch mean_batch_;  // the averaged sequence, rolled out and checked before it is sent

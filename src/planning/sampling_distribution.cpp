@@ -1,0 +1,173 @@
+#include "planning/sampling_distribution.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ddpnav {
+
+LogNormalFactor LogNormalFactor::from_normal_std(double linear_std, double angular_std) {
+  const double v = 0.5 * (linear_std + angular_std);
+  LogNormalFactor f;
+  f.mu = std::exp(0.5 * v);
+  f.sigma = std::sqrt(std::exp(v) * (std::exp(v) - 1.0));
+  return f;
+}
+
+double LogNormalFactor::effective_std(double normal_std) const { return normal_std * std::exp(mu + sigma * sigma); }
+
+// ---------------------------------------------------------------------------------------------
+// Step noise
+
+void GaussianNoise::draw(NormalSampler& rng, const FidelitySchedule&, int, float* v, float* w, int n) {
+  rng.fill_normal(v, static_cast<std::size_t>(n));
+  rng.fill_normal(w, static_cast<std::size_t>(n));
+}
+
+void NormalLogNormalNoise::draw(NormalSampler& rng, const FidelitySchedule&, int, float* v, float* w, int n) {
+  const float mu = static_cast<float>(factor_.mu), sigma = static_cast<float>(factor_.sigma);
+  Eigen::Map<Eigen::ArrayXf> vs(v, n), ws(w, n);
+  auto ln = scratch_.head(n);
+  rng.fill_normal(v, static_cast<std::size_t>(n));
+  rng.fill_normal(w, static_cast<std::size_t>(n));
+  rng.fill_normal(ln.data(), static_cast<std::size_t>(n));
+  vs *= (mu + sigma * ln).exp();
+  rng.fill_normal(ln.data(), static_cast<std::size_t>(n));
+  ws *= (mu + sigma * ln).exp();
+}
+
+OuCorrelatedNoise::OuCorrelatedNoise(std::unique_ptr<StepNoise> inner, double correlation_time)
+    : inner_(std::move(inner)), tau_(correlation_time) {
+  if (inner_ == nullptr || !(tau_ > 0.0)) throw std::invalid_argument("OuCorrelatedNoise: needs a noise and tau > 0");
+}
+
+void OuCorrelatedNoise::allocate(int capacity) {
+  inner_->allocate(capacity);
+  state_v_.setZero(capacity);
+  state_w_.setZero(capacity);
+}
+
+void OuCorrelatedNoise::draw(NormalSampler& rng, const FidelitySchedule& schedule, int t, float* v, float* w, int n) {
+  inner_->draw(rng, schedule, t, v, w, n);
+  // a = 0 at step 0: each batch starts from an independent draw.
+  const float a = t == 0 ? 0.0f : static_cast<float>(std::exp(-schedule.step(t).interval / tau_));
+  const float b = std::sqrt(1.0f - a * a);
+  Eigen::Map<Eigen::ArrayXf> vs(v, n), ws(w, n);
+  auto ev = state_v_.head(n);
+  auto ew = state_w_.head(n);
+  ev = a * ev + b * vs;
+  ew = a * ew + b * ws;
+  vs = ev;
+  ws = ew;
+}
+
+// ---------------------------------------------------------------------------------------------
+// MPPI: perturbations of a mean sequence
+
+MeanPerturbation::MeanPerturbation(std::unique_ptr<StepNoise> noise, double linear_std, double angular_std,
+                                   bool include_stop)
+    : noise_(std::move(noise)), linear_std_(linear_std), angular_std_(angular_std), include_stop_(include_stop) {
+  if (noise_ == nullptr) throw std::invalid_argument("MeanPerturbation: needs a noise");
+}
+
+void MeanPerturbation::allocate(int capacity, int /*steps*/) { noise_->allocate(capacity); }
+
+void MeanPerturbation::sample(const SamplingRequest& r, NormalSampler& rng, MotionBatch& batch, int n) {
+  const float v_lo = static_cast<float>(r.v_min), v_hi = static_cast<float>(r.v_max);
+  const float w_hi = static_cast<float>(r.w_max);
+  for (int t = 0; t < r.schedule->steps(); ++t) {
+    auto vc = batch.v_cmd.col(t).head(n);
+    auto wc = batch.w_cmd.col(t).head(n);
+    noise_->draw(rng, *r.schedule, t, vc.data(), wc.data(), n);
+    vc = (r.mean_v[t] + static_cast<float>(linear_std_) * vc).max(v_lo).min(v_hi);
+    wc = (r.mean_w[t] + static_cast<float>(angular_std_) * wc).max(-w_hi).min(w_hi);
+    vc[0] = std::clamp(r.mean_v[t], v_lo, v_hi);
+    wc[0] = std::clamp(r.mean_w[t], -w_hi, w_hi);
+    if (include_stop_ && n > 1) {
+      vc[n - 1] = std::clamp(0.0f, v_lo, v_hi);
+      wc[n - 1] = 0.0f;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The DDP system: dynamic window, two-segment samples
+
+DynamicWindowSampling::DynamicWindowSampling(const DdpSamplingParameters& params, double command_horizon)
+    : params_(params), command_horizon_(command_horizon) {}
+
+void DynamicWindowSampling::allocate(int capacity, int steps) {
+  steps_ = steps;
+  noise_.assign(static_cast<std::size_t>(capacity) * static_cast<std::size_t>(steps) * 2, 0.0f);
+  for (auto* v : {&nominal_v_, &nominal_w_, &command_v_, &command_w_}) v->assign(static_cast<std::size_t>(capacity), 0.0);
+}
+
+DynamicWindowSampling::Nominal DynamicWindowSampling::draw_nominal(const SamplingRequest& r, NormalSampler& rng, int s,
+                                                                   double horizon) const {
+  Nominal m{0.0, 0.0, 0.0, 0.0, horizon + 1.0, true};
+  if (params_.warm_start && s == 0) {
+    m.v = std::clamp(r.previous.linear, v_lo_, v_hi_);
+    m.w = std::clamp(r.previous.angular, w_lo_, w_hi_);
+    m.noisy = false;
+  } else if (params_.warm_start && s == 1) {
+    m.v = v_hi_;
+    m.w = std::clamp(0.0, w_lo_, w_hi_);
+    m.noisy = false;
+  } else {
+    m.v = v_lo_ + (v_hi_ - v_lo_) * rng.uniform();
+    m.w = w_lo_ + (w_hi_ - w_lo_) * rng.uniform();
+  }
+  const double a_lat = r.max_lateral_acceleration;
+  m.w_bound = a_lat > 0.0 ? std::min(r.w_max, a_lat / std::max(std::abs(m.v), 1e-3)) : r.w_max;
+  m.w = std::clamp(m.w, -m.w_bound, m.w_bound);
+  m.w_second = m.w;
+  if (m.noisy && params_.switch_fraction > 0.0 && rng.uniform() < params_.switch_fraction) {
+    m.t_switch = params_.switch_time_min + (params_.switch_time_max - params_.switch_time_min) * rng.uniform();
+    m.w_second = rng.uniform() < params_.straighten_fraction ? 0.0 : m.w_bound * (2.0 * rng.uniform() - 1.0);
+  }
+  return m;
+}
+
+void DynamicWindowSampling::fill_sample(const SamplingRequest& r, const Nominal& m, int s, MotionBatch& batch) {
+  const float* nz = noise_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(steps_) * 2;
+  double sum_v = 0.0, sum_w = 0.0, sum_t = 0.0;
+  for (int t = 0; t < steps_; ++t) {
+    const StepFidelity& step = r.schedule->step(t);
+    const double w_nominal = step.start_time >= m.t_switch ? m.w_second : m.w;
+    double vt = m.v, wt = w_nominal;
+    if (m.noisy) {
+      vt = std::clamp(m.v + params_.linear_stddev * nz[2 * t], r.v_min, r.v_max);
+      wt = std::clamp(w_nominal + params_.angular_stddev * nz[2 * t + 1], -m.w_bound, m.w_bound);
+    }
+    batch.v_cmd(s, t) = static_cast<float>(vt);
+    batch.w_cmd(s, t) = static_cast<float>(wt);
+    // The command is the time-weighted mean over the command window (the whole horizon in the
+    // paper's code); step 0 always counts.
+    if (t == 0 || step.start_time < command_horizon_ - 1e-9) {
+      sum_v += vt * step.interval;
+      sum_w += wt * step.interval;
+      sum_t += step.interval;
+    }
+  }
+  command_v_[static_cast<std::size_t>(s)] = sum_v / sum_t;
+  command_w_[static_cast<std::size_t>(s)] = sum_w / sum_t;
+}
+
+void DynamicWindowSampling::sample(const SamplingRequest& r, NormalSampler& rng, MotionBatch& batch, int n) {
+  if (r.schedule->steps() != steps_) throw std::invalid_argument("DynamicWindowSampling: schedule and allocation differ");
+  // The window around the measured velocity, inside the box.
+  v_lo_ = std::clamp(r.v - params_.window_linear, r.v_min, r.v_max);
+  v_hi_ = std::clamp(r.v + params_.window_linear, r.v_min, r.v_max);
+  w_lo_ = std::clamp(r.w - params_.window_angular, -r.w_max, r.w_max);
+  w_hi_ = std::clamp(r.w + params_.window_angular, -r.w_max, r.w_max);
+  const double horizon = r.schedule->horizon();
+  rng.fill_normal(noise_.data(), static_cast<std::size_t>(n) * static_cast<std::size_t>(steps_) * 2);
+  for (int s = 0; s < n; ++s) {
+    const Nominal m = draw_nominal(r, rng, s, horizon);
+    nominal_v_[static_cast<std::size_t>(s)] = m.v;
+    nominal_w_[static_cast<std::size_t>(s)] = m.w;
+    fill_sample(r, m, s, batch);
+  }
+}
+
+}  // namespace ddpnav

@@ -1,0 +1,149 @@
+// Where sampling planners draw their control sequences from, behind one interface (in the spirit of
+// MPPI-Generic's sampling distributions): MPPI's perturbations of a mean sequence, whose per-step
+// noise is Gaussian, normal x log-normal (Log-MPPI) or either of them Ornstein-Uhlenbeck correlated in
+// time, and the DDP system's dynamic window of nominal commands with Gaussian noise and optional
+// two-segment (turn, then straighten) samples. A distribution fills the control rows of a batch;
+// the planner rolls them out. Same seed, same samples; nothing allocates after allocate().
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/fidelity_schedule.hpp"
+#include "model/motion_model.hpp"
+#include "msgs/messages.hpp"
+#include "planning/ddp_system_config.hpp"
+#include "planning/sampling.hpp"
+
+namespace ddpnav {
+
+/// What one cycle samples around, and the box every sampled control stays in.
+struct SamplingRequest {
+  const FidelitySchedule* schedule = nullptr;
+  double v_min = 0.0, v_max = 0.0;  // m/s
+  double w_max = 0.0;               // rad/s, symmetric
+  // Around a mean sequence (perturbations): schedule->steps() values each.
+  const float* mean_v = nullptr;
+  const float* mean_w = nullptr;
+  // Around the measured state (the dynamic window).
+  double v = 0.0, w = 0.0;
+  VelocityCommand previous;               // the last command sent
+  double max_lateral_acceleration = 0.0;  // m/s^2: |w| <= a / |v| when > 0 (0 = off)
+};
+
+class SamplingDistribution {
+ public:
+  virtual ~SamplingDistribution() = default;
+  /// Sizes scratch storage for up to `capacity` samples of `steps` steps (never per cycle).
+  virtual void allocate(int capacity, int steps) = 0;
+  /// Fills the control rows [0, n) of batch (v_cmd and w_cmd, every step) from `rng`.
+  virtual void sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) = 0;
+};
+
+/// Log-normal factor parameters of the NLN noise (log-MPPI_ros `Normal2LogN(0, mean(std))`, with the
+/// corrected log-normal variance): the factor is exp(mu + sigma z), z ~ N(0, 1).
+struct LogNormalFactor {
+  double mu = 0.0;
+  double sigma = 0.0;
+  /// From the mean of the normal stds v: mu = exp(v / 2), sigma = sqrt(exp(v) (exp(v) - 1)), i.e.
+  /// the mean and standard deviation of a log-normal whose underlying normal has variance v.
+  static LogNormalFactor from_normal_std(double linear_std, double angular_std);
+  /// Standard deviation of the product std * N(0,1) * factor: std * exp(mu + sigma^2).
+  double effective_std(double normal_std) const;
+};
+
+/// Unit-scale noise of one step for a column of samples; the distribution scales it.
+class StepNoise {
+ public:
+  virtual ~StepNoise() = default;
+  virtual void allocate(int /*capacity*/) {}
+  /// Fills v[0..n) and w[0..n) with the noise of step t (t = 0 starts a new batch).
+  virtual void draw(NormalSampler& rng, const FidelitySchedule& schedule, int t, float* v, float* w, int n) = 0;
+};
+
+/// White standard normal noise (Williams et al. 2016).
+class GaussianNoise final : public StepNoise {
+ public:
+  void draw(NormalSampler& rng, const FidelitySchedule& schedule, int t, float* v, float* w, int n) override;
+};
+
+/// Normal x log-normal noise (Mohamed et al. 2022): z exp(mu + sigma z'), heavier tailed.
+class NormalLogNormalNoise final : public StepNoise {
+ public:
+  explicit NormalLogNormalNoise(LogNormalFactor factor) : factor_(factor) {}
+  void allocate(int capacity) override { scratch_.setZero(capacity); }
+  void draw(NormalSampler& rng, const FidelitySchedule& schedule, int t, float* v, float* w, int n) override;
+
+ private:
+  LogNormalFactor factor_;
+  Eigen::ArrayXf scratch_;
+};
+
+/// Another noise made Ornstein-Uhlenbeck correlated in time: e_t = a e_{t-1} + sqrt(1 - a^2) z_t
+/// with a = exp(-dt_t / tau), which keeps the per-step spread and gives the same correlation per
+/// second under any schedule.
+class OuCorrelatedNoise final : public StepNoise {
+ public:
+  OuCorrelatedNoise(std::unique_ptr<StepNoise> inner, double correlation_time);
+  void allocate(int capacity) override;
+  void draw(NormalSampler& rng, const FidelitySchedule& schedule, int t, float* v, float* w, int n) override;
+
+ private:
+  std::unique_ptr<StepNoise> inner_;
+  double tau_;
+  Eigen::ArrayXf state_v_, state_w_;
+};
+
+/// MPPI: control = mean + std x noise per step, clamped into the box; sample 0 is the mean itself
+/// and, with include_stop, the last sample is a full stop (braking is always on the menu).
+class MeanPerturbation final : public SamplingDistribution {
+ public:
+  MeanPerturbation(std::unique_ptr<StepNoise> noise, double linear_std, double angular_std, bool include_stop);
+  void allocate(int capacity, int steps) override;
+  void sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) override;
+
+ private:
+  std::unique_ptr<StepNoise> noise_;
+  double linear_std_, angular_std_;
+  bool include_stop_;
+};
+
+/// The DDP system: per sample a nominal (v, w) uniform over the dynamic window around the measured
+/// velocity (window half-widths from DdpSamplingParameters), |w| bounded by the lateral
+/// acceleration, plus per-step Gaussian noise. With warm_start, sample 0 repeats the previous command
+/// and sample 1 drives straight at the window's top speed (both noise-free). Two-segment samples
+/// (switch_fraction of them) turn at a second rate, often straight, from a switch time on: "turn,
+/// then go straight through the gap", which one arc cannot express. Keeps each sample's nominal
+/// command and its time-weighted mean over the first command_horizon seconds.
+class DynamicWindowSampling final : public SamplingDistribution {
+ public:
+  DynamicWindowSampling(const DdpSamplingParameters& params, double command_horizon);
+  void allocate(int capacity, int steps) override;
+  void sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) override;
+
+  const std::vector<double>& nominal_v() const { return nominal_v_; }
+  const std::vector<double>& nominal_w() const { return nominal_w_; }
+  /// Per sample: the time-weighted mean command over the command window (step 0 always counts).
+  const std::vector<double>& command_v() const { return command_v_; }
+  const std::vector<double>& command_w() const { return command_w_; }
+
+ private:
+  struct Nominal {
+    double v, w, w_bound, w_second, t_switch;
+    bool noisy;
+  };
+  Nominal draw_nominal(const SamplingRequest& r, NormalSampler& rng, int s, double horizon) const;
+  void fill_sample(const SamplingRequest& r, const Nominal& nominal, int s, MotionBatch& batch);
+
+  DdpSamplingParameters params_;
+  double command_horizon_;
+  int steps_ = 0;
+  // Window of this cycle (set by sample()).
+  double v_lo_ = 0.0, v_hi_ = 0.0, w_lo_ = 0.0, w_hi_ = 0.0;
+  std::vector<float> noise_;
+  std::vector<double> nominal_v_, nominal_w_, command_v_, command_w_;
+};
+
+}  // namespace ddpnav

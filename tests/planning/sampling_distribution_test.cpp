@@ -1,0 +1,200 @@
+#include "planning/sampling_distribution.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+namespace ddpnav {
+namespace {
+
+constexpr int kN = 4000;
+
+struct Moments {
+  double mean = 0.0, std = 0.0;
+};
+Moments moments(const float* x, int n) {
+  Moments m;
+  for (int i = 0; i < n; ++i) m.mean += x[i];
+  m.mean /= n;
+  for (int i = 0; i < n; ++i) m.std += (x[i] - m.mean) * (x[i] - m.mean);
+  m.std = std::sqrt(m.std / n);
+  return m;
+}
+
+TEST(StepNoise, GaussianIsStandardNormal) {
+  GaussianNoise noise;
+  NormalSampler rng(3);
+  const auto schedule = FidelitySchedule::uniform(0.1, 5, 8);
+  std::vector<float> v(kN), w(kN);
+  noise.draw(rng, schedule, 0, v.data(), w.data(), kN);
+  for (const auto& x : {v, w}) {
+    const Moments m = moments(x.data(), kN);
+    EXPECT_NEAR(m.mean, 0.0, 0.06);
+    EXPECT_NEAR(m.std, 1.0, 0.05);
+  }
+}
+
+TEST(StepNoise, NormalLogNormalIsCentredAndWider) {
+  const LogNormalFactor f = LogNormalFactor::from_normal_std(0.2, 0.5);
+  NormalLogNormalNoise noise(f);
+  noise.allocate(kN);
+  NormalSampler rng(3);
+  const auto schedule = FidelitySchedule::uniform(0.1, 5, 8);
+  std::vector<float> v(kN), w(kN);
+  noise.draw(rng, schedule, 0, v.data(), w.data(), kN);
+  const Moments m = moments(v.data(), kN);
+  EXPECT_NEAR(m.mean, 0.0, 0.1);
+  // The factor's mean exp(v/2) > 1: wider than the normal factor alone.
+  EXPECT_GT(m.std, 1.05);
+  for (float x : v) EXPECT_TRUE(std::isfinite(x));
+}
+
+TEST(StepNoise, OuCorrelationFollowsTheStepIntervals) {
+  // Steps of 0.1 s and tau 0.5 s: consecutive steps correlate by exp(-0.2); the spread stays 1.
+  OuCorrelatedNoise noise(std::make_unique<GaussianNoise>(), 0.5);
+  noise.allocate(kN);
+  NormalSampler rng(5);
+  const auto schedule = FidelitySchedule::uniform(0.1, 3, 8);
+  std::vector<float> v0(kN), w0(kN), v1(kN), w1(kN);
+  noise.draw(rng, schedule, 0, v0.data(), w0.data(), kN);
+  noise.draw(rng, schedule, 1, v1.data(), w1.data(), kN);
+  double c = 0.0;
+  for (int i = 0; i < kN; ++i) c += v0[static_cast<std::size_t>(i)] * v1[static_cast<std::size_t>(i)];
+  EXPECT_NEAR(c / kN, std::exp(-0.1 / 0.5), 0.05);
+  EXPECT_NEAR(moments(v1.data(), kN).std, 1.0, 0.05);
+  // Step 0 starts a new batch: no memory of the last one.
+  std::vector<float> v2(kN), w2(kN);
+  noise.draw(rng, schedule, 0, v2.data(), w2.data(), kN);
+  double c2 = 0.0;
+  for (int i = 0; i < kN; ++i) c2 += v1[static_cast<std::size_t>(i)] * v2[static_cast<std::size_t>(i)];
+  EXPECT_NEAR(c2 / kN, 0.0, 0.06);
+}
+
+TEST(MeanPerturbation, KeepsTheMeanAndAStopInsideTheBox) {
+  const auto schedule = FidelitySchedule::uniform(0.1, 6, 8);
+  MeanPerturbation dist(std::make_unique<GaussianNoise>(), 0.5, 1.0, true);
+  dist.allocate(64, 6);
+  MotionBatch b;
+  b.v_cmd.setZero(64, 6);
+  b.w_cmd.setZero(64, 6);
+  std::vector<float> mean_v(6, 0.8f), mean_w(6, -0.3f);
+  SamplingRequest r;
+  r.schedule = &schedule;
+  r.v_min = 0.0;
+  r.v_max = 1.0;
+  r.w_max = 0.5;
+  r.mean_v = mean_v.data();
+  r.mean_w = mean_w.data();
+  NormalSampler rng(1);
+  dist.sample(r, rng, b, 64);
+  for (int t = 0; t < 6; ++t) {
+    EXPECT_EQ(b.v_cmd(0, t), 0.8f);
+    EXPECT_EQ(b.w_cmd(0, t), -0.3f);
+    EXPECT_EQ(b.v_cmd(63, t), 0.0f);
+    EXPECT_EQ(b.w_cmd(63, t), 0.0f);
+  }
+  EXPECT_GE(b.v_cmd.minCoeff(), 0.0f);
+  EXPECT_LE(b.v_cmd.maxCoeff(), 1.0f);
+  EXPECT_LE(b.w_cmd.abs().maxCoeff(), 0.5f);
+  EXPECT_GT(b.v_cmd.maxCoeff(), 0.95f);  // the noise reaches the box
+}
+
+struct WindowFixture {
+  FidelitySchedule schedule = FidelitySchedule::decremental(2.0, 20, 1.7, 16);
+  DdpSamplingParameters p;
+  MotionBatch b;
+  SamplingRequest r;
+  WindowFixture() {
+    b.v_cmd.setZero(200, 20);
+    b.w_cmd.setZero(200, 20);
+    r.schedule = &schedule;
+    r.v_min = 0.0;
+    r.v_max = 1.5;
+    r.w_max = 2.0;
+    r.v = 1.0;
+    r.w = 0.2;
+    r.previous = {0.9, 0.1};
+    r.max_lateral_acceleration = 3.0;
+  }
+};
+
+TEST(DynamicWindowSampling, StaysInTheWindowAndTheLateralBound) {
+  WindowFixture f;
+  f.p.window_linear = 0.4;
+  f.p.window_angular = 0.5;
+  DynamicWindowSampling dist(f.p, 2.0);
+  dist.allocate(200, 20);
+  NormalSampler rng(2);
+  dist.sample(f.r, rng, f.b, 200);
+  // Warm start: the previous command, then straight at the window's top speed.
+  EXPECT_DOUBLE_EQ(dist.nominal_v()[0], 0.9);
+  EXPECT_DOUBLE_EQ(dist.nominal_w()[0], 0.1);
+  EXPECT_DOUBLE_EQ(dist.nominal_v()[1], 1.4);
+  EXPECT_DOUBLE_EQ(dist.nominal_w()[1], 0.0);
+  for (int s = 0; s < 200; ++s) {
+    const double v = dist.nominal_v()[static_cast<std::size_t>(s)], w = dist.nominal_w()[static_cast<std::size_t>(s)];
+    EXPECT_GE(v, 0.6 - 1e-12);
+    EXPECT_LE(v, 1.4 + 1e-12);
+    EXPECT_GE(w, -0.3 - 1e-12);
+    EXPECT_LE(w, 0.7 + 1e-12);
+    for (int t = 0; t < 20; ++t) {
+      EXPECT_GE(f.b.v_cmd(s, t), 0.0f);
+      EXPECT_LE(f.b.v_cmd(s, t), 1.5f);
+      EXPECT_LE(std::abs(f.b.w_cmd(s, t)), 3.0 / std::max(v, 1e-3) + 1e-6);
+    }
+  }
+}
+
+TEST(DynamicWindowSampling, CommandIsTheTimeWeightedMeanOverTheCommandWindow) {
+  WindowFixture f;
+  DynamicWindowSampling dist(f.p, 0.0);  // 0: the first step alone
+  dist.allocate(200, 20);
+  NormalSampler rng(2);
+  dist.sample(f.r, rng, f.b, 50);
+  for (int s = 0; s < 50; ++s) EXPECT_NEAR(dist.command_v()[static_cast<std::size_t>(s)], f.b.v_cmd(s, 0), 1e-6);
+  DynamicWindowSampling whole(f.p, 10.0);
+  whole.allocate(200, 20);
+  NormalSampler rng2(2);
+  whole.sample(f.r, rng2, f.b, 50);
+  double sum = 0.0;
+  for (int t = 0; t < 20; ++t) sum += f.b.v_cmd(7, t) * f.schedule.step(t).interval;
+  EXPECT_NEAR(whole.command_v()[7], sum / f.schedule.horizon(), 1e-5);
+}
+
+TEST(DynamicWindowSampling, TwoSegmentSamplesStraightenAfterTheSwitch) {
+  WindowFixture f;
+  f.p.switch_fraction = 1.0;
+  f.p.straighten_fraction = 1.0;
+  f.p.switch_time_min = 0.5;
+  f.p.switch_time_max = 0.5;
+  f.p.angular_stddev = 0.0;
+  f.p.warm_start = false;
+  DynamicWindowSampling dist(f.p, 2.0);
+  dist.allocate(200, 20);
+  NormalSampler rng(4);
+  dist.sample(f.r, rng, f.b, 100);
+  for (int s = 0; s < 100; ++s)
+    for (int t = 0; t < 20; ++t) {
+      const double expected = f.schedule.step(t).start_time >= 0.5 ? 0.0 : dist.nominal_w()[static_cast<std::size_t>(s)];
+      EXPECT_NEAR(f.b.w_cmd(s, t), expected, 1e-6);
+    }
+}
+
+TEST(DynamicWindowSampling, SameSeedSameSamples) {
+  WindowFixture f;
+  f.p.switch_fraction = 0.5;
+  DynamicWindowSampling a(f.p, 2.0), b(f.p, 2.0);
+  a.allocate(200, 20);
+  b.allocate(200, 20);
+  NormalSampler ra(9), rb(9);
+  MotionBatch other = f.b;
+  a.sample(f.r, ra, f.b, 200);
+  b.sample(f.r, rb, other, 200);
+  EXPECT_TRUE((f.b.v_cmd == other.v_cmd).all());
+  EXPECT_TRUE((f.b.w_cmd == other.w_cmd).all());
+}
+
+}  // namespace
+}  // namespace ddpnav
