@@ -31,20 +31,30 @@ struct RunOptions {
 
 struct BenchCliOptions {
   std::vector<std::string> worlds;    // directory, barn:0-299, gen:1-500, or single specs
-  std::vector<std::string> planners;
-  std::vector<double> speeds;
+  std::vector<std::string> planners;  // as given: items may hold comma-separated lists
+  std::vector<std::string> speeds;    // as given; parsed by parse_speed_list
   int trials = 1;
   int jobs = 1;
   std::string out_path;
   std::string shard = "1/1";          // K/N
   std::uint64_t seed = 1;
   bool quiet = false;
+  bool verbose = false;               // list every configuration difference when a resume is refused
   bool skip_missing_worlds = false;   // barn:N absent from the barn dir: leave out (listed) instead of failing
   std::string render_dir;             // when set, a picture per episode goes here
   bool render_failures_only = false;  // ... or only for collisions and timeouts
   bool dry_run = false;               // plan and check only
 };
 void add_bench_options(CLI::App& command, BenchCliOptions& options);
+
+/// A --seed value: decimal digits only, within 0 .. 2^64 - 1 (CLI11 alone would wrap "-1" to 2^64 - 1,
+/// saturate larger values and read "" as 0).
+CLI::Validator seed_validator();
+/// The items of a list option given as "a,b" and/or as separate arguments. An empty item ("a,,b",
+/// a trailing comma) is an error naming the option: silently dropping it would run another sweep.
+std::vector<std::string> split_list_option(const std::vector<std::string>& values, const std::string& option);
+/// --speeds items as numbers; a non-number is an error naming the option.
+std::vector<double> parse_speed_list(const std::vector<std::string>& values);
 
 struct ReportCliOptions {
   std::vector<std::string> files;

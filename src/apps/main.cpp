@@ -50,8 +50,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--planner", run_options.job.planner, "dwa, dwa-ddp, mppi, mppi-ddp, log-mppi, log-mppi-ddp, ddp")
       ->required();
   run_cmd->add_option("--max-speed", run_options.job.max_speed, "maximum linear velocity (m/s)")->default_val(1.0);
-  run_cmd->add_option("--seed", run_options.job.seed, "seed for noise and sampling")->default_val(1);
-  run_cmd->add_option("--trial", run_options.job.trial, "trial index (enters the episode seed)")->default_val(0);
+  run_cmd->add_option("--seed", run_options.job.seed, "seed for noise and sampling")->default_val(1)->check(seed_validator());
+  run_cmd->add_option("--trial", run_options.job.trial, "trial index (enters the episode seed)")
+      ->default_val(0)
+      ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--render", run_options.render_path, "draw the episode (.png or .svg)");
   run_cmd->add_option("--render-cycles", run_options.render_cycles, "control cycles whose rollouts to draw")
       ->delimiter(',');
@@ -76,9 +78,16 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kUsageError;
+    // One line, as for every other user error (CLI11's own message adds a "Run with --help" line).
+    std::cerr << "ddpnav: " << one_line(e.what(), 500) << " (see --help)\n";
+    return kUsageError;
   }
   if (global.barn_dir.empty()) {
     if (const char* env = std::getenv("DDPNAV_BARN_DIR")) global.barn_dir = env;
@@ -92,19 +101,19 @@ int main(int argc, char** argv) {
     if (*merge_cmd) return command_merge(merge_options);
     if (*report_cmd) return command_report(global, report_options);
   } catch (const WorldError& e) {
-    std::cerr << "ddpnav: world error: " << e.what() << '\n';
+    std::cerr << "ddpnav: world error: " << one_line(e.what(), 500) << '\n';
     return kUsageError;
   } catch (const ConfigError& e) {
-    std::cerr << "ddpnav: configuration error: " << e.what() << '\n';
+    std::cerr << "ddpnav: configuration error: " << one_line(e.what(), 500) << '\n';
     return kUsageError;
   } catch (const ScanError& e) {
-    std::cerr << "ddpnav: scan error: " << e.what() << '\n';
+    std::cerr << "ddpnav: scan error: " << one_line(e.what(), 500) << '\n';
     return kUsageError;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "ddpnav: " << e.what() << '\n';
+    std::cerr << "ddpnav: " << one_line(e.what(), 500) << '\n';
     return kUsageError;
   } catch (const std::exception& e) {
-    std::cerr << "ddpnav: error: " << e.what() << '\n';
+    std::cerr << "ddpnav: error: " << one_line(e.what(), 500) << '\n';
     return 1;
   }
   return kUsageError;

@@ -1,5 +1,6 @@
 #include <nlohmann/json.hpp>
 
+#include <fstream>
 #include <iostream>
 
 #include "apps/commands.hpp"
@@ -11,10 +12,14 @@ namespace ddpnav {
 ConfigStore make_config_store(const GlobalOptions& global) {
   ConfigStore store(global.config_dir);
   for (const auto& o : global.overrides) store.add_override(o);
+  validate_configuration(store);
   return store;
 }
 
 int command_world(const GlobalOptions& global, const WorldOptions& options) {
+  // The world command reads no parameters, but a malformed --set must still fail, not be ignored.
+  make_config_store(global);
+  if (!options.render_path.empty()) check_render_path(options.render_path);
   const World world = load_world(options.world, global.barn_dir);
   nlohmann::json out = {
       {"name", world.name},
@@ -41,6 +46,12 @@ int command_world(const GlobalOptions& global, const WorldOptions& options) {
 
 int command_run(const GlobalOptions& global, const RunOptions& options) {
   const ConfigStore store = make_config_store(global);
+  // Output paths are checked before the episode runs, not after it.
+  if (!options.render_path.empty()) check_render_path(options.render_path);
+  if (!options.trace_path.empty()) {
+    std::ofstream probe(options.trace_path, std::ios::app);
+    if (!probe) throw std::invalid_argument("--trace " + options.trace_path + ": cannot open the file for writing");
+  }
   EpisodeArtifacts artifacts;
   artifacts.render_path = options.render_path;
   artifacts.render_rollout_cycles = options.render_cycles;

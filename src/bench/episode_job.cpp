@@ -49,19 +49,44 @@ std::string EpisodeJob::key() const {
 std::uint64_t episode_seed(const EpisodeJob& job) {
   // The world and trial enter the seed so that trials differ and worlds do not share noise, while a
   // job's result depends on its key alone (never on --jobs, sharding or order).
-  return splitmix64(job.seed ^ splitmix64(fnv1a(job.world) + 0x632be59bd9b4e019ull * static_cast<std::uint64_t>(job.trial + 1)));
+  return splitmix64(job.seed ^ splitmix64(fnv1a(job.world) + 0x632be59bd9b4e019ull * (static_cast<std::uint64_t>(job.trial) + 1)));
+}
+
+void check_max_speed(double max_speed, const ConfigStore& config) {
+  const RobotSpec robot = RobotSpec::from_config(config.get("robot"));
+  if (!std::isfinite(max_speed) || max_speed <= 0.0 || max_speed > robot.limits.max_linear_velocity) {
+    std::ostringstream s;
+    s << "max speed " << max_speed << " m/s outside the allowed range (0, " << robot.limits.max_linear_velocity
+      << "] (robot.yaml limits.max_linear_velocity)";
+    throw std::invalid_argument(s.str());
+  }
+}
+
+void validate_configuration(const ConfigStore& config) {
+  const ConfigNode robot_yaml = config.get("robot");
+  const RobotSpec robot = RobotSpec::from_config(robot_yaml);
+  PlannerOptions options;
+  options.max_speed = robot.limits.max_linear_velocity;
+  options.robot = robot;
+  // Every planner's file, whichever will run: `--planners dwa --set ddp.x=nan` is an error too.
+  // The factories reject their own unknown keys.
+  for (const auto& name : planner_names()) make_planner(name, config, options);
+  const ConfigNode navigation_yaml = config.get("navigation");
+  // The navigator reads its perception sections from navigation.yaml, so build one.
+  const Navigator navigator(make_planner(planner_names().front(), config, options), robot,
+                            NavigatorConfig::from_config(navigation_yaml), navigation_yaml, options.max_speed);
+  SimulationConfig::from_config(config);
+  robot_yaml.reject_unused_keys();
+  navigation_yaml.reject_unused_keys();
+  config.get("plant").reject_unused_keys();
+  config.get("lidar").reject_unused_keys();
 }
 
 nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config, const std::string& barn_dir,
                                EpisodeArtifacts* artifacts) {
   World world = load_world(job.world, barn_dir);
   const RobotSpec robot = RobotSpec::from_config(config.get("robot"));
-  if (!std::isfinite(job.max_speed) || job.max_speed <= 0.0 || job.max_speed > robot.limits.max_linear_velocity) {
-    std::ostringstream s;
-    s << "max speed " << job.max_speed << " m/s outside the allowed range (0, " << robot.limits.max_linear_velocity
-      << "] (robot.yaml limits.max_linear_velocity)";
-    throw std::invalid_argument(s.str());
-  }
+  check_max_speed(job.max_speed, config);
   const std::uint64_t seed = episode_seed(job);
 
   PlannerOptions options;
@@ -76,7 +101,7 @@ nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config,
   std::ofstream trace;
   if (artifacts && !artifacts->trace_path.empty()) {
     trace.open(artifacts->trace_path);
-    if (!trace) throw std::runtime_error(artifacts->trace_path + ": cannot open trace file for writing");
+    if (!trace) throw std::invalid_argument(artifacts->trace_path + ": cannot open trace file for writing");
   }
   RenderOptions render_options;
   const bool want_rollouts = artifacts && !artifacts->render_path.empty() && !artifacts->render_rollout_cycles.empty();

@@ -39,6 +39,14 @@ struct EpisodeArtifacts {
 /// (seed, trial) so that trials differ while a job's result depends only on its key.
 std::uint64_t episode_seed(const EpisodeJob& job);
 
+/// Reads every configuration file of the store the way an episode does (robot, navigation with its
+/// perception sections, plant and lidar, and every planner's file, not only those that will run),
+/// so a bad value or an unknown key fails before any work starts. Throws ConfigError.
+void validate_configuration(const ConfigStore& config);
+
+/// Throws std::invalid_argument unless 0 < max_speed <= robot.yaml's limits.max_linear_velocity.
+void check_max_speed(double max_speed, const ConfigStore& config);
+
 /// Runs a job. Throws WorldError/ConfigError/std::invalid_argument for bad input (the CLI maps these to
 /// exit status 2). The JSON has: world, planner, max_speed, seed, trial, status, time, optimal_time,
 /// score, cycles, plan_ms_median, plan_ms_max, distance.

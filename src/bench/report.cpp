@@ -1,5 +1,7 @@
 #include "bench/report.hpp"
 
+#include "config/config.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -19,6 +21,7 @@
 #include "bench/sweep.hpp"
 #include "bench/sweep_file.hpp"
 #include "bench/world_list.hpp"
+#include "config/config.hpp"
 
 namespace ddpnav {
 namespace {
@@ -38,6 +41,7 @@ struct Episode {
   std::optional<double> wall_s, cycles, plan_ms_median;
 };
 
+constexpr double kMaxReportSpeed = 1000.0;  // m/s; keeps speed_key's llround in range
 long long speed_key(double v) { return std::llround(v * 100.0); }
 
 struct Stats {
@@ -177,6 +181,9 @@ Episode parse_episode(const nlohmann::json& e, const std::string& where) {
     throw SweepFileError(at + ": planner must be text, max_speed a number, status text");
   ep.planner = planner.get<std::string>();
   ep.speed = speed.get<double>();
+  // Files come from other machines: a speed beyond any robot's would overflow the cm/s key.
+  if (!(ep.speed > 0.0 && ep.speed <= kMaxReportSpeed))
+    throw SweepFileError(at + ": max_speed " + one_line(speed.dump(), 40) + " outside (0, 1000] m/s");
   ep.speed_key = speed_key(ep.speed);
   ep.status = status.get<std::string>();
   ep.world = e.contains("world") && e["world"].is_string() ? e["world"].get<std::string>() : "?";

@@ -328,13 +328,20 @@ SweepSummary run_sweep(const SweepOptions& options, const EpisodeFn& episode, co
   if (!existing.header.is_null()) {
     const std::string old_hash = existing.header["config_hash"].is_string() ? existing.header["config_hash"].get<std::string>() : "?";
     if (old_hash != hash) {
+      const auto diffs = configuration_differences(existing.header.value("config", nlohmann::json::object()), configuration);
       std::string msg = options.out_path + " was written with configuration " + old_hash + " (version " +
                         existing.header.value("version", std::string("?")) + "), this run's is " + hash + " (version " +
-                        options.program_version + "); refusing to mix them in one file. Use another --out, or the "
-                        "same --config-dir and --set options. Differences:";
-      const auto diffs = configuration_differences(existing.header.value("config", nlohmann::json::object()), configuration);
-      for (const auto& d : diffs) msg += "\n  " + d;
-      if (diffs.empty()) msg += "\n  (only the program version)";
+                        options.program_version + "); refusing to mix them in one file (use another --out, or the "
+                        "same --config-dir and --set options): ";
+      if (diffs.empty()) msg += "only the program version differs";
+      // One line: the first few differences; --verbose lists them all.
+      constexpr std::size_t kShown = 3;
+      for (std::size_t i = 0; i < diffs.size() && i < kShown; ++i) msg += (i ? "; " : "") + one_line(diffs[i], 120);
+      if (diffs.size() > kShown)
+        msg += "; and " + std::to_string(diffs.size() - kShown) + " more difference(s)" +
+               (options.verbose ? " (listed above)" : " (--verbose lists them all)");
+      if (options.verbose)
+        for (const auto& d : diffs) err << "bench: configuration difference: " << one_line(d, 500) << '\n';
       throw SweepFileError(msg);
     }
     // Same configuration but another product (e.g. a wrong --shard in a job array): the episodes are

@@ -65,6 +65,9 @@ struct SweepOptions {
   std::ostream* progress_stream = nullptr;  // nullptr: std::cerr (and isatty(stderr) decides the mode)
   bool progress_stream_is_terminal = false; // for a given stream in `automatic` mode
   double progress_interval_s = 10.0;        // between plain lines
+  /// Resuming a file of another configuration fails with one line naming the first differences;
+  /// verbose also lists every difference on the progress stream first.
+  bool verbose = false;
 
   /// When set and true, no new episode starts; those running finish and are written.
   const std::atomic<bool>* stop = nullptr;

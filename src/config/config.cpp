@@ -1,11 +1,23 @@
 #include "config/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <fstream>
 #include <sstream>
 
 namespace ddpnav {
+
+std::string one_line(const std::string& text, std::size_t max_chars) {
+  std::string out;
+  for (char c : text) {
+    if (out.size() >= max_chars) return out + "...";
+    out += (c == '\n' || c == '\r' || c == '\t') ? ' ' : c;
+  }
+  return out;
+}
+
 namespace {
 
 std::string range_text(double min, double max) {
@@ -17,12 +29,59 @@ std::string range_text(double min, double max) {
 void collect_scalar_paths(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) {
   if (node.IsMap()) {
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = kv.first.Scalar();
       collect_scalar_paths(kv.second, prefix.empty() ? key : prefix + "." + key, out);
     }
   } else {
     out.push_back(prefix);
   }
+}
+
+// yaml-cpp accepts complex keys ({[a]: 1}) and keeps the first of two equal keys, silently dropping
+// the second; both are user errors here, since a config key is a name and must say one thing.
+void check_keys(const YAML::Node& node, const std::string& origin, const std::string& prefix) {
+  if (node.IsSequence()) {
+    for (const auto& item : node) check_keys(item, origin, prefix);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar())
+      throw ConfigError(origin + ": a key" + (prefix.empty() ? "" : " under '" + prefix + "'") +
+                        " is not a plain name (complex YAML keys are not allowed)");
+    const std::string key = kv.first.Scalar();
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    if (!seen.insert(key).second) throw ConfigError(origin + ": key '" + path + "' appears twice");
+    check_keys(kv.second, origin, path);
+  }
+}
+
+YAML::Node parse_root(const std::string& yaml, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ": invalid YAML: " + one_line(e.what()));
+  }
+  if (!root.IsMap()) throw ConfigError(origin + ": expected a mapping of keys at the top level");
+  check_keys(root, origin, "");
+  return root;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
 }
 
 }  // namespace
@@ -31,24 +90,18 @@ ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
 ConfigNode ConfigNode::load_file(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw ConfigError(path + ": configuration file not found");
-  try {
-    YAML::Node root = YAML::LoadFile(path);
-    if (!root.IsMap()) throw ConfigError(path + ": expected a mapping of keys at the top level");
-    return ConfigNode(root, path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ": invalid YAML: " + e.what());
-  }
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw ConfigError(path + ": configuration file not found");
+  if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError(path + ": not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw ConfigError(path + ": cannot read the configuration file");
+  return ConfigNode(parse_root(text.str(), path), path);
 }
 
 ConfigNode ConfigNode::load_string(const std::string& yaml, const std::string& origin) {
-  try {
-    YAML::Node root = YAML::Load(yaml);
-    if (!root.IsMap()) throw ConfigError(origin + ": expected a mapping of keys at the top level");
-    return ConfigNode(root, origin);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(origin + ": invalid YAML: " + e.what());
-  }
+  return ConfigNode(parse_root(yaml, origin), origin);
 }
 
 void ConfigNode::fail(const std::string& key, const std::string& problem) const {
@@ -144,13 +197,19 @@ std::vector<double> ConfigNode::get_double_list(const std::string& key, double m
   return out;
 }
 
+// An optional key that is absent is still a known key: reject_unused_keys can suggest it for a typo.
 double ConfigNode::get_double_or(const std::string& key, double fallback, double min, double max) const {
+  read_keys_->insert(qualified(key));
   return has(key) ? get_double(key, min, max) : fallback;
 }
 int ConfigNode::get_int_or(const std::string& key, int fallback, int min, int max) const {
+  read_keys_->insert(qualified(key));
   return has(key) ? get_int(key, min, max) : fallback;
 }
-bool ConfigNode::get_bool_or(const std::string& key, bool fallback) const { return has(key) ? get_bool(key) : fallback; }
+bool ConfigNode::get_bool_or(const std::string& key, bool fallback) const {
+  read_keys_->insert(qualified(key));
+  return has(key) ? get_bool(key) : fallback;
+}
 
 void ConfigNode::override_value(const std::string& dotted_key, const std::string& text) {
   YAML::Node current;
@@ -163,7 +222,15 @@ void ConfigNode::override_value(const std::string& dotted_key, const std::string
       throw ConfigError(file_ + ": cannot override '" + dotted_key + "': no key '" + part + "' in this file");
     if (dot == std::string::npos) {
       if (current[part].IsMap()) throw ConfigError(file_ + ": cannot override '" + dotted_key + "': it is a section");
-      current[part] = YAML::Load(text);
+      YAML::Node value;
+      try {
+        value = YAML::Load(text);
+      } catch (const YAML::Exception& e) {
+        throw ConfigError(file_ + ": cannot override '" + dotted_key + "': value '" + one_line(text) +
+                          "' is not valid YAML (" + one_line(e.msg) + ")");
+      }
+      check_keys(value, file_ + " (override of '" + dotted_key + "')", dotted_key);
+      current[part] = value;
       return;
     }
     current.reset(current[part]);  // reset(), not operator=, which would overwrite the parent's value
@@ -177,6 +244,28 @@ std::vector<std::string> ConfigNode::unused_keys() const {
   for (const auto& k : all)
     if (!read_keys_->count(k)) unused.push_back(k);
   return unused;
+}
+
+void ConfigNode::reject_unused_keys(const std::vector<std::string>& ignored_prefixes) const {
+  std::vector<std::string> unknown;
+  for (const auto& key : unused_keys()) {
+    bool ignored = false;
+    for (const auto& p : ignored_prefixes) ignored = ignored || key.rfind(p, 0) == 0;
+    if (!ignored) unknown.push_back(key);
+  }
+  if (unknown.empty()) return;
+  // The nearest key that was read is the likely intended one (a typo or a misplaced section).
+  const std::string& key = unknown.front();
+  std::string best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (const auto& known : *read_keys_) {
+    const std::size_t d = edit_distance(key, known);
+    if (d < best_distance) best_distance = d, best = known;
+  }
+  std::string msg = file_ + ": unknown key '" + one_line(key) + "'";
+  if (!best.empty() && best_distance <= std::max<std::size_t>(3, key.size() / 3)) msg += " (did you mean '" + best + "'?)";
+  if (unknown.size() > 1) msg += " and " + std::to_string(unknown.size() - 1) + " more unknown key(s)";
+  throw ConfigError(msg);
 }
 
 std::string ConfigNode::dump() const {

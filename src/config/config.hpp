@@ -19,6 +19,10 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// `text` on one line (newlines and tabs become spaces), cut to `max_chars` with "..." when longer:
+/// error messages quote user input, which may be a 10 MB line.
+std::string one_line(const std::string& text, std::size_t max_chars = 80);
+
 /// A view on one mapping inside a YAML file. Reads are range-checked; keys that are read are
 /// remembered so that `unused_keys()` can report typos in the file.
 class ConfigNode {
@@ -52,6 +56,9 @@ class ConfigNode {
 
   /// Dotted paths of scalar keys present in the file but never read.
   std::vector<std::string> unused_keys() const;
+  /// Throws ConfigError naming the file and the first unused key (keys starting with one of
+  /// `ignored_prefixes` excepted), with the nearest key that was read as a suggestion.
+  void reject_unused_keys(const std::vector<std::string>& ignored_prefixes = {}) const;
 
   const std::string& file() const { return file_; }
   std::string qualified(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }

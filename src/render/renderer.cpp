@@ -10,6 +10,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -376,7 +377,7 @@ FullLayout make_layout(const World& world, const EpisodeResult* result, const Re
   full.axis_left = o.draw_grid ? 44.0 : kPad;
   const double axis_bottom = o.draw_grid ? 26.0 : kPad;
   if (L.map_width > kMaxCanvasPixels || L.map_height > kMaxCanvasPixels)
-    throw std::invalid_argument(format("render: the picture would be %.0f x %.0f px (%.1f x %.1f m at "
+    throw std::invalid_argument(format("render: the picture would be %.3g x %.3g px (%.3g x %.3g m at "
                                        "pixels_per_metre = %g); the limit is %.0f px, lower pixels_per_metre",
                                        L.map_width, L.map_height, L.rotated ? ext_y : ext_x,
                                        L.rotated ? ext_x : ext_y, s, kMaxCanvasPixels));
@@ -971,6 +972,18 @@ void render(const World& world, const EpisodeResult* result, const RenderOptions
 }
 
 }  // namespace
+
+void check_render_path(const std::string& path) {
+  format_for(path);
+  // Opening for append creates nothing that was there and changes nothing; a file it created is
+  // removed again, so the check leaves no trace.
+  const bool existed = std::filesystem::exists(path);
+  {
+    std::ofstream probe(path, std::ios::app | std::ios::binary);
+    if (!probe) throw std::invalid_argument("render: cannot write '" + path + "' (missing directory or no permission)");
+  }
+  if (!existed) std::filesystem::remove(path);
+}
 
 Rgb speed_colour(double t) {
   // matplotlib's plasma, stopped at 0.92 of its range so the fast end stays visible on white.

@@ -100,4 +100,8 @@ void render_episode(const World& world, const EpisodeResult& result, const Rende
 /// Draws the world alone (cylinders, start, goal, reference path, options' global path and rollouts).
 void render_world(const World& world, const RenderOptions& options, const std::string& path);
 
+/// Throws std::invalid_argument unless `path` has a picture extension (.png, .svg) and can be
+/// written: the CLI checks before an episode runs rather than failing after it.
+void check_render_path(const std::string& path);
+
 }  // namespace ddpnav

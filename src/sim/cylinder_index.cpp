@@ -56,12 +56,20 @@ CylinderIndex::CylinderIndex(const std::vector<Circle>& cylinders, double cell_s
   }
   // Cell edges on multiples of the cell size keep the BARN lattice (cell edges at multiples of
   // 0.15 m) aligned with the grid. Huge worlds coarsen the grid instead of exhausting memory.
+  // The cell counts stay in double until they are known to fit: a cylinder at 4e8 m would give
+  // more cells than an int holds (converting such a double to int is undefined behaviour).
+  if (!std::isfinite(xmax - xmin) || !std::isfinite(ymax - ymin))
+    throw std::invalid_argument("CylinderIndex: the cylinders span more than a double can hold");
   while (true) {
     x0_ = std::floor(xmin / h_) * h_;
     y0_ = std::floor(ymin / h_) * h_;
-    nx_ = std::max(1, static_cast<int>(std::ceil((xmax - x0_) / h_)));
-    ny_ = std::max(1, static_cast<int>(std::ceil((ymax - y0_) / h_)));
-    if (static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_) <= kMaxCells) break;
+    const double wx = std::max(1.0, std::ceil((xmax - x0_) / h_));
+    const double wy = std::max(1.0, std::ceil((ymax - y0_) / h_));
+    if (wx * wy <= static_cast<double>(kMaxCells)) {
+      nx_ = static_cast<int>(wx);
+      ny_ = static_cast<int>(wy);
+      break;
+    }
     h_ *= 2.0;
   }
   inv_h_ = 1.0 / h_;
@@ -72,10 +80,10 @@ CylinderIndex::CylinderIndex(const std::vector<Circle>& cylinders, double cell_s
   // ray's side too.
   const auto cells_of = [&](const Circle& c, auto&& emit) {
     // One cell of slack each way: the exact test below decides, rounding in floor() must not.
-    const int i0 = std::clamp(static_cast<int>(std::floor((c.center.x - c.radius - x0_) * inv_h_)) - 1, 0, nx_ - 1);
-    const int i1 = std::clamp(static_cast<int>(std::floor((c.center.x + c.radius - x0_) * inv_h_)) + 1, 0, nx_ - 1);
-    const int j0 = std::clamp(static_cast<int>(std::floor((c.center.y - c.radius - y0_) * inv_h_)) - 1, 0, ny_ - 1);
-    const int j1 = std::clamp(static_cast<int>(std::floor((c.center.y + c.radius - y0_) * inv_h_)) + 1, 0, ny_ - 1);
+    const int i0 = cell_of(std::floor((c.center.x - c.radius - x0_) * inv_h_) - 1.0, nx_);
+    const int i1 = cell_of(std::floor((c.center.x + c.radius - x0_) * inv_h_) + 1.0, nx_);
+    const int j0 = cell_of(std::floor((c.center.y - c.radius - y0_) * inv_h_) - 1.0, ny_);
+    const int j1 = cell_of(std::floor((c.center.y + c.radius - y0_) * inv_h_) + 1.0, ny_);
     const double reach = c.radius * (1.0 + 1e-9);
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "config/config.hpp"
 #include "sim/world.hpp"
 #include "sim/world_files.hpp"
 
@@ -167,7 +168,7 @@ NpyInt64Array read_npy_int64(const std::string& path) {
   std::string_view header(bytes.data() + header_start, header_len);
   while (!header.empty() && (header.back() == '\n' || header.back() == ' ')) header.remove_suffix(1);
   const NpyHeader h = NpyHeaderParser(header, path).parse();
-  if (h.descr != "<i8") throw WorldError(path + ": dtype '" + h.descr + "', expected '<i8' (little-endian int64)");
+  if (h.descr != "<i8") throw WorldError(path + ": dtype '" + one_line(h.descr) + "', expected '<i8' (little-endian int64)");
   if (h.fortran_order) throw WorldError(path + ": fortran_order is True, expected a C-order array");
   std::size_t count = 1;
   for (std::size_t d : h.shape) {
@@ -211,7 +212,7 @@ World load_gazebo_world(const std::string& world_file) {
   if (!fs::is_regular_file(world_file)) throw WorldError(world_file + ": file not found");
   tinyxml2::XMLDocument doc;
   if (doc.LoadFile(world_file.c_str()) != tinyxml2::XML_SUCCESS)
-    throw WorldError(world_file + ": malformed XML: " + std::string(doc.ErrorStr() ? doc.ErrorStr() : "unknown error"));
+    throw WorldError(world_file + ": malformed XML: " + one_line(doc.ErrorStr() ? doc.ErrorStr() : "unknown error", 200));
   const tinyxml2::XMLElement* sdf = doc.FirstChildElement("sdf");
   const tinyxml2::XMLElement* world_e = sdf ? sdf->FirstChildElement("world") : nullptr;
   if (!world_e) throw WorldError(world_file + ": no <sdf><world> element");
@@ -234,19 +235,19 @@ World load_gazebo_world(const std::string& world_file) {
         if (!cyl) continue;
         double radius = 0.0;
         if (!parse_number(cyl->FirstChildElement("radius"), radius) || radius <= 0.0)
-          throw WorldError(world_file + ": model '" + name + "' (line " + std::to_string(cyl->GetLineNum()) +
+          throw WorldError(world_file + ": model '" + one_line(name) + "' (line " + std::to_string(cyl->GetLineNum()) +
                            "): cylinder without a positive <radius>");
         Pose2 model_pose, link_pose, col_pose;
         if (m->FirstChildElement("pose") && !parse_pose(m->FirstChildElement("pose"), model_pose))
-          throw WorldError(world_file + ": model '" + name + "' (line " + std::to_string(m->GetLineNum()) +
+          throw WorldError(world_file + ": model '" + one_line(name) + "' (line " + std::to_string(m->GetLineNum()) +
                            "): <pose> is not six numbers");
         if (link->FirstChildElement("pose") && !parse_pose(link->FirstChildElement("pose"), link_pose))
-          throw WorldError(world_file + ": model '" + name + "': link <pose> is not six numbers");
+          throw WorldError(world_file + ": model '" + one_line(name) + "': link <pose> is not six numbers");
         if (col->FirstChildElement("pose") && !parse_pose(col->FirstChildElement("pose"), col_pose))
-          throw WorldError(world_file + ": model '" + name + "': collision <pose> is not six numbers");
+          throw WorldError(world_file + ": model '" + one_line(name) + "': collision <pose> is not six numbers");
         if (name.empty() || models.count(name))
           throw WorldError(world_file + ": model at line " + std::to_string(m->GetLineNum()) +
-                           (name.empty() ? " has no name" : " repeats the name '" + name + "'") +
+                           (name.empty() ? " has no name" : " repeats the name '" + one_line(name) + "'") +
                            " (one cylinder per named model expected)");
         models[name] = {model_pose, link_pose.compose(col_pose).position(), radius};
         order.push_back(name);
@@ -262,7 +263,7 @@ World load_gazebo_world(const std::string& world_file) {
       auto it = models.find(name_attr);
       if (it == models.end()) continue;
       if (m->FirstChildElement("pose") && !parse_pose(m->FirstChildElement("pose"), it->second.pose))
-        throw WorldError(world_file + ": <state> model '" + std::string(name_attr) + "': <pose> is not six numbers");
+        throw WorldError(world_file + ": <state> model '" + one_line(name_attr) + "': <pose> is not six numbers");
     }
   }
   if (order.empty()) throw WorldError(world_file + ": no model with a cylinder collision geometry");

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "config/config.hpp"
 #include "sim/generator.hpp"
 #include "sim/world_files.hpp"
 
@@ -49,15 +50,25 @@ void set_reference_path(World& world, const std::vector<GridCell>& cells) {
 
 void check_world(const World& world) {
   const auto finite = [](double v) { return std::isfinite(v); };
+  const auto within_extent = [](double v) { return std::abs(v) <= kMaxWorldCoordinate; };
   if (!finite(world.start.x) || !finite(world.start.y) || !finite(world.start.yaw) || !finite(world.goal.x) ||
       !finite(world.goal.y))
     throw WorldError(world.name + ": start or goal is not finite");
+  if (!within_extent(world.start.x) || !within_extent(world.start.y) || !within_extent(world.goal.x) ||
+      !within_extent(world.goal.y))
+    throw WorldError(world.name + ": start or goal lies outside +-" + std::to_string(static_cast<int>(kMaxWorldCoordinate)) + " m");
   if (!world.cylinder_kinds.empty() && world.cylinder_kinds.size() != world.cylinders.size())
     throw WorldError(world.name + ": cylinder_kinds does not match the number of cylinders");
   for (std::size_t i = 0; i < world.cylinders.size(); ++i) {
     const Circle& c = world.cylinders[i];
     if (!finite(c.center.x) || !finite(c.center.y) || !finite(c.radius) || c.radius <= 0.0)
       throw WorldError(world.name + ": cylinder " + std::to_string(i) + " has a non-finite position or a radius <= 0");
+    if (!within_extent(c.center.x) || !within_extent(c.center.y) || c.radius > kMaxWorldCoordinate) {
+      std::ostringstream s;
+      s << world.name << ": cylinder " << i << " at (" << c.center.x << ", " << c.center.y << "), radius " << c.radius
+        << " lies outside the allowed extent: coordinates and radius within +-" << kMaxWorldCoordinate << " m";
+      throw WorldError(s.str());
+    }
     if (distance(c.center, world.start.position()) <= c.radius) {
       std::ostringstream s;
       s << world.name << ": the start (" << world.start.x << ", " << world.start.y << ") lies inside cylinder " << i
@@ -160,7 +171,7 @@ std::vector<GridCell> read_text_path(const std::string& file) {
     double xh = 0, yh = 0;
     if (f.size() < 4 || !detail::parse_int(f[0], c.row) || !detail::parse_int(f[1], c.col) ||
         !detail::parse_double(f[2], xh) || !detail::parse_double(f[3], yh))
-      throw WorldError(where() + "expected 'row col x_harness y_harness x_geom y_geom', got '" + lines[i] + "'");
+      throw WorldError(where() + "expected 'row col x_harness y_harness x_geom y_geom', got '" + one_line(lines[i]) + "'");
     if (c.row < 0 || c.row >= barn::grid_rows || c.col < 0 || c.col >= barn::grid_cols)
       throw WorldError(where() + "cell (" + std::to_string(c.row) + ", " + std::to_string(c.col) +
                        ") is outside the 30 x 30 grid");
@@ -188,11 +199,11 @@ World load_text_world(const std::string& world_file) {
     if (f.size() != 6 || !detail::parse_double(f[0], c.center.x) || !detail::parse_double(f[1], c.center.y) ||
         !detail::parse_double(f[2], c.radius) || f[3].size() != 1 || !detail::parse_int(f[4], row) ||
         !detail::parse_int(f[5], col))
-      throw WorldError(where() + "expected 'x y radius kind row col', got '" + lines[i] + "'");
-    if (c.radius <= 0.0) throw WorldError(where() + "radius must be > 0, got " + std::string(f[2]));
+      throw WorldError(where() + "expected 'x y radius kind row col', got '" + one_line(lines[i]) + "'");
+    if (c.radius <= 0.0) throw WorldError(where() + "radius must be > 0, got " + one_line(std::string(f[2])));
     const char k = f[3][0];
     if (k != 'C' && k != 'B' && k != 'O')
-      throw WorldError(where() + "kind must be C, B or O, got '" + std::string(f[3]) + "'");
+      throw WorldError(where() + "kind must be C, B or O, got '" + one_line(std::string(f[3])) + "'");
     if (row < -1 || row >= barn::grid_rows || col < -1 || col >= barn::grid_cols)
       throw WorldError(where() + "row/col must be -1 (containment) or within the 30 x 30 grid");
     w.cylinders.push_back(c);

@@ -91,7 +91,12 @@ World make_world_from_cylinders(std::vector<Circle> cylinders, std::string name 
 /// The BARN frame with nothing in it but the 96 containment cylinders (an open field ahead).
 World make_containment_only_world();
 
-/// Throws WorldError if the start position lies inside (or on) a cylinder, or a value is not finite.
+/// The largest |coordinate| (and radius) a world may hold, in metres. BARN worlds span 10 m; a
+/// value beyond 100 km is a broken file, and bounding it keeps grid and pixel arithmetic in range.
+inline constexpr double kMaxWorldCoordinate = 1e5;
+
+/// Throws WorldError if the start position lies inside (or on) a cylinder, a value is not finite, or
+/// a coordinate lies beyond kMaxWorldCoordinate.
 void check_world(const World& world);
 
 }  // namespace ddpnav

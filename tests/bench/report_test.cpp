@@ -188,6 +188,19 @@ TEST(Report, ErrorsNameTheFileAndLine) {
   EXPECT_NE(err3.str().find("none.jsonl"), std::string::npos);
 }
 
+// Issue 14: a huge max_speed overflowed llround(v * 100) in the speed key (UB).
+TEST(Report, SpeedOutsideAnyRobotsRangeIsAFileError) {
+  ScratchDir dir("report_speed");
+  for (const double v : {1e300, -1.0, 0.0}) {
+    write_text(dir.file("fast.jsonl"),
+               jsonl(header("h1", 1.7), {{{"type", "episode"}, {"key", "k"}, {"planner", "dwa"}, {"max_speed", v},
+                                          {"status", "success"}, {"world", "gen:1"}}}));
+    std::ostringstream out, err;
+    EXPECT_EQ(report_main({dir.file("fast.jsonl")}, "", "", out, err), 2) << v;
+    EXPECT_NE(err.str().find("max_speed"), std::string::npos) << err.str();
+  }
+}
+
 TEST(Report, ReportsARealSweepFile) {
   // End to end with the sweep's own output: every planner x speed appears, and counts add up.
   ScratchDir dir("report_sweep");

@@ -23,6 +23,13 @@ using testing::reproducible_lines;
 using testing::ScratchDir;
 using testing::write_text;
 
+std::size_t lines_of_text(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) n += line.find(needle) != std::string::npos;
+  return n;
+}
+
 SweepOptions small_sweep(const std::string& out) {
   SweepOptions o;
   o.worlds = {"gen:1-6"};
@@ -295,6 +302,33 @@ TEST(Sweep, RefusesAFileOfAnotherConfiguration) {
   foreign.out_path = dir.file("notes.jsonl");
   EXPECT_THROW(run_sweep(foreign, FakeEpisode{}, ConfigStore(config)), SweepFileError);
   EXPECT_EQ(read_text(foreign.out_path), "{\"hello\": 1}\n");
+}
+
+// Issue 14: a refused resume printed one line per difference; now one line, the detail behind verbose.
+TEST(Sweep, RefusedResumeIsOneLineWithEveryDifferenceBehindVerbose) {
+  ScratchDir dir("mismatch_many");
+  const std::string config = testing::make_config_dir(dir);
+  SweepOptions options = small_sweep(dir.file("a.jsonl"));
+  options.worlds = {"gen:1"};
+  run_sweep(options, FakeEpisode{}, ConfigStore(config));
+  ConfigStore other(config);
+  for (const char* o : {"ddp.schedule.exponent=1.2", "ddp.schedule.steps=10", "ddp.name=x", "robot.limits.max_linear_velocity=1.5"})
+    other.add_override(o);
+  for (const bool verbose : {false, true}) {
+    std::ostringstream progress;
+    options.verbose = verbose;
+    options.progress_stream = &progress;
+    try {
+      run_sweep(options, FakeEpisode{}, other);
+      FAIL() << "expected SweepFileError";
+    } catch (const SweepFileError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+      EXPECT_NE(what.find("and 1 more difference(s)"), std::string::npos) << what;
+    }
+    const std::size_t listed = lines_of_text(progress.str(), "configuration difference");
+    EXPECT_EQ(listed, verbose ? 4u : 0u) << progress.str();
+  }
 }
 
 TEST(Sweep, CreatesDirectoriesAndWarnsWhenResumedWithOtherOptions) {

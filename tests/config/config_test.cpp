@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
 
 namespace ddpnav {
 namespace {
@@ -55,6 +57,61 @@ TEST(ConfigNode, ReportsUnusedKeysAndOverrides) {
 TEST(ConfigNode, BadYamlAndMissingFileAreErrors) {
   EXPECT_THROW(ConfigNode::load_string("a: [1, 2", "bad.yaml"), ConfigError);
   EXPECT_THROW(ConfigNode::load_file("/nonexistent/robot.yaml"), ConfigError);
+}
+
+
+// Regression tests of the bad-input campaign (issue 14): each failed, or exited 1, before its fix.
+TEST(ConfigNode, OverrideThatIsNotYamlIsAConfigError) {
+  for (const char* bad : {"[1,", "\"unterminated", "*a", "{a: [1}"}) {
+    auto node = ConfigNode::load_string("a: 1\n", "t.yaml");
+    try {
+      node.override_value("a", bad);
+      FAIL() << "accepted " << bad;
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("t.yaml"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+}
+
+TEST(ConfigNode, ComplexKeysAndDuplicateKeysAreErrors) {
+  EXPECT_THROW(ConfigNode::load_string("? [a, b]\n: 1\n", "t.yaml"), ConfigError);
+  EXPECT_THROW(ConfigNode::load_string("sub:\n  {x: 1}: 2\n", "t.yaml"), ConfigError);
+  try {
+    ConfigNode::load_string("harness:\n  timeout: 100\nharness:\n  timeout: -5\n", "plant.yaml");
+    FAIL() << "a repeated section was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'harness' appears twice"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ConfigNode::load_string("a:\n  b: 1\n  b: 2\n", "t.yaml"), ConfigError);
+}
+
+TEST(ConfigNode, ADirectoryIsNotAConfigFile) {
+  const std::string dir = ::testing::TempDir() + "/ddpnav_config_dir_test.yaml";
+  std::filesystem::create_directories(dir);
+  EXPECT_THROW(ConfigNode::load_file(dir), ConfigError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ConfigNode, UnknownKeyNamesFileKeyAndNearestValidOne) {
+  const auto node = ConfigNode::load_string("limits:\n  max_speed: 1.0\n  max_sped: 2.0\n", "robot.yaml");
+  node.child("limits").get_double("max_speed", 0.0, 5.0);
+  try {
+    node.reject_unused_keys();
+    FAIL() << "an unknown key was accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("robot.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("'limits.max_sped'"), std::string::npos) << what;
+    EXPECT_NE(what.find("did you mean 'limits.max_speed'"), std::string::npos) << what;
+  }
+}
+
+TEST(OneLine, CutsLongTextAndJoinsLines) {
+  const std::string huge(10'000'000, 'x');
+  EXPECT_EQ(one_line(huge).size(), 83u);
+  EXPECT_EQ(one_line("a\nb\tc"), "a b c");
 }
 
 }  // namespace

@@ -384,6 +384,20 @@ TEST_F(RenderTest, BadOptionsThrowNamingTheField) {
   EXPECT_NE(what.find("pixels_per_metre"), std::string::npos) << what;
 }
 
+// Issue 14: a cylinder at 1e300 m printed a 300-digit pixel count; an unwritable path was found only
+// after the episode had run.
+TEST_F(RenderTest, HugeExtentMessageIsShortAndPathsAreCheckedFirst) {
+  World world = small_world();
+  world.cylinders.push_back({{1e300, 1.0}, 0.075});
+  const std::string what = message_of<std::invalid_argument>([&] { render_world(world, {}, file("far.png")); });
+  EXPECT_LT(what.size(), 200u) << what;
+  EXPECT_NE(what.find("px"), std::string::npos) << what;
+  EXPECT_THROW(check_render_path("/nonexistent-dir/x.png"), std::invalid_argument);
+  EXPECT_THROW(check_render_path(file("x.jpg")), std::invalid_argument);
+  EXPECT_NO_THROW(check_render_path(file("ok.png")));
+  EXPECT_FALSE(fs::exists(file("ok.png"))) << "the check must leave nothing behind";
+}
+
 TEST_F(RenderTest, NonFinitePointsAreSkipped) {
   World world = small_world();
   world.cylinders.push_back({{std::nan(""), 1.0}, 0.075});

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "sim/cylinder_index.hpp"
 #include "sim/world.hpp"
 #include "test_util.hpp"
 
@@ -206,6 +207,25 @@ TEST(WorldErrors, StartInsideAnObstacle) {
   const std::string w = dir.write("worlds/world_2.txt", "-2.2 3.05 0.075 O 3 3\n");
   EXPECT_THAT(error_of([&] { load_world(w); }), HasSubstr("lies inside cylinder 0"));
   EXPECT_THAT(error_of([] { make_world_from_cylinders({{{-2.25, 3.0}, 0.5}}); }), HasSubstr("start"));
+}
+
+// Issue 14: a cylinder near +-4e8 m made CylinderIndex convert an out-of-range double to int (UB,
+// then "a cylinder is not listed in its own cell"). The loaders now bound every coordinate, and the
+// index itself stays defined for whatever it is given.
+TEST(WorldErrors, CoordinatesBeyondTheExtentAreRejected) {
+  ScratchDir dir;
+  dir.write("paths/path_4.txt", "15 0 -2.325 5.075 -2.175 5.175\n");
+  const std::string w = dir.write("worlds/world_4.txt", "-0.075 0.075 0.075 C -1 -1\n4e8 0.075 0.075 O 3 3\n");
+  EXPECT_THAT(error_of([&] { load_world(w); }), HasSubstr("cylinder 1 at (4e+08, 0.075), radius 0.075 lies outside"));
+  EXPECT_THAT(error_of([] { make_world_from_cylinders({{{1.0, -2e5}, 0.1}}); }), HasSubstr("outside the allowed extent"));
+  EXPECT_THAT(error_of([] { make_world_from_cylinders({{{1.0, 1.0}, 3e5}}); }), HasSubstr("outside the allowed extent"));
+}
+
+TEST(CylinderIndex, FarCylindersStayFindable) {
+  const std::vector<Circle> cylinders = {{{0.0, 0.0}, 0.1}, {{4e8, -4e8}, 0.1}, {{-1e12, 3e11}, 2.0}};
+  const CylinderIndex index(cylinders);
+  EXPECT_EQ(index.size(), 3u);
+  EXPECT_GE(index.entries(), 3u);  // each listed at least in its own cell
 }
 
 std::string npy_bytes(const std::string& header_dict, const std::vector<std::int64_t>& values, int major = 1) {

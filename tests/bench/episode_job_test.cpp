@@ -1,0 +1,74 @@
+// Episode jobs: the seed derivation and the up-front configuration check (issue 14 regressions).
+#include "bench/episode_job.hpp"
+
+#include <gtest/gtest.h>
+
+#include <climits>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "bench_test_support.hpp"
+
+namespace ddpnav {
+namespace {
+
+using testing::ScratchDir;
+
+TEST(EpisodeSeed, LargestTrialIsDefined) {
+  // trial + 1 overflowed int for --trial 2147483647 (UB, caught by UBSan); the sum is now taken in
+  // 64 bits, which leaves every seed of trials below INT_MAX as it was.
+  EpisodeJob job;
+  job.world = "gen:1";
+  job.trial = INT_MAX;
+  const std::uint64_t top = episode_seed(job);
+  job.trial = INT_MAX - 1;
+  EXPECT_NE(episode_seed(job), top);
+}
+
+std::string error_of(const ConfigStore& store) {
+  try {
+    validate_configuration(store);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ValidateConfiguration, ShippedConfigurationPasses) { EXPECT_EQ(error_of(ConfigStore()), ""); }
+
+TEST(ValidateConfiguration, ChecksThePlannersThatWillNotRunToo) {
+  // `bench --planners dwa --set ddp.schedule.exponent=nan` ran: only running planners were checked.
+  ConfigStore store;
+  store.add_override("ddp.schedule.exponent=nan");
+  EXPECT_NE(error_of(store).find("schedule.exponent"), std::string::npos) << error_of(store);
+}
+
+TEST(ValidateConfiguration, UnknownKeysInEveryFileAreErrors) {
+  // navigation.yaml and robot.yaml had no unknown-key check: a typo ran silently.
+  for (const std::string stem : {"navigation", "robot", "plant", "lidar", "dwa", "ddp"}) {
+    ScratchDir dir("unknown_" + stem);
+    std::filesystem::copy(ConfigStore::default_directory(), dir.path() / "config");
+    std::ofstream(dir.path() / "config" / (stem + ".yaml"), std::ios::app) << "\nbogus_key: 1\n";
+    const std::string what = error_of(ConfigStore((dir.path() / "config").string()));
+    EXPECT_NE(what.find(stem + ".yaml"), std::string::npos) << stem << ": " << what;
+    EXPECT_NE(what.find("bogus_key"), std::string::npos) << stem << ": " << what;
+  }
+}
+
+TEST(ValidateConfiguration, ARobotFootprintTypoSuggestsTheKey) {
+  ScratchDir dir("footprint_typo");
+  std::filesystem::copy(ConfigStore::default_directory(), dir.path() / "config");
+  const auto robot = dir.path() / "config" / "robot.yaml";
+  std::string text = testing::read_text(robot.string());
+  const auto at = text.find("  points:");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 9, "  pionts:");
+  testing::write_text(robot.string(), text);
+  const std::string what = error_of(ConfigStore((dir.path() / "config").string()));
+  EXPECT_NE(what.find("footprint.pionts"), std::string::npos) << what;
+  EXPECT_NE(what.find("did you mean 'footprint.points'"), std::string::npos) << what;
+}
+
+}  // namespace
+}  // namespace ddpnav
