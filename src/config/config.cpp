@@ -22,6 +22,7 @@ namespace {
 
 std::string range_text(double min, double max) {
   std::ostringstream s;
+  s.precision(12);  // 1048576 prints whole, not as 1.04858e+06
   s << "[" << min << ", " << max << "]";
   return s.str();
 }
