@@ -68,6 +68,20 @@ void BM_MppiNav2Size(benchmark::State& state) {
 }
 BENCHMARK(BM_MppiNav2Size)->Unit(benchmark::kMillisecond);
 
+// Scaling (issue 13): MPPI plan() at 100 to 10,000 samples x 10 to 100 steps of 0.05 s, footprint
+// checks on, so per_sample_step against work (samples x steps) shows where cost stops being linear
+// (fixed per-plan overhead at the small end, cache sizes at the large end). Plotted by
+// scripts/plot_scaling.py; numbers in docs/PERFORMANCE.md.
+void BM_MppiScaling(benchmark::State& state) {
+  run(state, "mppi",
+      {"mppi.sampling.samples=" + std::to_string(state.range(0)), "mppi.schedule.baseline.steps=" + std::to_string(state.range(1)),
+       "mppi.schedule.baseline.dt=0.05"});
+}
+BENCHMARK(BM_MppiScaling)
+    ->ArgsProduct({{100, 300, 1000, 3000, 10000}, {10, 20, 56, 100}})
+    ->ArgNames({"samples", "steps"})
+    ->Unit(benchmark::kMillisecond);
+
 // The same with the footprint points queried only where the whole-body circle cannot prove the
 // margin (as Nav2 checks the footprint only where the centre cost reaches the circumscribed cost).
 void BM_MppiNav2SizeCircleFirst(benchmark::State& state) {
