@@ -51,6 +51,31 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   add_compile_options(-Wno-restrict)
 endif()
 
+# Sanitizer build (scripts/sanitize.sh): AddressSanitizer + UndefinedBehaviorSanitizer, any UB fatal.
+option(DDPNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(DDPNAV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer targets (fuzz/, scripts/fuzz.sh): only where the compiler links -fsanitize=fuzzer (clang).
+# The libraries get coverage instrumentation (fuzzer-no-link) so the fuzzer sees our branches.
+option(DDPNAV_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(DDPNAV_FUZZ)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -fsanitize=fuzzer)
+  set(CMAKE_REQUIRED_FLAGS -fsanitize=fuzzer)
+  check_cxx_source_compiles("#include <cstddef>
+#include <cstdint>
+extern \"C\" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return 0; }" DDPNAV_HAVE_LIBFUZZER)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(DDPNAV_HAVE_LIBFUZZER)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  else()
+    message(WARNING "DDPNAV_FUZZ: ${CMAKE_CXX_COMPILER} cannot link -fsanitize=fuzzer; the fuzz targets are not built")
+  endif()
+endif()
+
 # Where the default YAML configuration lives; the CLI's --config-dir overrides it.
 set(DDPNAV_CONFIG_DIR "${CMAKE_SOURCE_DIR}/config")
 # Where the BARN text worlds live for tests and benchmarks (never copied into the repository).
@@ -118,3 +143,7 @@ foreach(module geometry msgs config model perception planning navigation sim ren
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+
+if(DDPNAV_FUZZ AND DDPNAV_HAVE_LIBFUZZER)
+  add_subdirectory(fuzz)
+endif()

@@ -11,6 +11,7 @@ packages=(
   parallel
   slurmctld slurmd slurm-client munge jq  # tests/scaleout: a private one-node Slurm cluster
   openssh-server openssh-client           # tests/scaleout: GNU parallel to a host over ssh
+  clang-14 libclang-rt-14-dev             # scripts/sanitize.sh, scripts/fuzz.sh: ASan + UBSan, libFuzzer
 )
 
 missing=()

@@ -400,7 +400,9 @@ std::vector<std::string> find_swept_keys(std::vector<Group>& groups) {
   std::vector<std::string> swept;
   for (auto& [k, vs] : values) {
     vs.resize(groups.size(), nlohmann::json("(absent)"));
-    if (std::any_of(vs.begin(), vs.end(), [&](const nlohmann::json& v) { return v != vs.front(); })) {
+    if (vs.empty()) continue;
+    const nlohmann::json& first = vs.front();  // clang 14 cannot capture a structured binding
+    if (std::any_of(vs.begin(), vs.end(), [&](const nlohmann::json& v) { return v != first; })) {
       swept.push_back(k);
       for (std::size_t i = 0; i < groups.size(); ++i) groups[i].swept[k] = vs[i];
     }
