@@ -7,6 +7,7 @@
 #include "sim/cylinder_index.hpp"
 #include "sim/episode.hpp"
 #include "sim/lidar.hpp"
+#include "sim/ode_plant.hpp"
 #include "sim/plant.hpp"
 #include "sim/simulation_config.hpp"
 #include "sim/world.hpp"
@@ -165,6 +166,59 @@ void BM_ControlPeriod_World0(benchmark::State& state) {
   state.SetItemsProcessed(cycles);  // items = control periods
 }
 BENCHMARK(BM_ControlPeriod_World0)->Unit(benchmark::kMillisecond);
+
+/// The ODE Jackal's 5 ms episode step (five 1 ms quick-steps, contacts, controller, odometry and
+/// the obstacle contact test) in the dense world, driving a slow arc near the start.
+void BM_OdePhysicsStep_World299(benchmark::State& state) {
+  const World w = barn_or_skip(state, 299);
+  if (w.cylinders.empty()) return;
+  const SimulationConfig config;
+  OdeJackalPlant plant(OdeJackalConfig{}, DriveLimits{}, w.cylinders);
+  plant.reset(w.start);
+  plant.set_target({0.3, 0.2});
+  const CylinderIndex index(w.cylinders);
+  int k = 0;
+  for (auto _ : state) {
+    plant.step(1.0 / config.physics_rate);
+    benchmark::DoNotOptimize(plant.collided(index, config.collision_body, nullptr));
+    if (++k == 2000) {
+      plant.reset(w.start);
+      k = 0;
+    }
+  }
+  state.SetItemsProcessed(state.iterations());  // items = 5 ms of simulated time
+}
+BENCHMARK(BM_OdePhysicsStep_World299);
+
+/// BM_ControlPeriod_World0 under each shipped plant profile, and under the fast plant's former
+/// defaults (the struct defaults; "former"): what a plant costs per control period, the planner
+/// left out. Real-time factor = 50 ms / time per period.
+void control_period_benchmark(benchmark::State& state, const std::string& profile) {
+  const World w = barn_or_skip(state, 0);
+  if (w.cylinders.empty()) return;
+  SimulationConfig config;
+  if (profile != "former") {
+    ConfigStore store;
+    store.add_override("plant.profile=" + profile);
+    config = SimulationConfig::from_config(store);
+  }
+  TurnInPlace turn;
+  long long cycles = 0;
+  for (auto _ : state) {
+    const EpisodeResult r = run_episode(w, turn, config, 1);
+    cycles += r.cycles;
+    benchmark::DoNotOptimize(r.sim_time);
+  }
+  state.SetItemsProcessed(cycles);
+}
+void BM_ControlPeriod_World0_Former(benchmark::State& s) { control_period_benchmark(s, "former"); }
+void BM_ControlPeriod_World0_Gazebo(benchmark::State& s) { control_period_benchmark(s, "gazebo"); }
+void BM_ControlPeriod_World0_Field(benchmark::State& s) { control_period_benchmark(s, "field"); }
+void BM_ControlPeriod_World0_Ode(benchmark::State& s) { control_period_benchmark(s, "ode"); }
+BENCHMARK(BM_ControlPeriod_World0_Former)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ControlPeriod_World0_Gazebo)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ControlPeriod_World0_Field)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ControlPeriod_World0_Ode)->Unit(benchmark::kMillisecond);
 
 /// Per-episode setup: the cylinder grid of a dense world.
 void BM_IndexBuild_World299(benchmark::State& state) {

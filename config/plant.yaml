@@ -24,9 +24,11 @@ collision_body:
   length: 0.458    # m, [0.05, 5]
   width: 0.416     # m, [0.05, 5]
 
-# true: no lag, latency, slip or noise (the sections below are still read and checked, and the
-# limits still apply). For tests and for separating planner errors from plant effects.
-ideal: false
+# The plant profile: which model moves the body and with what parameters (config/plants/NAME.yaml,
+# or a path to a profile file; the CLI's --plant NAME sets it). ideal: exact; gazebo: the fast plant
+# fitted to the ODE Jackal by `ddpnav calibrate` (docs/PLANT.md); field: gazebo plus real-hardware
+# effects; ode: the ODE rigid-body Jackal (the physics engine Gazebo runs).
+profile: gazebo
 
 limits:
   # jackal_control/config/control.yaml (diff_drive_controller, melodic-devel).
@@ -34,34 +36,3 @@ limits:
   max_angular_velocity: 4.0       # rad/s, [0.01, 50]
   max_linear_acceleration: 20.0   # m/s^2, [0.01, 1000]
   max_angular_acceleration: 25.0  # rad/s^2, [0.01, 1000]
-
-tracking:
-  # Wheel velocity loop lag. Assumption: no measured value exists for the Jackal; Gazebo's velocity
-  # joints track almost at once, a real motor driver takes tens of ms. 0.05 s sits in between.
-  velocity_time_constant: 0.05   # s, [0, 2]; 0 = no lag
-  # Command latency in control periods: one period (50 ms) for the ROS transport, the controller
-  # manager and the motor driver (assumption, as the task brief asks).
-  command_latency_cycles: 1      # [0, 10]
-
-slip:
-  # Skid-steer yaw loss. Assumption: control.yaml's wheel_separation_multiplier 1.5 is the
-  # controller's own compensation; we leave 5 % uncompensated.
-  yaw_rate_efficiency: 0.95      # [0.5, 1.5]
-  # Sideways slide in turns, v_lateral = -k v w (outward). Assumption: 2 cm/s at 2 m/s, 1 rad/s.
-  lateral_slip_coefficient: 0.01 # s, [0, 0.2]
-
-noise:
-  # Achieved velocities differ from the tracked ones by a relative Gauss-Markov error (a stopped
-  # robot does not drift). Assumption: 2 % (1 sigma), correlated over 0.2 s.
-  linear_velocity: 0.02    # relative std, [0, 0.5]
-  angular_velocity: 0.02   # relative std, [0, 0.5]
-  correlation_time: 0.2    # s, [0.001, 10]
-
-odometry:
-  # Odometry frame = world frame. The harness's EKF fuses absolute IMU yaw and its drift over a
-  # 10 m run is small, so the pose is exact by default. Measured velocities (encoders + IMU)
-  # carry white noise; assumption: 1 cm/s and 0.01 rad/s.
-  position_noise: 0.0            # m, [0, 1]
-  yaw_noise: 0.0                 # rad, [0, 0.5]
-  linear_velocity_noise: 0.01    # m/s, [0, 1]
-  angular_velocity_noise: 0.01   # rad/s, [0, 2]

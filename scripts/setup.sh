@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libtinyxml2-dev libcairo2-dev
   libpcg-cpp-dev
+  libode-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   parallel
   slurmctld slurmd slurm-client munge jq  # tests/scaleout: a private one-node Slurm cluster

@@ -14,6 +14,7 @@ struct GlobalOptions {
   std::string barn_dir;
   std::string config_dir;
   std::vector<std::string> overrides;
+  std::string plant;  // --plant: a profile name or file (empty: plant.yaml's `profile`)
 };
 
 struct WorldOptions {
@@ -72,6 +73,15 @@ struct MergeOptions {
 };
 int command_merge(const MergeOptions& options);
 int command_report(const GlobalOptions& global, const ReportCliOptions& options);
+
+struct CalibrateCliOptions {
+  std::string out_dir;
+  std::string reference = "ode";
+  std::string start = "gazebo";
+  std::uint64_t seed = 1;
+};
+void add_calibrate_options(CLI::App& command, CalibrateCliOptions& options);
+int command_calibrate(const GlobalOptions& global, const CalibrateCliOptions& options);
 
 /// The configuration store of the global options, overrides applied.
 ConfigStore make_config_store(const GlobalOptions& global);

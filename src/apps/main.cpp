@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
       ->default_str(ConfigStore::default_directory());
   app.add_option("--set", global.overrides, "override a parameter: FILE.KEY=VALUE, e.g. ddp.schedule.exponent=1.4")
       ->take_all();
+  app.add_option("--plant", global.plant,
+                 "plant profile: ideal, gazebo (default), field, ode, or a profile .yaml file (docs/PLANT.md)");
 
   WorldOptions world_options;
   auto* world_cmd = app.add_subcommand("world", "print a world's summary as JSON");
@@ -76,6 +78,10 @@ int main(int argc, char** argv) {
   report_cmd->add_flag("--require-complete", report_options.require_complete,
                        "exit status 1 (after writing the report) when planned episodes are missing");
 
+  CalibrateCliOptions calibrate_options;
+  auto* calibrate_cmd = app.add_subcommand("calibrate", "fit the fast plant to the ODE Jackal: profile, report, plots");
+  add_calibrate_options(*calibrate_cmd, calibrate_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -100,6 +106,7 @@ int main(int argc, char** argv) {
     if (*bench_cmd) return command_bench(global, bench_options);
     if (*merge_cmd) return command_merge(merge_options);
     if (*report_cmd) return command_report(global, report_options);
+    if (*calibrate_cmd) return command_calibrate(global, calibrate_options);
   } catch (const WorldError& e) {
     std::cerr << "ddpnav: world error: " << one_line(e.what(), 500) << '\n';
     return kUsageError;

@@ -5,6 +5,7 @@
 
 #include "apps/commands.hpp"
 #include "render/renderer.hpp"
+#include "sim/simulation_config.hpp"
 #include "sim/world.hpp"
 
 namespace ddpnav {
@@ -12,6 +13,8 @@ namespace ddpnav {
 ConfigStore make_config_store(const GlobalOptions& global) {
   ConfigStore store(global.config_dir);
   for (const auto& o : global.overrides) store.add_override(o);
+  // --plant picks the profile; an unknown name or a bad profile file fails in the validation below.
+  if (!global.plant.empty()) store.add_override("plant.profile=" + global.plant);
   validate_configuration(store);
   return store;
 }

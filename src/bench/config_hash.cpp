@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <map>
 
+#include "sim/simulation_config.hpp"
+
 namespace ddpnav {
 namespace {
 
@@ -106,6 +108,13 @@ nlohmann::json configuration_json(const ConfigStore& store) {
   std::sort(stems.begin(), stems.end());
   nlohmann::json config = nlohmann::json::object();
   for (const auto& stem : stems) config[stem] = yaml_to_json(store.get(stem).yaml());
+  // The plant profile plant.yaml names lives in plants/ (or anywhere, as a file): record its
+  // content too, so that two sweeps on different plants never share a hash.
+  if (config.contains("plant") && config["plant"].contains("profile")) {
+    const std::string profile = store.get("plant").get_string("profile");
+    config["plant_profile"] = {{"name", profile},
+                               {"content", yaml_to_json(load_plant_profile(store, profile, "plant.yaml: key 'profile'").yaml())}};
+  }
   return config;
 }
 

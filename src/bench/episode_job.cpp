@@ -154,6 +154,7 @@ nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config,
   nlohmann::json out = {
       {"world", job.world},
       {"planner", job.planner},
+      {"plant", simulation.plant_profile},
       {"max_speed", job.max_speed},
       {"seed", job.seed},
       {"trial", job.trial},

@@ -8,6 +8,7 @@
 #include "sim/cylinder_index.hpp"
 #include "sim/lidar.hpp"
 #include "sim/plant.hpp"
+#include "sim/simulation_config.hpp"
 #include "sim/random.hpp"
 
 namespace ddpnav {
@@ -52,7 +53,8 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
 
   const double dt = 1.0 / config.physics_rate;
   const PlantConfig& pc = config.plant;
-  Plant plant(pc, seed);
+  const std::unique_ptr<PlantModel> body = make_plant(config, world, seed);
+  PlantModel& plant = *body;
   plant.reset(world.start);
   const Lidar lidar(config.lidar);
   LaserScan scan;
@@ -90,11 +92,9 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
     }
     if (n == next_control) {
       const PlantState& s = plant.state();
-      Odometry odom;
+      // The robot's own estimate (it may drift from the true pose), plus white sensor noise.
+      Odometry odom = plant.odometry();
       odom.stamp = t;
-      odom.pose = s.pose;
-      odom.linear_velocity = s.linear_velocity;
-      odom.angular_velocity = s.angular_velocity;
       if (pc.odom_position_noise > 0.0) {
         odom.pose.x += pc.odom_position_noise * odom_noise.gaussian();
         odom.pose.y += pc.odom_position_noise * odom_noise.gaussian();
@@ -129,7 +129,7 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
     const Pose2& pose = plant.state().pose;
     result.distance_travelled += distance(before, pose.position());
 
-    if (index.intersects_rectangle(pose, config.collision_body, &hit)) {
+    if (plant.collided(index, config.collision_body, &hit)) {
       result.status = EpisodeStatus::collision;
       result.collision_cylinder = hit;
       result.min_clearance = 0.0;

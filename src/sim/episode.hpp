@@ -61,9 +61,10 @@ using CycleObserver = std::function<void(int cycle, double sim_time, const Odome
 /// Runs one episode. Same world, controller behaviour, config and seed: the same result, bit for bit.
 ///
 /// The loop, per physics step (1 / physics_rate): a laser scan when one is due (lidar.rate), a
-/// controller call when one is due (control_rate) with the latest scan and odometry (odom frame =
-/// world frame; pose and velocities with the plant config's noise), then one plant step and a
-/// collision check of the body rectangle. A command acts after plant.command_latency_cycles
+/// controller call when one is due (control_rate) with the latest scan and odometry (the plant's
+/// own estimate, odom frame = world frame at the start, plus the plant config's white noise), then
+/// one step of the plant the config's profile names (make_plant) and its collision test (the
+/// fast plant: the body rectangle; the ODE plant: any robot-obstacle contact). A command acts after plant.command_latency_cycles
 /// control periods. A command with a NaN or inf component is replaced by a stop (counted in
 /// invalid_commands); the episode goes on. Calls controller.reset(world.goal) first.
 /// Ends: collision at once; success or timeout when run.py would see them: at polls every

@@ -6,6 +6,7 @@
 
 #include "config/config.hpp"
 #include "msgs/messages.hpp"
+#include "sim/plant_model.hpp"
 #include "sim/random.hpp"
 
 namespace ddpnav {
@@ -18,8 +19,30 @@ struct PlantConfig {
   double max_angular_acceleration = 25.0;  // rad/s^2
   double velocity_time_constant = 0.05;    // s, first-order lag of the wheel velocity loop (0 = none)
   int command_latency_cycles = 1;          // control periods between a command and its effect
-  double yaw_rate_efficiency = 0.95;       // achieved / commanded yaw rate (skid steering)
+  double yaw_rate_efficiency = 0.95;       // achieved / commanded yaw rate at rest (skid steering)
   double lateral_slip_coefficient = 0.01;  // s: sideways velocity = -k v w (outward in a turn)
+  // Yaw authority changes with speed: the efficiency goes from yaw_rate_efficiency at rest to
+  // that times yaw_rate_gain_at_speed, as 1 - exp(-|v| / yaw_rate_speed_scale). (A skid-steer's wheels
+  // that already slide forward resist turning less, so with the controller's 1.5 track multiplier
+  // the ODE Jackal turns faster than commanded at speed.)
+  double yaw_rate_gain_at_speed = 1.0;
+  double yaw_rate_speed_scale = 1.0;       // m/s
+  // Friction-limited sideways slide: the body's lateral velocity obeys
+  // dvy/dt = -v w - a_max tanh(vy / v_slip), so a turn needing more centripetal acceleration than
+  // a_max slides outward. 0 = off (only the kinematic coefficient above).
+  double max_lateral_acceleration = 0.0;   // m/s^2
+  double lateral_slip_velocity = 0.05;     // m/s
+  // Skid-steer dynamics (section `skid`; friction 0 = off, then the kinematic effects above act).
+  // The body is a mass on four Coulomb wheel contacts (equal loads) whose surface speeds are the
+  // diff_drive_controller's wheel speeds: traction-limited acceleration, yaw authority and the
+  // outward slide in fast turns all follow from friction, as in the ODE Jackal.
+  double skid_friction = 0.0;              // mu (0 = off)
+  double skid_slip_velocity = 0.02;        // m/s, regularisation of the Coulomb law
+  double skid_yaw_inertia_ratio = 0.0286;  // m^2, Izz / mass (ODE Jackal: 0.558 / 19.53)
+  double skid_contact_track = 0.37559;     // m, left-right distance of the contacts
+  double skid_contact_wheelbase = 0.262;   // m, front-rear distance of the contacts
+  double skid_wheel_separation = 0.563385; // m, the controller's 1.5 x 0.37559
+  bool skid_world_axes = true;             // friction pyramid on world axes (ODE's), else isotropic
   double linear_velocity_noise = 0.02;     // relative std of the achieved forward speed
   double angular_velocity_noise = 0.02;    // relative std of the achieved yaw rate
   double noise_correlation_time = 0.2;     // s, Gauss-Markov correlation (rate independent)
@@ -28,40 +51,44 @@ struct PlantConfig {
   double odom_yaw_noise = 0.0;               // rad
   double odom_linear_velocity_noise = 0.01;  // m/s
   double odom_angular_velocity_noise = 0.01; // rad/s
+  // Odometry drift (the pose is integrated from wheel speed and IMU yaw): a wheel-speed scale error
+  // and a yaw drift rate.
+  double odom_linear_scale_error = 0.0;      // relative
+  double odom_yaw_drift_rate = 0.0;          // rad/s
 
-  /// Reads plant.yaml (sections limits, tracking, slip, noise, odometry; `ideal: true` gives
-  /// ideal() with the file's limits). Every value is range-checked.
-  static PlantConfig from_config(const ConfigNode& plant_yaml);
+  /// Reads the command limits (plant.yaml's `limits`) and a fast profile's sections tracking,
+  /// slip, noise and odometry. Every value is required and range-checked.
+  static PlantConfig from_config(const ConfigNode& limits, const ConfigNode& profile);
+  /// Reads only what every profile has: the limits, tracking.command_latency_cycles and the
+  /// odometry noise (the ODE profile's shared part); the rest stays ideal.
+  static PlantConfig shared_from_config(const ConfigNode& limits, const ConfigNode& profile);
   /// Exact: no lag, latency, slip or noise; the velocity and acceleration limits still apply.
   static PlantConfig ideal();
   /// Throws std::invalid_argument naming the field for values a hand-built config got wrong.
   void validate() const;
 };
 
-/// What the body is doing: pose in the world, body-frame velocities actually achieved.
-struct PlantState {
-  Pose2 pose;
-  double linear_velocity = 0.0;   // m/s, body x
-  double lateral_velocity = 0.0;  // m/s, body y (slip)
-  double angular_velocity = 0.0;  // rad/s
-};
-
-class Plant {
+class Plant final : public PlantModel {
  public:
   Plant(const PlantConfig& config, std::uint64_t seed);
 
-  void reset(const Pose2& pose);
-  /// The velocity the wheel controller now tracks (clamped to the limits). Returns false, and
-  /// tracks a stop instead, when the command is not finite.
-  bool set_target(const VelocityCommand& command);
-  /// Advances the body by dt seconds.
-  void step(double dt);
+  void reset(const Pose2& pose) override;
+  bool set_target(const VelocityCommand& command) override;
+  void step(double dt) override;
+  const PlantState& state() const override { return state_; }
+  Odometry odometry() const override;
+  /// The body rectangle against the cylinders at the pose after the last step.
+  bool collided(const CylinderIndex& index, const RectangleFootprint& body, int* which) const override;
 
-  const PlantState& state() const { return state_; }
   /// The tracked wheel-controller velocities (before slip and noise).
   double tracked_linear() const { return v_; }
   double tracked_angular() const { return w_; }
   const PlantConfig& config() const { return config_; }
+  /// Achieved / tracked yaw rate at forward speed v.
+  double yaw_efficiency(double v) const;
+  /// Puts the body in a moving state (calibration starts a fast-plant window from an ODE state):
+  /// the tracked velocities become the state's, the slide its lateral velocity.
+  void reset_moving(const PlantState& state);
 
  private:
   PlantConfig config_;
@@ -70,6 +97,14 @@ class Plant {
   VelocityCommand target_;
   double v_ = 0.0, w_ = 0.0;              // tracked velocities
   double noise_v_ = 0.0, noise_w_ = 0.0;  // Gauss-Markov states (relative)
+  double slide_ = 0.0;                    // friction-limited lateral velocity (m/s)
+  double vx_ = 0.0, vy_ = 0.0, omega_ = 0.0;  // skid dynamics: world-frame body velocity
+  int skid_substeps_per_second_ = 0;          // explicit-integration rate the friction law needs
+  void kinematic_motion(double dt, double vb, double wb, double yaw_mid);
+  void skid_motion(double dt, double vc, double wc);
+  Odometry odom_;
+  double odom_yaw_offset_ = 0.0;          // accumulated yaw drift (rad)
+  bool exact_odometry_ = false;           // nothing makes the odometry differ from the true state
 };
 
 }  // namespace ddpnav

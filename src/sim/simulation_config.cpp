@@ -1,6 +1,8 @@
 #include "sim/simulation_config.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
@@ -19,8 +21,18 @@ SimulationConfig SimulationConfig::from_config(const ConfigStore& store) {
   c.poll_period = harness.get_double("poll_period", 0.0, 10.0);
   const ConfigNode body = plant.child("collision_body");
   c.collision_body = {body.get_double("length", 0.05, 5.0), body.get_double("width", 0.05, 5.0)};
-  c.plant = PlantConfig::from_config(plant);
   c.lidar = LidarConfig::from_config(store.get("lidar"));
+  c.plant_profile = plant.get_string("profile");
+  const ConfigNode profile = load_plant_profile(store, c.plant_profile, plant.file() + ": key 'profile'");
+  const ConfigNode limits = plant.child("limits");
+  if (profile.get_string("model", {"fast", "ode"}) == "ode") {
+    c.plant_model = PlantModelKind::ode;
+    c.plant = PlantConfig::shared_from_config(limits, profile);
+    c.ode = OdeJackalConfig::from_config(profile.child("ode"));
+  } else {
+    c.plant = PlantConfig::from_config(limits, profile);
+  }
+  if (profile.has("laser")) c.lidar.range_noise_stddev = profile.child("laser").get_double("range_noise_stddev", 0.0, 1.0);
   if (c.control_rate > c.physics_rate)
     throw ConfigError(plant.file() + ": key 'rates.control' must not exceed 'rates.physics'");
   if (c.lidar.rate > c.physics_rate)
@@ -30,6 +42,7 @@ SimulationConfig SimulationConfig::from_config(const ConfigStore& store) {
 
 SimulationConfig SimulationConfig::ideal() {
   SimulationConfig c;
+  c.plant_profile = "ideal";
   c.plant = PlantConfig::ideal();
   c.lidar.range_noise_stddev = 0.0;
   return c;
@@ -51,7 +64,38 @@ void SimulationConfig::validate() const {
   check(collision_body.length, 0.05, 5.0, "collision_body.length");
   check(collision_body.width, 0.05, 5.0, "collision_body.width");
   plant.validate();
+  if (plant_model == PlantModelKind::ode) ode.validate();
   lidar.validate();
+}
+
+std::vector<std::string> plant_profile_names(const ConfigStore& store) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(store.directory() + "/plants", ec))
+    if (entry.is_regular_file() && entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+ConfigNode load_plant_profile(const ConfigStore& store, const std::string& name, const std::string& where) {
+  const bool is_path = name.find('/') != std::string::npos || name.ends_with(".yaml");
+  if (is_path) return ConfigNode::load_file(name);
+  if (name.empty() || !store.exists("plants/" + name)) {
+    std::string known;
+    for (const auto& n : plant_profile_names(store)) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError(where + ": unknown plant profile '" + name + "' (known: " + known + "; or a path to a .yaml file)");
+  }
+  return store.get("plants/" + name);
+}
+
+std::unique_ptr<PlantModel> make_plant(const SimulationConfig& config, const World& world, std::uint64_t seed) {
+  if (config.plant_model == SimulationConfig::PlantModelKind::ode) {
+    const PlantConfig& p = config.plant;
+    const DriveLimits limits{p.max_linear_velocity, p.max_angular_velocity, p.max_linear_acceleration,
+                             p.max_angular_acceleration};
+    return std::make_unique<OdeJackalPlant>(config.ode, limits, world.cylinders);
+  }
+  return std::make_unique<Plant>(config.plant, seed);
 }
 
 }  // namespace ddpnav

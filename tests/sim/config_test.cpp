@@ -21,11 +21,9 @@ TEST(SimulationConfigFiles, ShippedDefaultsLoadAndMatchTheStructDefaults) {
   EXPECT_EQ(c.collision_body.width, 0.416);
   EXPECT_EQ(c.plant.max_linear_velocity, d.plant.max_linear_velocity);
   EXPECT_EQ(c.plant.max_angular_acceleration, d.plant.max_angular_acceleration);
-  EXPECT_EQ(c.plant.velocity_time_constant, d.plant.velocity_time_constant);
+  EXPECT_EQ(c.plant_profile, "gazebo");
+  EXPECT_EQ(c.plant_model, SimulationConfig::PlantModelKind::fast);
   EXPECT_EQ(c.plant.command_latency_cycles, 1);
-  EXPECT_EQ(c.plant.yaw_rate_efficiency, d.plant.yaw_rate_efficiency);
-  EXPECT_EQ(c.plant.linear_velocity_noise, d.plant.linear_velocity_noise);
-  EXPECT_EQ(c.plant.odom_linear_velocity_noise, d.plant.odom_linear_velocity_noise);
   EXPECT_EQ(c.lidar.beams, 720);
   EXPECT_EQ(c.lidar.range_noise_stddev, d.lidar.range_noise_stddev);
   EXPECT_EQ(c.lidar.mount.x, 0.055);
@@ -33,17 +31,59 @@ TEST(SimulationConfigFiles, ShippedDefaultsLoadAndMatchTheStructDefaults) {
   // Every key in both files is read (no typos, nothing dead).
   EXPECT_TRUE(store.get("plant").unused_keys().empty());
   EXPECT_TRUE(store.get("lidar").unused_keys().empty());
+  EXPECT_TRUE(store.get("plants/gazebo").unused_keys().empty());
+}
+
+TEST(SimulationConfigFiles, EveryShippedProfileLoadsAndReadsAllItsKeys) {
+  const ConfigStore probe;
+  const std::vector<std::string> names = plant_profile_names(probe);
+  EXPECT_EQ(names, (std::vector<std::string>{"field", "gazebo", "ideal", "ode"}));
+  for (const auto& name : names) {
+    ConfigStore store;
+    store.add_override("plant.profile=" + name);
+    const SimulationConfig c = SimulationConfig::from_config(store);
+    EXPECT_EQ(c.plant_profile, name);
+    EXPECT_NO_THROW(c.validate()) << name;
+    EXPECT_TRUE(store.get("plants/" + name).unused_keys().empty()) << name;
+    EXPECT_EQ(c.plant_model == SimulationConfig::PlantModelKind::ode, name == "ode");
+  }
+}
+
+TEST(SimulationConfigFiles, BadProfilesNameTheProblem) {
+  const auto error = [](const std::string& profile) {
+    ConfigStore store;
+    store.add_override("plant.profile=" + profile);
+    try {
+      SimulationConfig::from_config(store);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(error("gazebo2"), ::testing::AllOf(::testing::HasSubstr("unknown plant profile 'gazebo2'"),
+                                                 ::testing::HasSubstr("ideal")));
+  const test::ScratchDir dir;
+  const std::string missing = dir.write("p.yaml", "model: fast\ntracking:\n  velocity_time_constant: 0.1\n");
+  EXPECT_THAT(error(missing), ::testing::AllOf(::testing::HasSubstr("p.yaml"), ::testing::HasSubstr("command_latency_cycles")));
+  const std::string bad_model = dir.write("m.yaml", "model: gazebo\n");
+  EXPECT_THAT(error(bad_model), ::testing::HasSubstr("model"));
+  EXPECT_THAT(error(dir.path("absent.yaml")), ::testing::HasSubstr("absent.yaml"));
+  ConfigStore store;
+  store.add_override("plants/ode.ode.iterations=0");
+  store.add_override("plant.profile=ode");
+  EXPECT_THROW(SimulationConfig::from_config(store), ConfigError);
 }
 
 TEST(SimulationConfigFiles, IdealSwitchAndOverrides) {
   ConfigStore store;
-  store.add_override("plant.ideal=true");
+  store.add_override("plant.profile=ideal");
   store.add_override("plant.limits.max_linear_velocity=1.5");
   const SimulationConfig c = SimulationConfig::from_config(store);
   EXPECT_EQ(c.plant.velocity_time_constant, 0.0);
   EXPECT_EQ(c.plant.command_latency_cycles, 0);
   EXPECT_EQ(c.plant.linear_velocity_noise, 0.0);
   EXPECT_EQ(c.plant.max_linear_velocity, 1.5);
+  EXPECT_EQ(c.lidar.range_noise_stddev, 0.0);  // the ideal profile's laser section
 }
 
 TEST(SimulationConfigFiles, OutOfRangeValuesNameFileAndKey) {
@@ -58,7 +98,7 @@ TEST(SimulationConfigFiles, OutOfRangeValuesNameFileAndKey) {
     return std::string("no error");
   };
   EXPECT_THAT(error("plant.rates.physics=50"), ::testing::AllOf(::testing::HasSubstr("plant.yaml"), ::testing::HasSubstr("rates.physics")));
-  EXPECT_THAT(error("plant.slip.yaw_rate_efficiency=3"), ::testing::HasSubstr("slip.yaw_rate_efficiency"));
+  EXPECT_THAT(error("plants/gazebo.slip.yaw_rate_efficiency=3"), ::testing::AllOf(::testing::HasSubstr("gazebo.yaml"), ::testing::HasSubstr("slip.yaw_rate_efficiency")));
   EXPECT_THAT(error("lidar.range_noise_stddev=-1"), ::testing::HasSubstr("lidar.yaml"));
   EXPECT_THAT(error("lidar.angle_max=-2.5"), ::testing::HasSubstr("angle_max"));
   EXPECT_THAT(error("lidar.rate=500"), ::testing::HasSubstr("rates.physics"));
