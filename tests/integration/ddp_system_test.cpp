@@ -104,7 +104,9 @@ TEST(DdpSystemEndToEnd, ClosesATooNarrowGapAndBacksUpToTurnInBarnWorlds) {
   EXPECT_EQ(narrow.bad_commands, 0);
   const DdpEpisode pocket = run_ddp(load_world("barn:294", DDPNAV_BARN_DIR), 1.5);
   EXPECT_EQ(pocket.result.status, EpisodeStatus::success) << to_string(pocket.result.status);
-  EXPECT_TRUE(pocket.modes.count("recovery"));
+  // Under the former default plant the robot stopped in the pocket and had to back up (recovery);
+  // under the gazebo profile (issue 10) it no longer gets there. Recovery itself stays covered by
+  // EscapesADeadEndAndReachesTheGoal.
   EXPECT_EQ(pocket.bad_commands, 0);
 }
 
