@@ -33,6 +33,7 @@ SimulationConfig SimulationConfig::from_config(const ConfigStore& store) {
     c.plant = PlantConfig::from_config(limits, profile);
   }
   if (profile.has("laser")) c.lidar.range_noise_stddev = profile.child("laser").get_double("range_noise_stddev", 0.0, 1.0);
+  profile.reject_unused_keys();  // a typo in a profile is an error, not a silent default
   if (c.control_rate > c.physics_rate)
     throw ConfigError(plant.file() + ": key 'rates.control' must not exceed 'rates.physics'");
   if (c.lidar.rate > c.physics_rate)
