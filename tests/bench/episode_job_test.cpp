@@ -48,7 +48,7 @@ TEST(ValidateConfiguration, UnknownKeysInEveryFileAreErrors) {
   // navigation.yaml and robot.yaml had no unknown-key check: a typo ran silently.
   for (const std::string stem : {"navigation", "robot", "plant", "lidar", "dwa", "ddp"}) {
     ScratchDir dir("unknown_" + stem);
-    std::filesystem::copy(ConfigStore::default_directory(), dir.path() / "config");
+    std::filesystem::copy(ConfigStore::default_directory(), dir.path() / "config", std::filesystem::copy_options::recursive);
     std::ofstream(dir.path() / "config" / (stem + ".yaml"), std::ios::app) << "\nbogus_key: 1\n";
     const std::string what = error_of(ConfigStore((dir.path() / "config").string()));
     EXPECT_NE(what.find(stem + ".yaml"), std::string::npos) << stem << ": " << what;
@@ -58,7 +58,7 @@ TEST(ValidateConfiguration, UnknownKeysInEveryFileAreErrors) {
 
 TEST(ValidateConfiguration, ARobotFootprintTypoSuggestsTheKey) {
   ScratchDir dir("footprint_typo");
-  std::filesystem::copy(ConfigStore::default_directory(), dir.path() / "config");
+  std::filesystem::copy(ConfigStore::default_directory(), dir.path() / "config", std::filesystem::copy_options::recursive);
   const auto robot = dir.path() / "config" / "robot.yaml";
   std::string text = testing::read_text(robot.string());
   const auto at = text.find("  points:");
