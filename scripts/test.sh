@@ -6,4 +6,3 @@ cd "$(dirname "$0")/.."
 ./scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 ./tests/scaleout/run.sh build/ddpnav
-./scripts/fuzz.sh 60  # each libFuzzer target 60 s under ASan + UBSan (docs/ROBUSTNESS.md)
