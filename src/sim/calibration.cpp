@@ -39,9 +39,12 @@ void add_steps(std::vector<CommandSequence>& out, double rate) {
   for (double w : {1.0, 2.0, 4.0})
     out.push_back(sampled("step-w-" + std::to_string(w).substr(0, 3) + "-in-place", "step", 5.0, rate,
                           [w](double t) { return VelocityCommand{0.0, pulse(t, 0.5, 3.5, w)}; }));
-  for (auto [v, w] : {std::pair{1.0, 1.5}, std::pair{2.0, 2.0}, std::pair{2.0, -1.0}, std::pair{1.5, 4.0}})
+  // Named copies, not structured bindings: clang 14 cannot capture a structured binding in a lambda.
+  for (const auto& speed_turn : {std::pair{1.0, 1.5}, std::pair{2.0, 2.0}, std::pair{2.0, -1.0}, std::pair{1.5, 4.0}}) {
+    const double v = speed_turn.first, w = speed_turn.second;
     out.push_back(sampled("step-w-" + std::to_string(w).substr(0, 4) + "-at-" + std::to_string(v).substr(0, 3), "step", 6.0,
                           rate, [v, w](double t) { return VelocityCommand{t >= 0.5 ? v : 0.0, pulse(t, 2.5, 4.5, w)}; }));
+  }
 }
 
 void add_ramps(std::vector<CommandSequence>& out, double rate) {
@@ -56,10 +59,12 @@ void add_ramps(std::vector<CommandSequence>& out, double rate) {
 }
 
 void add_chirps(std::vector<CommandSequence>& out, double rate) {
-  for (auto [v, a] : {std::pair{0.0, 2.0}, std::pair{1.0, 2.0}, std::pair{2.0, 1.5}})
+  for (const auto& speed_amplitude : {std::pair{0.0, 2.0}, std::pair{1.0, 2.0}, std::pair{2.0, 1.5}}) {
+    const double v = speed_amplitude.first, a = speed_amplitude.second;
     out.push_back(sampled("chirp-w-at-" + std::to_string(v).substr(0, 3), "chirp", 10.0, rate, [v, a](double t) {
       return VelocityCommand{std::min(v, 2.0 * t), a * chirp(t, 0.1, 2.0, 10.0)};
     }));
+  }
   out.push_back(sampled("chirp-v", "chirp", 10.0, rate, [](double t) {
     return VelocityCommand{1.0 + 0.8 * chirp(t, 0.1, 2.0, 10.0), 0.5};
   }));
