@@ -149,3 +149,8 @@ endforeach()
 if(DDPNAV_FUZZ AND DDPNAV_HAVE_LIBFUZZER)
   add_subdirectory(fuzz)
 endif()
+# The ROS 1 shell (ros/): built only when pkg-config finds ROS 1, and not in the sanitizer/fuzz
+# build (scripts/sanitize.sh), whose compiler and flags it has not been tried with.
+if(NOT DDPNAV_SANITIZE AND NOT DDPNAV_FUZZ)
+  add_subdirectory(ros)
+endif()

@@ -14,6 +14,15 @@ packages=(
   openssh-server openssh-client           # tests/scaleout: GNU parallel to a host over ssh
   clang-14 libclang-rt-14-dev             # scripts/sanitize.sh, scripts/fuzz.sh: ASan + UBSan, libFuzzer
 )
+# ROS 1 from Debian (roscpp, actionlib, messages, roslaunch/rostest, rospy) for ros/: the node, the
+# simulator node and their tests (docs in README "ROS 1"). No Gazebo or move_base: Debian has neither.
+packages+=(
+  libroscpp-dev libactionlib-dev libmove-base-msgs-dev libsensor-msgs-dev libnav-msgs-dev
+  libgeometry-msgs-dev libvisualization-msgs-dev libtf2-ros-dev libros-rosgraph-msgs-dev libstd-msgs-dev
+  libdiagnostic-msgs-dev
+  ros-core python3-roslaunch python3-rostest python3-rospy python3-actionlib python3-move-base-msgs
+  python3-nav-msgs python3-geometry-msgs python3-sensor-msgs python3-std-msgs python3-rosgraph-msgs
+)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -30,7 +30,7 @@ void PlanDiagnostics::clear() {
   samples_evaluated = 0;
   samples_valid = 0;
   best_cost = 0.0;
-  best_cost_terms.clear();
+  for (auto& term : best_cost_terms) term.second = 0.0;  // names keep their storage
   fallback = false;
   chosen.clear();
 }

@@ -65,8 +65,9 @@ struct PlanDiagnostics {
   std::vector<TrajectorySample>* rollouts = nullptr;  // when non-null, filled with (a subset of) rollouts
   std::vector<Pose2> chosen;        // predicted trajectory of the command
 
-  /// Back to a fresh cycle's state (mode normal, nothing missing, no samples, no fallback), keeping
-  /// the vectors' storage so that a running loop does not allocate. `rollouts` is left as it is:
+  /// Back to a fresh cycle's state (mode normal, nothing missing, no samples, no fallback, cost
+  /// terms zero), keeping storage so that a running loop does not allocate: the term names stay
+  /// (rebuilding them allocated once a cycle), `chosen` is emptied. `rollouts` is left as it is:
   /// it is the caller's request to capture them.
   void clear();
 };

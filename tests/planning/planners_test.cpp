@@ -351,7 +351,8 @@ TEST(PlanDiagnostics, ClearResetsAllButTheRolloutRequest) {
   EXPECT_EQ(d.missing_input, nullptr);
   EXPECT_EQ(d.samples_evaluated + d.samples_valid, 0);
   EXPECT_EQ(d.best_cost, 0.0);
-  EXPECT_TRUE(d.best_cost_terms.empty());
+  ASSERT_EQ(d.best_cost_terms.size(), 1u);  // names kept (no allocation next cycle), values zero
+  EXPECT_EQ(d.best_cost_terms[0].second, 0.0);
   EXPECT_FALSE(d.fallback);
   EXPECT_TRUE(d.chosen.empty());
   EXPECT_EQ(d.chosen.capacity(), capacity);  // storage kept: a running loop does not allocate

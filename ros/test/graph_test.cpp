@@ -1,0 +1,223 @@
+// Tests of ddpnav_node in a real ROS graph (run by rostest: ros/test/*.test, from scripts/ros_test.sh).
+// Node tests (node_io.test): this program is the robot, in lock-step on sim time: it publishes the
+// scan, odometry and /clock of each 20 Hz cycle, waits for the node's /cmd_vel and integrates it,
+// so the results do not depend on how loaded the machine is. World test (world_success.test):
+// ddpnav_sim_node is the robot; this program is only the action client.
+#include <actionlib/client/simple_action_client.h>
+#include <gtest/gtest.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <limits>
+#include <mutex>
+
+#include "conversions.hpp"
+
+namespace ddpnav::ros1 {
+namespace {
+
+using Client = actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>;
+
+move_base_msgs::MoveBaseGoal goal_at(double x, double y, const std::string& frame) {
+  move_base_msgs::MoveBaseGoal g;
+  g.target_pose.header.frame_id = frame;
+  g.target_pose.pose.position.x = x;
+  g.target_pose.pose.position.y = y;
+  g.target_pose.pose.orientation.w = 1.0;
+  return g;
+}
+
+/// A kinematic robot in an empty world, driven by /cmd_vel in lock-step with /clock.
+class LockstepRobot {
+ public:
+  LockstepRobot() {
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 1);
+    scan_pub_ = nh_.advertise<sensor_msgs::LaserScan>("front/scan", 1);
+    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry/filtered", 1);
+    cmd_sub_ = nh_.subscribe("cmd_vel", 10, &LockstepRobot::on_command, this);
+    scan_.header.frame_id = "front_laser";
+    scan_.angle_min = -2.35619f;
+    scan_.angle_increment = 4.71238f / 719.0f;
+    scan_.angle_max = 2.35619f;
+    scan_.range_min = 0.1f;
+    scan_.range_max = 30.0f;
+    scan_.ranges.assign(720, std::numeric_limits<float>::infinity());
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(20.0);
+    while ((cmd_sub_.getNumPublishers() == 0 || clock_pub_.getNumSubscribers() == 0) && ros::WallTime::now() < until)
+      ros::WallDuration(0.05).sleep();
+    rosgraph_msgs::Clock c;  // a valid time before anything waits for one (actionlib does)
+    c.clock = ros::Time(t_);
+    clock_pub_.publish(c);
+  }
+
+  /// One cycle: inputs (unless switched off), clock, then the command that answers it.
+  geometry_msgs::Twist step() {
+    t_ += 0.05;
+    const ros::Time stamp(t_);
+    if (publish_odometry) {
+      nav_msgs::Odometry o;
+      o.header.stamp = stamp;
+      o.header.frame_id = "odom";
+      o.pose.pose.position.x = x_;
+      o.pose.pose.position.y = y_;
+      o.pose.pose.orientation = quaternion_of(yaw_);
+      o.twist.twist.linear.x = v_;
+      o.twist.twist.angular.z = w_;
+      odom_pub_.publish(o);
+    }
+    if (publish_scan) {
+      scan_.header.stamp = stamp;
+      scan_pub_.publish(scan_);
+    }
+    ros::WallDuration(0.002).sleep();  // inputs before the clock, as the simulator node does
+    const int before = answers();
+    rosgraph_msgs::Clock c;
+    c.clock = stamp;
+    clock_pub_.publish(c);
+    std::unique_lock<std::mutex> lock(mutex_);
+    EXPECT_TRUE(answered_.wait_for(lock, std::chrono::seconds(5), [&] { return answers_ > before; })) << "t " << t_;
+    v_ = last_.linear.x;
+    w_ = last_.angular.z;
+    yaw_ += w_ * 0.05;
+    x_ += v_ * std::cos(yaw_) * 0.05;
+    y_ += v_ * std::sin(yaw_) * 0.05;
+    return last_;
+  }
+  void run(int cycles) {
+    for (int i = 0; i < cycles; ++i) step();
+  }
+  int answers() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return answers_;
+  }
+  double speed() const { return v_; }
+  sensor_msgs::LaserScan& scan() { return scan_; }
+  bool publish_odometry = true, publish_scan = true;
+
+ private:
+  void on_command(const geometry_msgs::Twist& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_ = msg;
+    ++answers_;
+    answered_.notify_all();
+  }
+  ros::NodeHandle nh_;
+  ros::Publisher clock_pub_, scan_pub_, odom_pub_;
+  ros::Subscriber cmd_sub_;
+  sensor_msgs::LaserScan scan_;
+  std::mutex mutex_;
+  std::condition_variable answered_;
+  geometry_msgs::Twist last_;
+  int answers_ = 0;
+  double t_ = 1.0, x_ = 0.0, y_ = 0.0, yaw_ = 0.0, v_ = 0.0, w_ = 0.0;
+};
+
+LockstepRobot& robot() {
+  static LockstepRobot r;
+  return r;
+}
+
+Client& client() {
+  robot();  // the clock first: the client's constructor waits for a valid sim time
+  static Client c("move_base", false);
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(20.0);
+  while (!c.isServerConnected() && ros::WallTime::now() < until) {
+    robot().step();  // the server's clock-driven parts need time to pass
+  }
+  return c;
+}
+
+/// Sends a goal and steps until the server has accepted (or refused) it.
+void send(const move_base_msgs::MoveBaseGoal& g) {
+  client().sendGoal(g);
+  for (int i = 0; i < 40 && client().getState() == actionlib::SimpleClientGoalState::PENDING; ++i) robot().step();
+}
+
+TEST(NodeGraph, GoalInUnknownFrameIsRejectedWithAReason) {
+  send(goal_at(5.0, 0.0, "no_such_frame"));
+  EXPECT_EQ(client().getState(), actionlib::SimpleClientGoalState::REJECTED);
+  EXPECT_NE(client().getState().getText().find("no_such_frame"), std::string::npos) << client().getState().getText();
+  EXPECT_EQ(robot().step().linear.x, 0.0);
+}
+
+TEST(NodeGraph, DrivesThenPreemptStopsTheRobot) {
+  send(goal_at(20.0, 0.0, "odom"));
+  ASSERT_EQ(client().getState(), actionlib::SimpleClientGoalState::ACTIVE);
+  for (int i = 0; i < 60 && robot().speed() < 0.5; ++i) robot().step();
+  ASSERT_GT(robot().speed(), 0.5) << "the robot never got going";
+  client().cancelGoal();
+  for (int i = 0; i < 20 && !client().getState().isDone(); ++i) robot().step();
+  EXPECT_EQ(client().getState(), actionlib::SimpleClientGoalState::PREEMPTED);
+  robot().step();  // the cycle that was under way when the cancel came
+  for (int i = 0; i < 10; ++i) {
+    const geometry_msgs::Twist c = robot().step();
+    EXPECT_EQ(c.linear.x, 0.0);
+    EXPECT_EQ(c.angular.z, 0.0);
+  }
+  EXPECT_EQ(robot().speed(), 0.0);
+}
+
+TEST(NodeGraph, StaleOdometryGivesZeroCommandAndRecovers) {
+  send(goal_at(20.0, 0.0, "odom"));
+  for (int i = 0; i < 40 && robot().speed() < 0.3; ++i) robot().step();
+  ASSERT_GT(robot().speed(), 0.3);
+  robot().publish_odometry = false;
+  robot().run(6);  // 0.3 s without odometry: past the 0.25 s watchdog
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(robot().step().linear.x, 0.0) << "cycle " << i;
+  robot().publish_odometry = true;
+  double fastest = 0.0;
+  for (int i = 0; i < 20; ++i) fastest = std::max(fastest, robot().step().linear.x);
+  EXPECT_GT(fastest, 0.2) << "the node did not recover when odometry came back";
+  client().cancelGoal();
+  robot().run(3);
+}
+
+TEST(NodeGraph, NanAndInfRangesKeepCommandsFiniteAndSafe) {
+  send(goal_at(20.0, 0.0, "odom"));
+  auto& ranges = robot().scan().ranges;
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  for (std::size_t i = 0; i < ranges.size(); ++i) ranges[i] = i % 3 == 0 ? nan : i % 3 == 1 ? inf : -inf;
+  bool moved = false;
+  for (int i = 0; i < 40; ++i) {
+    const geometry_msgs::Twist c = robot().step();
+    ASSERT_TRUE(std::isfinite(c.linear.x) && std::isfinite(c.angular.z));
+    EXPECT_LE(c.linear.x, 1.5 + 1e-9);
+    moved = moved || c.linear.x > 0.1;
+  }
+  EXPECT_TRUE(moved) << "no obstacles were reported, so the robot should drive";
+  ranges.assign(ranges.size(), inf);
+  client().cancelGoal();
+  robot().run(3);
+}
+
+// world_success.test: ddpnav_sim_node drives; the goal goes through the action interface.
+TEST(WorldGraph, BarnWorldToSuccessThroughTheActionInterface) {
+  Client c("move_base", true);
+  ASSERT_TRUE(c.waitForServer(ros::Duration(60.0)));
+  std::vector<double> goal{0.0, 10.0};
+  ros::param::get("/ddpnav_sim/goal_in_odom", goal);
+  c.sendGoal(goal_at(goal[0], goal[1], "odom"));
+  // Sim time runs as fast as the node answers; wait on the wall clock.
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(300.0);
+  while (!c.getState().isDone() && ros::WallTime::now() < until) ros::WallDuration(0.05).sleep();
+  EXPECT_EQ(c.getState(), actionlib::SimpleClientGoalState::SUCCEEDED) << c.getState().getText();
+  std::string status;
+  for (int i = 0; i < 100 && !ros::param::get("/ddpnav_sim/result/status", status); ++i) ros::WallDuration(0.05).sleep();
+  EXPECT_EQ(status, "success");
+}
+
+}  // namespace
+}  // namespace ddpnav::ros1
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "ddpnav_graph_test");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  ros::shutdown();
+  return result;
+}
