@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One BARN episode through ROS 1, the harness mirrored: ddpnav_sim_node (world, sim time, lock-step),
 # ddpnav_node (move_base action server) and barn_client.py (run.py's rules), on a private master.
-#   scripts/ros_barn.sh --world barn:0 --planner ddp --max-speed 1.5 [--seed 1] [--plant default|ideal]
+#   scripts/ros_barn.sh --world barn:0 --planner ddp --max-speed 1.5 [--seed 1] [--plant PROFILE]
 # The last line printed is the client's JSON (world, planner, max_speed, status, time, optimal_time,
 # score, and "episode": the simulator's own verdict). Exit 0 when the episode ran, whatever its
 # status; 2 for bad arguments; 1 when it could not run (the log's tail goes to stderr).
@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 world=barn:0 planner=ddp max_speed=1.5 seed=1 plant=default
-usage() { echo "usage: $0 --world W --planner P --max-speed V [--seed S] [--plant default|ideal]" >&2; exit 2; }
+usage() { echo "usage: $0 --world W --planner P --max-speed V [--seed S] [--plant PROFILE]" >&2; exit 2; }
 while (($#)); do
   case "$1" in
     --world) world="${2:?}"; shift 2 ;;
@@ -25,7 +25,7 @@ done
 
 source scripts/ros_env.sh
 if [ ! -x build/ros_package/ddpnav/ddpnav_node ]; then
-  echo "ros_barn.sh: build/ros_package/ddpnav/ddpnav_node missing: build with ROS 1 installed (scripts/setup.sh, scripts/build.sh)" >&2
+  echo "ros_barn.sh: build/ros_package/ddpnav/ddpnav_node missing: build with ROS 1 installed (DDPNAV_WITH_ROS=1 scripts/setup.sh, cmake -DDDPNAV_ROS=ON, scripts/build.sh)" >&2
   exit 1
 fi
 log="$ROS_HOME/ros_barn_$$.log"

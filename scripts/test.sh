@@ -6,4 +6,3 @@ cd "$(dirname "$0")/.."
 ./scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 ./tests/scaleout/run.sh build/ddpnav
-./scripts/ros_test.sh

@@ -8,7 +8,7 @@
   <arg name="max_speed" default="1.5"/>
   <arg name="seed" default="1"/>
   <arg name="trial" default="0"/>
-  <arg name="plant" default="default"/>         <!-- plant profile: default (plant.yaml) or ideal -->
+  <arg name="plant" default="default"/>         <!-- plant profile as ddpnav run's plant option: default (plant.yaml's), gazebo, ideal, field, ode -->
   <arg name="barn_dir" default=""/>             <!-- empty: the build's ../shared/barn -->
   <param name="/use_sim_time" value="true"/>
 

@@ -33,7 +33,7 @@ namespace {
 struct SimParameters {
   std::string world = "barn:0";
   std::string barn_dir;
-  std::string plant = "default";  // plant profile: default (plant.yaml) or ideal
+  std::string plant;               // plant profile (config/plants/NAME.yaml, as --plant); empty: plant.yaml's
   EpisodeJob job;                  // world, seed, trial: the seeds `ddpnav run` would use
   double time_origin = 1.0;        // s: ROS time of the episode's t = 0 (ROS time 0 means "unset")
   double answer_timeout = 2.0;     // s of wall time to wait for a /cmd_vel before going on
@@ -164,8 +164,7 @@ SimParameters read_sim_parameters(ros::NodeHandle& pnh) {
   p.barn_dir = string_parameter(pnh, "barn_dir", "");
   if (p.barn_dir.empty()) p.barn_dir = DDPNAV_BARN_DIR;
   p.plant = string_parameter(pnh, "plant", p.plant);
-  if (p.plant != "default" && p.plant != "ideal")
-    throw ParameterError("parameter ~plant = '" + p.plant + "': must be one of default, ideal");
+  if (p.plant == "default") p.plant.clear();
   p.job.world = p.world;
   p.job.seed = static_cast<std::uint64_t>(number_parameter(pnh, "seed", 1.0, 0.0, 2147483647.0));
   p.job.trial = static_cast<int>(number_parameter(pnh, "trial", 0.0, 0.0, 1e6));
@@ -224,9 +223,11 @@ int run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   NodeParameters config_params;
   config_params.config_dir = string_parameter(pnh, "config_dir", "");
   config_params.overrides = read_config_overrides(pnh);
+  // ~plant as `ddpnav run --plant`: an unknown profile fails below with the CLI's message.
+  if (!p.plant.empty()) config_params.overrides.push_back("plant.profile=" + p.plant);
   const ConfigStore config = make_config(config_params);
   const World world = load_world(p.world, p.barn_dir);
-  const SimulationConfig simulation = p.plant == "ideal" ? SimulationConfig::ideal() : SimulationConfig::from_config(config);
+  const SimulationConfig simulation = SimulationConfig::from_config(config);
   const std::uint64_t seed = episode_seed(p.job);
   pnh.setParam("episode_seed", std::to_string(seed));  // the planner seed `ddpnav run` would use
   pnh.setParam("optimal_time", world.optimal_time);
@@ -251,7 +252,7 @@ int run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   robot.last_scan() = first;
   robot.wait_for_goal(first, start);
   if (!ros::ok()) return 0;
-  ROS_INFO("ddpnav_sim_node: %s, plant %s, seed %llu: episode starts", p.world.c_str(), p.plant.c_str(),
+  ROS_INFO("ddpnav_sim_node: %s, plant %s, seed %llu: episode starts", p.world.c_str(), simulation.plant_profile.c_str(),
            static_cast<unsigned long long>(seed));
   const EpisodeResult result = run_episode(world, robot, simulation, seed);
   set_result_parameters(pnh, result, robot.round_trip_ms());
