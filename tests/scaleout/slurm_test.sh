@@ -35,7 +35,8 @@ export SLURM_CONF="$S/slurm.conf"
 our_steps() {
   local p
   for p in $(pgrep -x slurmstepd); do
-    tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qxF "SLURM_CONF=$SLURM_CONF" && echo "$p"
+    # stderr first: a step that exits between pgrep and the read makes the redirection fail, quietly.
+    tr '\0' '\n' 2>/dev/null <"/proc/$p/environ" | grep -qxF "SLURM_CONF=$SLURM_CONF" && echo "$p"
   done
   return 0
 }
