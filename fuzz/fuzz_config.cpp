@@ -35,17 +35,20 @@ const ShippedConfig& shipped() {
   static const ShippedConfig config = [] {
     ShippedConfig c;
     c.dir = ddpnav::fuzz::scratch_dir() / "config";
+    // Every file, plant profiles (plants/NAME.yaml) included; the input's first byte indexes them in
+    // this sorted order (scripts/fuzz_corpus.sh).
+    const fs::path shipped_dir = ddpnav::ConfigStore::default_directory();
     std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(ddpnav::ConfigStore::default_directory()))
-      if (entry.path().extension() == ".yaml") files.push_back(entry.path());
-    std::sort(files.begin(), files.end());  // the input's first byte indexes this order (scripts/fuzz_corpus.sh)
+    for (const auto& entry : fs::recursive_directory_iterator(shipped_dir))
+      if (entry.path().extension() == ".yaml") files.push_back(fs::relative(entry.path(), shipped_dir));
+    std::sort(files.begin(), files.end());
     for (const auto& file : files) {
-      std::ifstream in(file, std::ios::binary);
+      std::ifstream in(shipped_dir / file, std::ios::binary);
       std::ostringstream text;
       text << in.rdbuf();
-      c.stems.push_back(file.stem().string());
+      c.stems.push_back((file.parent_path() / file.stem()).string());
       c.texts.push_back(text.str());
-      ddpnav::fuzz::write_file(c.dir / file.filename(), c.texts.back());
+      ddpnav::fuzz::write_file(c.dir / file, c.texts.back());
     }
     if (c.stems.empty()) ddpnav::fuzz::contract_broken("no shipped configuration found (fuzz harness, not a finding)");
     return c;

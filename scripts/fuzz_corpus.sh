@@ -43,8 +43,8 @@ for f in "$barn"/gazebo/path_files/*.npy; do [ -f "$f" ] && cp "$f" "$out/npy_pa
 
 # Config: a byte choosing the file (the target sorts the shipped stems), the file, then overrides.
 i=0
-for f in $(ls config/*.yaml | sort); do
-  stem=$(basename "$f" .yaml)
+for f in $(find config -name '*.yaml' | LC_ALL=C sort); do
+  stem=$(echo "${f#config/}" | sed 's/\.yaml$//; s|/|_|g')
   { printf "\\$(printf '%03o' "$i")"; cat "$f"; } >"$out/config/$stem"
   { printf "\\$(printf '%03o' "$i")"; cat "$f"; printf '%%%%\nddp.schedule.exponent=1.4\nrobot.limits.max_linear_velocity=1.5\n'; } \
     >"$out/config/$stem-set"
@@ -54,7 +54,7 @@ done
 {
   for tok in ': ' '- ' '? ' '{' '}' '[' ']' ', ' '&a ' '*a' '!!str ' '---' '...' '.nan' '.inf' '-.inf' 'true' 'false' \
     'null' '~' '"' "'" '|' '>' '#' '%%' '=' '1e308' '-0'; do printf '"%s"\n' "${tok//\"/\\\"}"; done
-  grep -hoE '^ *[a-z_][a-z_0-9]*:' config/*.yaml | sed -E 's/^ *//; s/:$//' | sort -u | sed 's/.*/"&"/'
+  grep -rhoE '^ *[a-z_][a-z_0-9]*:' --include='*.yaml' config | sed -E 's/^ *//; s/:$//' | sort -u | sed 's/.*/"&"/'
   ls config/*.yaml | xargs -n1 basename | sed 's/\.yaml$//; s/.*/"&."/'
 } >"$out/config.dict"
 
