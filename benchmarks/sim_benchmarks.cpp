@@ -150,12 +150,8 @@ class TurnInPlace : public Controller {
   }
 };
 
-/// One 50 ms control period (10 physics steps with collision checks, 2.5 scans, odometry, one
-/// controller call), default noisy plant and laser; episode setup amortised over 2000 periods.
-void BM_ControlPeriod_World0(benchmark::State& state) {
-  const World w = barn_or_skip(state, 0);
-  if (w.cylinders.empty()) return;
-  const SimulationConfig config;
+/// Runs whole turn-in-place episodes on `w`; items = control periods, so a rate reads per period.
+void run_turn_in_place_episodes(benchmark::State& state, const World& w, const SimulationConfig& config) {
   TurnInPlace turn;
   long long cycles = 0;
   for (auto _ : state) {
@@ -163,7 +159,16 @@ void BM_ControlPeriod_World0(benchmark::State& state) {
     cycles += r.cycles;
     benchmark::DoNotOptimize(r.sim_time);
   }
-  state.SetItemsProcessed(cycles);  // items = control periods
+  state.SetItemsProcessed(cycles);
+}
+
+/// One 50 ms control period (10 physics steps with collision checks, 2.5 scans, odometry, one
+/// controller call), default noisy plant and laser; episode setup amortised over 2000 periods.
+void BM_ControlPeriod_World0(benchmark::State& state) {
+  const World w = barn_or_skip(state, 0);
+  if (w.cylinders.empty()) return;
+  const SimulationConfig config;
+  run_turn_in_place_episodes(state, w, config);
 }
 BENCHMARK(BM_ControlPeriod_World0)->Unit(benchmark::kMillisecond);
 
@@ -202,14 +207,7 @@ void control_period_benchmark(benchmark::State& state, const std::string& profil
     store.add_override("plant.profile=" + profile);
     config = SimulationConfig::from_config(store);
   }
-  TurnInPlace turn;
-  long long cycles = 0;
-  for (auto _ : state) {
-    const EpisodeResult r = run_episode(w, turn, config, 1);
-    cycles += r.cycles;
-    benchmark::DoNotOptimize(r.sim_time);
-  }
-  state.SetItemsProcessed(cycles);
+  run_turn_in_place_episodes(state, w, config);
 }
 void BM_ControlPeriod_World0_Former(benchmark::State& s) { control_period_benchmark(s, "former"); }
 void BM_ControlPeriod_World0_Gazebo(benchmark::State& s) { control_period_benchmark(s, "gazebo"); }
