@@ -49,6 +49,36 @@ TEST(SimulationConfigFiles, EveryShippedProfileLoadsAndReadsAllItsKeys) {
   }
 }
 
+// field.yaml is gazebo.yaml plus hardware effects; its fitted values are copies, so a refit of
+// gazebo.yaml (ddpnav calibrate) that is not carried over to field.yaml fails here.
+TEST(SimulationConfigFiles, FieldKeepsGazebosFittedDynamics) {
+  const auto load = [](const std::string& name) {
+    ConfigStore store;
+    store.add_override("plant.profile=" + name);
+    return SimulationConfig::from_config(store).plant;
+  };
+  const PlantConfig gazebo = load("gazebo");
+  const PlantConfig field = load("field");
+  EXPECT_EQ(field.velocity_time_constant, gazebo.velocity_time_constant);
+  EXPECT_EQ(field.yaw_rate_efficiency, gazebo.yaw_rate_efficiency);
+  EXPECT_EQ(field.yaw_rate_gain_at_speed, gazebo.yaw_rate_gain_at_speed);
+  EXPECT_EQ(field.yaw_rate_speed_scale, gazebo.yaw_rate_speed_scale);
+  EXPECT_EQ(field.lateral_slip_coefficient, gazebo.lateral_slip_coefficient);
+  EXPECT_EQ(field.max_lateral_acceleration, gazebo.max_lateral_acceleration);
+  EXPECT_EQ(field.lateral_slip_velocity, gazebo.lateral_slip_velocity);
+  EXPECT_EQ(field.skid_friction, gazebo.skid_friction);
+  EXPECT_EQ(field.skid_slip_velocity, gazebo.skid_slip_velocity);
+  EXPECT_EQ(field.skid_yaw_inertia_ratio, gazebo.skid_yaw_inertia_ratio);
+  EXPECT_EQ(field.skid_contact_track, gazebo.skid_contact_track);
+  EXPECT_EQ(field.skid_contact_wheelbase, gazebo.skid_contact_wheelbase);
+  EXPECT_EQ(field.skid_wheel_separation, gazebo.skid_wheel_separation);
+  EXPECT_EQ(field.skid_world_axes, gazebo.skid_world_axes);
+  // What field adds on top: more latency, odometry drift (the laser noise is in SimulationConfig).
+  EXPECT_GT(field.command_latency_cycles, gazebo.command_latency_cycles);
+  EXPECT_NE(field.odom_linear_scale_error, 0.0);
+  EXPECT_NE(field.odom_yaw_drift_rate, 0.0);
+}
+
 TEST(SimulationConfigFiles, BadProfilesNameTheProblem) {
   const auto error = [](const std::string& profile) {
     ConfigStore store;
