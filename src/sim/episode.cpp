@@ -38,7 +38,8 @@ std::int64_t event_step(std::int64_t k, double rate, double physics_rate) {
 }  // namespace
 
 EpisodeResult run_episode(const World& world, Controller& controller, const SimulationConfig& config,
-                          std::uint64_t seed, const CycleObserver& observer) {
+                          std::uint64_t seed, const CycleObserver& observer,
+                          const TruthObserver& truth_observer) {
   config.validate();
   check_world(world);
   const CylinderIndex index(world.cylinders);
@@ -104,6 +105,7 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
       if (pc.odom_angular_velocity_noise > 0.0)
         odom.angular_velocity += pc.odom_angular_velocity_noise * odom_noise.gaussian();
 
+      if (truth_observer) truth_observer(t, s.pose);
       const auto t0 = std::chrono::steady_clock::now();
       VelocityCommand command = controller.compute_command(scan, odom);
       const auto t1 = std::chrono::steady_clock::now();

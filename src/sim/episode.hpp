@@ -57,6 +57,10 @@ struct SimulationConfig;
 
 /// Called after every control cycle (for traces); may be empty.
 using CycleObserver = std::function<void(int cycle, double sim_time, const Odometry& odom, const VelocityCommand& command)>;
+/// Called at every control cycle just before the controller, with the plant's true pose: for a
+/// harness that must judge the truth while the controller sees only odometry (ros/ddpnav_sim_node
+/// publishes it as ground truth). May be empty.
+using TruthObserver = std::function<void(double sim_time, const Pose2& true_pose)>;
 
 /// Runs one episode. Same world, controller behaviour, config and seed: the same result, bit for bit.
 ///
@@ -73,6 +77,7 @@ using CycleObserver = std::function<void(int cycle, double sim_time, const Odome
 /// times out after `timeout` of simulated time (run.py would wait forever).
 /// Throws WorldError if the body collides at the start, std::invalid_argument for a bad config.
 EpisodeResult run_episode(const World& world, Controller& controller, const SimulationConfig& config,
-                          std::uint64_t seed, const CycleObserver& observer = {});
+                          std::uint64_t seed, const CycleObserver& observer = {},
+                          const TruthObserver& truth_observer = {});
 
 }  // namespace ddpnav

@@ -234,6 +234,34 @@ TEST(Episode, ObserverSeesEveryCycle) {
   EXPECT_GT(last_time, 4.0);
 }
 
+TEST(Episode, TruthObserverSeesTheTruePoseWhileTheControllerSeesOdometry) {
+  // With an odometry yaw drift the estimate leaves the true pose; the truth observer must report
+  // the true pose (the trajectory), not the estimate, at every cycle, before the controller call.
+  const World world = make_containment_only_world();
+  SimulationConfig c = SimulationConfig::ideal();
+  c.plant.odom_yaw_drift_rate = 0.05;
+  ScriptedController drive({1.0, 0.0});
+  std::vector<Pose2> truth, estimate;
+  double truth_time = -1.0;
+  const EpisodeResult r = run_episode(
+      world, drive, c, 1,
+      [&](int, double t, const Odometry& odom, const VelocityCommand&) {
+        EXPECT_EQ(t, truth_time) << "the truth of this cycle came first";
+        estimate.push_back(odom.pose);
+      },
+      [&](double t, const Pose2& pose) {
+        truth_time = t;
+        truth.push_back(pose);
+      });
+  ASSERT_EQ(truth.size(), static_cast<std::size_t>(r.cycles));
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    EXPECT_EQ(truth[i].x, r.trajectory[i].x) << "cycle " << i;
+    EXPECT_EQ(truth[i].y, r.trajectory[i].y) << "cycle " << i;
+    EXPECT_EQ(truth[i].yaw, r.trajectory[i].yaw) << "cycle " << i;
+  }
+  EXPECT_GT(distance(truth.back().position(), estimate.back().position()), 0.05) << "the estimate should have drifted";
+}
+
 TEST(Episode, OdometryNoiseIsApplied) {
   const World world = make_containment_only_world();
   SimulationConfig c = SimulationConfig::ideal();
