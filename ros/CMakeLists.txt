@@ -67,7 +67,8 @@ add_executable(ddpnav_sim_node src/ddpnav_sim_node.cpp)
 target_link_libraries(ddpnav_sim_node PRIVATE ddpnav_ros ddpnav_bench)
 target_compile_definitions(ddpnav_sim_node PRIVATE DDPNAV_BARN_DIR="${DDPNAV_BARN_DIR}")
 add_executable(ddpnav_ros_graph_test test/graph_test.cpp)
-target_link_libraries(ddpnav_ros_graph_test PRIVATE ddpnav_ros GTest::gtest)
+target_link_libraries(ddpnav_ros_graph_test PRIVATE ddpnav_ros ddpnav_bench GTest::gtest)
+target_compile_definitions(ddpnav_ros_graph_test PRIVATE DDPNAV_BARN_DIR="${DDPNAV_BARN_DIR}")  # ddpnav run, in-process
 set_target_properties(ddpnav_node ddpnav_sim_node ddpnav_ros_graph_test PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${ros_package_dir})
 

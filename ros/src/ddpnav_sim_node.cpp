@@ -4,6 +4,8 @@
 // TF odom -> base_link and ground truth, advances /clock to the cycle's time and waits for the
 // /cmd_vel that answers it (lock-step), so a slow machine changes nothing. The odom frame starts at
 // the robot's start position with world-aligned axes, as in the BARN harness (goal (0, 10) in odom).
+// Odometry and TF carry the plant's own estimate (it drifts from the truth under the gazebo, field
+// and ode profiles); ~ground_truth carries the true pose, which the harness client judges.
 #include <actionlib_msgs/GoalStatusArray.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <ros/ros.h>
@@ -13,6 +15,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -63,7 +66,8 @@ class RosRobot final : public Controller {
   VelocityCommand compute_command(const LaserScan& scan, const Odometry& odom) override {
     const std::uint64_t before = answers();
     const auto t0 = std::chrono::steady_clock::now();
-    publish(scan, odom, odom.pose, false);
+    publish(scan, odom, truth_, false);
+    last_odom_ = odom;
     last_scan_.ranges.assign(scan.ranges.begin(), scan.ranges.end());  // storage kept: no allocation
     last_scan_.stamp = scan.stamp;
     VelocityCommand c = wait_for_answer(before);
@@ -79,7 +83,7 @@ class RosRobot final : public Controller {
     in_odom.pose.y -= origin_.y;
     to_ros(scan, p_.time_origin + scan.stamp, p_.laser_frame, scan_msg_);
     to_ros(in_odom, now, p_.odom_frame, p_.base_frame, odom_msg_);
-    Odometry truth_odom = odom;
+    Odometry truth_odom = odom;  // the true pose; the twist is the plant's reported one
     truth_odom.pose = truth;
     to_ros(truth_odom, now, "world", p_.base_frame, truth_msg_);
     tf_.header = odom_msg_.header;
@@ -90,7 +94,8 @@ class RosRobot final : public Controller {
     scan_pub_.publish(scan_msg_);
     odom_pub_.publish(odom_msg_);
     truth_pub_.publish(truth_msg_);
-    broadcaster_.sendTransform(tf_);
+    if (tf_.header.stamp > last_tf_stamp_) broadcaster_.sendTransform(tf_);  // tf2 warns on a repeated stamp
+    last_tf_stamp_ = tf_.header.stamp;
     if (collided) {
       std_msgs::Bool hit;
       hit.data = true;
@@ -125,6 +130,11 @@ class RosRobot final : public Controller {
     return answers_;
   }
   std::vector<double>& round_trip_ms() { return round_trip_ms_; }
+  /// run_episode's truth observer: the true pose of the cycle about to be computed.
+  void set_truth(const Pose2& pose) { truth_ = pose; }
+  const Pose2& truth() const { return truth_; }
+  /// The odometry of the last cycle (the plant's estimate, not the truth).
+  const Odometry& last_odometry() const { return last_odom_; }
   /// The scan of the last cycle (geometry fields as the first one's).
   LaserScan& last_scan() { return last_scan_; }
 
@@ -149,6 +159,7 @@ class RosRobot final : public Controller {
   sensor_msgs::LaserScan scan_msg_;
   nav_msgs::Odometry odom_msg_, truth_msg_;
   geometry_msgs::TransformStamped tf_;
+  ros::Time last_tf_stamp_;
   std::mutex mutex_;
   std::condition_variable answered_;
   VelocityCommand command_;
@@ -156,6 +167,8 @@ class RosRobot final : public Controller {
   std::atomic<bool> goal_active_{false};
   std::vector<double> round_trip_ms_;
   LaserScan last_scan_;
+  Pose2 truth_;
+  Odometry last_odom_;
 };
 
 SimParameters read_sim_parameters(ros::NodeHandle& pnh) {
@@ -185,18 +198,51 @@ LaserScan start_scan(const World& world, const SimulationConfig& config) {
   return scan;
 }
 
-/// After the episode: the robot stands where it ended and the clock goes on (lock-step) for
-/// `linger` s, so the harness client and the node can see the end.
-void linger(RosRobot& robot, const SimParameters& p, const EpisodeResult& result) {
-  Odometry still;
-  still.pose = result.final_pose;
+/// The body-frame motion of one period under command c (unicycle, heading at the arc's midpoint).
+Pose2 kinematic_step(const VelocityCommand& c, double dt) {
+  const double turn = c.angular * dt;
+  return {std::cos(0.5 * turn) * c.linear * dt, std::sin(0.5 * turn) * c.linear * dt, turn};
+}
+
+/// Where the episode's odometry estimate ends: the last cycle's estimate moved by the true motion
+/// from that cycle to the end of the episode.
+Pose2 final_estimate(const Pose2& truth_then, const Pose2& truth_end, const Pose2& estimate_then) {
+  const Vec2 d = truth_then.inverse_transform(truth_end.position());
+  return estimate_then.compose({d.x, d.y, wrap_angle(truth_end.yaw - truth_then.yaw)});
+}
+
+/// After the episode the clock goes on (lock-step) for `linger` s, so the harness client and the
+/// node see the end. After a success the robot follows its commands kinematically (no collision
+/// test: the verdict is in), truth and estimate alike, so the node can reach its own goal
+/// tolerance and end the action as succeeded, as a Gazebo robot does after run.py's verdict.
+/// After a collision or a timeout it stands still.
+void linger(RosRobot& robot, const SimParameters& p, const EpisodeResult& result, const World& world,
+            const SimulationConfig& simulation) {
+  const CylinderIndex index(world.cylinders);
+  const Lidar lidar(simulation.lidar);
   LaserScan& scan = robot.last_scan();
+  lidar.prepare(scan);
+  Odometry odom = robot.last_odometry();
+  odom.pose = final_estimate(robot.truth(), result.final_pose, odom.pose);
+  odom.linear_velocity = odom.angular_velocity = 0.0;
+  Pose2 truth = result.final_pose;
   const bool collided = result.status == EpisodeStatus::collision;
-  for (double t = result.sim_time; t <= result.sim_time + p.linger && ros::ok(); t += 0.05) {
-    still.stamp = scan.stamp = t;
+  const bool moving = result.status == EpisodeStatus::success;
+  const double period = 1.0 / simulation.control_rate;
+  VelocityCommand command;
+  for (double t = result.sim_time; t <= result.sim_time + p.linger && ros::ok(); t += period) {
+    if (moving) {
+      const Pose2 step = kinematic_step(command, period);
+      truth = truth.compose(step);
+      odom.pose = odom.pose.compose(step);
+      odom.linear_velocity = command.linear;
+      odom.angular_velocity = command.angular;
+    }
+    odom.stamp = t;
+    lidar.scan(index, truth, t, nullptr, scan);
     const std::uint64_t before = robot.answers();
-    robot.publish(scan, still, still.pose, collided);
-    robot.wait_for_answer(before);
+    robot.publish(scan, odom, truth, collided);
+    command = robot.wait_for_answer(before);
   }
 }
 
@@ -254,9 +300,10 @@ int run(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
   if (!ros::ok()) return 0;
   ROS_INFO("ddpnav_sim_node: %s, plant %s, seed %llu: episode starts", p.world.c_str(), simulation.plant_profile.c_str(),
            static_cast<unsigned long long>(seed));
-  const EpisodeResult result = run_episode(world, robot, simulation, seed);
+  const EpisodeResult result =
+      run_episode(world, robot, simulation, seed, {}, [&robot](double, const Pose2& truth) { robot.set_truth(truth); });
   set_result_parameters(pnh, result, robot.round_trip_ms());
-  linger(robot, p, result);
+  linger(robot, p, result, world, simulation);
   ros::waitForShutdown();
   return 0;
 }

@@ -7,6 +7,7 @@
 
 #include "controller_core.hpp"
 #include "conversions.hpp"
+#include "planning/planner_registry.hpp"
 #include "planning_test_util.hpp"
 
 namespace ddpnav::ros1 {
@@ -144,8 +145,10 @@ TEST(ControllerCore, SpeedLimitCapsTheCommand) {
   }
 }
 
+// Every planner of the registry, chosen by the ~planner name, drives and does not allocate.
 TEST(ControllerCore, CallbacksAndCycleDoNotAllocateOnceRunning) {
-  for (const std::string planner : {"ddp", "mppi-ddp", "log-mppi", "dwa"}) {
+  ASSERT_EQ(planner_names().size(), 7u);
+  for (const std::string& planner : planner_names()) {
     ControllerCore core(params(planner), shipped());
     Inputs in;
     for (std::size_t i = 200; i < 260; ++i) in.scan.ranges[i] = 3.0f;  // a wall to the right
@@ -166,6 +169,7 @@ TEST(ControllerCore, CallbacksAndCycleDoNotAllocateOnceRunning) {
       allocations += counter.count();
     }
     EXPECT_EQ(allocations, 0) << planner;
+    EXPECT_GT(core.navigator().last_cycle().command.linear, 0.1) << planner << " does not drive";
   }
 }
 

@@ -1,8 +1,8 @@
 // Tests of ddpnav_node in a real ROS graph (run by rostest: ros/test/*.test, from scripts/ros_test.sh).
 // Node tests (node_io.test): this program is the robot, in lock-step on sim time: it publishes the
 // scan, odometry and /clock of each 20 Hz cycle, waits for the node's /cmd_vel and integrates it,
-// so the results do not depend on how loaded the machine is. World test (world_success.test):
-// ddpnav_sim_node is the robot; this program is only the action client.
+// so the results do not depend on how loaded the machine is. World tests (world_match.test):
+// ddpnav_sim_node is the robot; this program is the action client and checks the verdict.
 #include <actionlib/client/simple_action_client.h>
 #include <gtest/gtest.h>
 #include <move_base_msgs/MoveBaseAction.h>
@@ -14,7 +14,9 @@
 #include <limits>
 #include <mutex>
 
+#include "bench/episode_job.hpp"
 #include "conversions.hpp"
+#include "parameters.hpp"
 
 namespace ddpnav::ros1 {
 namespace {
@@ -193,20 +195,59 @@ TEST(NodeGraph, NanAndInfRangesKeepCommandsFiniteAndSafe) {
   robot().run(3);
 }
 
-// world_success.test: ddpnav_sim_node drives; the goal goes through the action interface.
-TEST(WorldGraph, BarnWorldToSuccessThroughTheActionInterface) {
+/// A parameter of the graph as text (rostest sets them from the .test file's args).
+std::string param_text(const std::string& name, const std::string& fallback) {
+  XmlRpc::XmlRpcValue v;
+  if (!ros::param::get(name, v)) return fallback;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeString) return static_cast<std::string>(v);
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return std::to_string(static_cast<int>(v));
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return std::to_string(static_cast<double>(v));
+  return fallback;
+}
+
+/// What `ddpnav run` gives for the episode the graph runs: the same world, planner, speed, seed,
+/// trial and plant profile, read from the nodes' parameters, run in this process.
+nlohmann::json ddpnav_run_of_the_graph() {
+  EpisodeJob job;
+  job.world = param_text("/ddpnav_sim/world", "barn:0");
+  job.planner = param_text("/ddpnav_node/planner", "ddp");
+  job.max_speed = std::stod(param_text("/ddpnav_node/max_speed", "1.5"));
+  job.seed = std::stoull(param_text("/ddpnav_sim/seed", "1"));
+  job.trial = std::stoi(param_text("/ddpnav_sim/trial", "0"));
+  NodeParameters config;
+  const std::string plant = param_text("/ddpnav_sim/plant", "default");
+  if (plant != "default" && !plant.empty()) config.overrides.push_back("plant.profile=" + plant);
+  return run_episode_job(job, make_config(config), DDPNAV_BARN_DIR);
+}
+
+// world_*.test: ddpnav_sim_node is the robot and ddpnav_node the navigation stack; this program is
+// the action client. The simulator's verdict must be `ddpnav run`'s for the same episode: the
+// harness judges the true pose while the node sees only the plant's odometry estimate (which
+// drifts under the gazebo and field profiles). The action then ends as succeeded: after the
+// verdict the robot drives on to the node's own 0.5 m goal tolerance.
+TEST(WorldGraph, BarnWorldThroughTheActionInterfaceAsDdpnavRun) {
   Client c("move_base", true);
   ASSERT_TRUE(c.waitForServer(ros::Duration(60.0)));
   std::vector<double> goal{0.0, 10.0};
   ros::param::get("/ddpnav_sim/goal_in_odom", goal);
   c.sendGoal(goal_at(goal[0], goal[1], "odom"));
+  const nlohmann::json expected = ddpnav_run_of_the_graph();
   // Sim time runs as fast as the node answers; wait on the wall clock.
   const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(300.0);
   while (!c.getState().isDone() && ros::WallTime::now() < until) ros::WallDuration(0.05).sleep();
-  EXPECT_EQ(c.getState(), actionlib::SimpleClientGoalState::SUCCEEDED) << c.getState().getText();
-  std::string status;
-  for (int i = 0; i < 100 && !ros::param::get("/ddpnav_sim/result/status", status); ++i) ros::WallDuration(0.05).sleep();
-  EXPECT_EQ(status, "success");
+  XmlRpc::XmlRpcValue result;
+  for (int i = 0; i < 100 && !ros::param::get("/ddpnav_sim/result", result); ++i) ros::WallDuration(0.05).sleep();
+  ASSERT_EQ(result.getType(), XmlRpc::XmlRpcValue::TypeStruct) << "the simulator set no ~result";
+  SCOPED_TRACE("ddpnav run: " + expected.dump());
+  EXPECT_EQ(static_cast<std::string>(result["status"]), expected["status"].get<std::string>());
+  EXPECT_EQ(static_cast<int>(result["cycles"]), expected["cycles"].get<int>());
+  EXPECT_NEAR(static_cast<double>(result["time"]), expected["time"].get<double>(), 1e-9);
+  // Odometry shifted to the start and yaw through a quaternion differ from `ddpnav run` in the
+  // last bits; the DDP system and DWA carry that on at the micrometre level.
+  EXPECT_NEAR(static_cast<double>(result["distance"]), expected["distance"].get<double>(), 1e-3);
+  if (expected["status"] == "success") {
+    EXPECT_EQ(c.getState(), actionlib::SimpleClientGoalState::SUCCEEDED) << c.getState().getText();
+  }
 }
 
 }  // namespace
