@@ -6,3 +6,4 @@ cd "$(dirname "$0")/.."
 ./scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 ./tests/scaleout/run.sh build/ddpnav
+./scripts/soak.sh --duration 100

@@ -88,14 +88,22 @@ class SweepWriter {
     if (::ftruncate(fd_, static_cast<off_t>(size)) != 0) throw SweepFileError(path_ + ": cannot truncate: " + errno_text());
   }
 
+  /// A full disk (ENOSPC) or a file-size limit (EFBIG) can take part of a line and refuse the
+  /// rest. The file is then cut back to where the line began: a line another thread writes later
+  /// (once space is free again) would otherwise be glued to the fragment, leaving a damaged line
+  /// in the middle of the file that no resume may append to.
   void write_line(const std::string& line) {
+    struct stat st {};
+    const off_t line_start = ::fstat(fd_, &st) == 0 ? st.st_size : -1;  // O_APPEND: the line goes at the end
     const char* p = line.data();
     std::size_t left = line.size();
     while (left > 0) {  // a regular file takes it in one call; the loop only covers EINTR/short writes
       const ssize_t n = ::write(fd_, p, left);
       if (n < 0) {
         if (errno == EINTR) continue;
-        throw SweepFileError(path_ + ": write failed: " + errno_text());
+        const std::string why = errno_text();
+        const bool cut = line_start >= 0 && ::ftruncate(fd_, line_start) == 0;  // else a resume truncates it
+        throw SweepFileError(path_ + ": write failed: " + why + (cut ? "" : " (a partial last line is left)"));
       }
       p += n;
       left -= static_cast<std::size_t>(n);
@@ -388,14 +396,14 @@ SweepSummary run_sweep(const SweepOptions& options, const EpisodeFn& episode, co
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr error;
-  std::string error_key;
+  std::string error_what;  // "episode 'KEY' failed" or "writing episode 'KEY' failed"
   std::size_t ran = 0;
 
-  auto fail = [&](const std::string& key) {
+  auto fail = [&](const std::string& what) {
     std::lock_guard<std::mutex> lock(mutex);
     if (!error) {
       error = std::current_exception();
-      error_key = key;
+      error_what = what;
     }
     failed = true;
   };
@@ -414,7 +422,7 @@ SweepSummary run_sweep(const SweepOptions& options, const EpisodeFn& episode, co
         if (!line.contains("status") || !line["status"].is_string())
           throw std::runtime_error("the episode function returned no \"status\"");
       } catch (...) {
-        fail(key);
+        fail("episode '" + key + "' failed");
         return;
       }
       // Fill in the job's fields the episode function left out, so every line says what it is.
@@ -437,7 +445,7 @@ SweepSummary run_sweep(const SweepOptions& options, const EpisodeFn& episode, co
         ++ran;
         progress.episode_done(line["status"] == "success");
       } catch (...) {
-        fail(key);
+        fail("writing episode '" + key + "' failed");
         return;
       }
     }
@@ -455,7 +463,7 @@ SweepSummary run_sweep(const SweepOptions& options, const EpisodeFn& episode, co
   summary.wall_s = steady_now() - t_start;
   summary.interrupted = !error && !summary.complete();
   if (error) {
-    err << "bench: episode '" << error_key << "' failed; " << ran << " episode(s) of this run were written to "
+    err << "bench: " << error_what << "; " << ran << " episode(s) of this run were written to "
         << options.out_path << " and a restart resumes from there\n" << std::flush;
     std::rethrow_exception(error);
   }
@@ -490,6 +498,9 @@ int bench_main(SweepOptions options, const EpisodeFn& episode, const ConfigStore
       return kExitOk;
     }
     if (!options.stop) options.stop = &stop_on_interrupt_signal();
+    // Under a file-size limit the write past it then fails with EFBIG, which run_sweep reports and
+    // cleans up after (the line is cut back), instead of SIGXFSZ killing the process mid-line.
+    std::signal(SIGXFSZ, SIG_IGN);
     const SweepSummary s = run_sweep(options, episode, config);
     std::ostringstream line;
     line.setf(std::ios::fixed);

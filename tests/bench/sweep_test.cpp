@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include "bench/config_hash.hpp"
@@ -246,6 +247,51 @@ TEST(Sweep, ResumesAfterKillNineWithEveryEpisodeExactlyOnce) {
   const SweepSummary again = run_sweep(options, FakeEpisode{}, store);
   EXPECT_EQ(again.ran, 0u);
   EXPECT_EQ(again.already_done, total);
+}
+
+// A full disk or a file-size limit (here RLIMIT_FSIZE, with SIGXFSZ ignored as bench_main does)
+// takes part of a line and refuses the rest. The writer cuts the file back to the line's start, so
+// a line written later (space freed) cannot be glued to the fragment; the sweep then resumes.
+TEST(Sweep, WriteCutShortByAFileSizeLimitLeavesWholeLinesAndResumes) {
+  ScratchDir dir("fsize");
+  ConfigStore store(testing::make_config_dir(dir));
+  SweepOptions clean = small_sweep(dir.file("clean.jsonl"));
+  run_sweep(clean, FakeEpisode{}, store);
+  const auto lines = lines_of(clean.out_path);
+  // Room for the header, three episodes and half of the fourth (lines differ by a few bytes in timing).
+  std::size_t limit = lines[0].size() + 1 + lines[4].size() / 2;
+  for (int i = 1; i <= 3; ++i) limit += lines[static_cast<std::size_t>(i)].size() + 1;
+
+  SweepOptions limited = clean;
+  limited.out_path = dir.file("limited.jsonl");
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  rlimit small = old;
+  small.rlim_cur = static_cast<rlim_t>(limit);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string error;
+  try {
+    run_sweep(limited, FakeEpisode{}, store);
+  } catch (const SweepFileError& e) {
+    error = e.what();
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(error.find("write failed: File too large"), std::string::npos) << error;
+  EXPECT_EQ(error.find("partial last line"), std::string::npos) << error;
+
+  const std::string text = read_text(limited.out_path);
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "the file ends in a fragment of a line";
+  EXPECT_FALSE(read_sweep_file(limited.out_path).trailing_partial_line);
+  EXPECT_EQ(read_sweep_file(limited.out_path).episodes.size(), 3u);
+
+  const SweepSummary s = run_sweep(limited, FakeEpisode{}, store);
+  EXPECT_EQ(s.truncated_bytes, 0u);
+  EXPECT_EQ(s.already_done, 3u);
+  EXPECT_TRUE(s.complete());
+  EXPECT_EQ(reproducible_lines(limited.out_path), reproducible_lines(clean.out_path));
 }
 
 TEST(Sweep, ResumeTruncatesAPartialLastLine) {
