@@ -149,10 +149,9 @@ endforeach()
 if(DDPNAV_FUZZ AND DDPNAV_HAVE_LIBFUZZER)
   add_subdirectory(fuzz)
 endif()
-# The ROS 1 shell (ros/): opt-in (-DDDPNAV_ROS=ON) while its BARN-world test fails under the
-# default gazebo plant profile (docs/ROS.md, "Status"); then built only when pkg-config finds ROS 1,
-# and not in the sanitizer/fuzz build, whose compiler and flags it has not been tried with.
-option(DDPNAV_ROS "Build the ROS 1 node, simulator node and their tests in ros/ (work in progress)" OFF)
+# The ROS 1 shell (ros/): built when pkg-config finds ROS 1 (ros/CMakeLists.txt checks), and not in
+# the sanitizer/fuzz build, whose compiler and flags it has not been tried with.
+option(DDPNAV_ROS "Build the ROS 1 node, simulator node and their tests in ros/ when ROS 1 is found" ON)
 if(DDPNAV_ROS AND NOT DDPNAV_SANITIZE AND NOT DDPNAV_FUZZ)
   add_subdirectory(ros)
 endif()

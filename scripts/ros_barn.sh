@@ -25,7 +25,7 @@ done
 
 source scripts/ros_env.sh
 if [ ! -x build/ros_package/ddpnav/ddpnav_node ]; then
-  echo "ros_barn.sh: build/ros_package/ddpnav/ddpnav_node missing: build with ROS 1 installed (DDPNAV_WITH_ROS=1 scripts/setup.sh, cmake -DDDPNAV_ROS=ON, scripts/build.sh)" >&2
+  echo "ros_barn.sh: build/ros_package/ddpnav/ddpnav_node missing: build with ROS 1 installed (scripts/setup.sh, then scripts/build.sh)" >&2
   exit 1
 fi
 log="$ROS_HOME/ros_barn_$$.log"

@@ -15,9 +15,8 @@ packages=(
   clang-14 libclang-rt-14-dev             # scripts/sanitize.sh, scripts/fuzz.sh: ASan + UBSan, libFuzzer
 )
 # ROS 1 from Debian (roscpp, actionlib, messages, roslaunch/rostest, rospy) for ros/: the node, the
-# simulator node and their tests (docs in README "ROS 1"). No Gazebo or move_base: Debian has neither.
-# Opt-in (DDPNAV_WITH_ROS=1) while ros/ is opt-in in CMake (docs/ROS.md, "Status").
-[ "${DDPNAV_WITH_ROS:-0}" = 1 ] && packages+=(
+# simulator node and their tests (docs/ROS.md). No Gazebo or move_base: Debian has neither.
+packages+=(
   libroscpp-dev libactionlib-dev libmove-base-msgs-dev libsensor-msgs-dev libnav-msgs-dev
   libgeometry-msgs-dev libvisualization-msgs-dev libtf2-ros-dev libros-rosgraph-msgs-dev libstd-msgs-dev
   libdiagnostic-msgs-dev

@@ -7,3 +7,4 @@ cd "$(dirname "$0")/.."
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 ./tests/scaleout/run.sh build/ddpnav
 ./scripts/soak.sh --duration 100
+./scripts/ros_test.sh                 # ROS 1 graph tests (docs/ROS.md); skipped where ROS 1 is absent
