@@ -4,6 +4,7 @@
 // so the results do not depend on how loaded the machine is. World tests (world_match.test):
 // ddpnav_sim_node is the robot; this program is the action client and checks the verdict.
 #include <actionlib/client/simple_action_client.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <ros/ros.h>
@@ -13,6 +14,7 @@
 #include <condition_variable>
 #include <limits>
 #include <mutex>
+#include <vector>
 
 #include "bench/episode_job.hpp"
 #include "conversions.hpp"
@@ -220,6 +222,40 @@ nlohmann::json ddpnav_run_of_the_graph() {
   return run_episode_job(job, make_config(config), DDPNAV_BARN_DIR);
 }
 
+/// What ddpnav_node shows of its work during a run: action feedback, the global path, the rollout
+/// markers (published only while someone subscribes, as here) and the cycle-time diagnostic.
+struct NodeOutputs {
+  NodeOutputs() {
+    ros::NodeHandle nh;
+    subs.push_back(nh.subscribe<nav_msgs::Path>("/ddpnav_node/global_path", 10, [this](const nav_msgs::Path::ConstPtr& m) {
+      std::lock_guard<std::mutex> lock(mutex);
+      path_poses = std::max(path_poses, m->poses.size());
+    }));
+    subs.push_back(nh.subscribe<visualization_msgs::MarkerArray>(
+        "/ddpnav_node/rollouts", 10, [this](const visualization_msgs::MarkerArray::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex);
+          markers = std::max(markers, m->markers.size());
+        }));
+    subs.push_back(nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+        "/diagnostics", 10, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex);
+          for (const auto& status : m->status)
+            for (const auto& kv : status.values)
+              if (kv.key == "cycle_ms_mean" && std::stod(kv.value) > 0.0) ++cycle_time_reports;
+        }));
+  }
+  void on_feedback(const move_base_msgs::MoveBaseFeedbackConstPtr& f) {
+    std::lock_guard<std::mutex> lock(mutex);
+    ++feedbacks;
+    last_feedback = {f->base_position.pose.position.x, f->base_position.pose.position.y};
+  }
+  std::vector<ros::Subscriber> subs;
+  std::mutex mutex;
+  std::size_t path_poses = 0, markers = 0;
+  int cycle_time_reports = 0, feedbacks = 0;
+  Vec2 last_feedback;
+};
+
 // world_*.test: ddpnav_sim_node is the robot and ddpnav_node the navigation stack; this program is
 // the action client. The simulator's verdict must be `ddpnav run`'s for the same episode: the
 // harness judges the true pose while the node sees only the plant's odometry estimate (which
@@ -230,7 +266,9 @@ TEST(WorldGraph, BarnWorldThroughTheActionInterfaceAsDdpnavRun) {
   ASSERT_TRUE(c.waitForServer(ros::Duration(60.0)));
   std::vector<double> goal{0.0, 10.0};
   ros::param::get("/ddpnav_sim/goal_in_odom", goal);
-  c.sendGoal(goal_at(goal[0], goal[1], "odom"));
+  NodeOutputs seen;
+  c.sendGoal(goal_at(goal[0], goal[1], "odom"), Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+             [&seen](const move_base_msgs::MoveBaseFeedbackConstPtr& f) { seen.on_feedback(f); });
   const nlohmann::json expected = ddpnav_run_of_the_graph();
   // Sim time runs as fast as the node answers; wait on the wall clock.
   const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(300.0);
@@ -248,6 +286,14 @@ TEST(WorldGraph, BarnWorldThroughTheActionInterfaceAsDdpnavRun) {
   if (expected["status"] == "success") {
     EXPECT_EQ(c.getState(), actionlib::SimpleClientGoalState::SUCCEEDED) << c.getState().getText();
   }
+  std::lock_guard<std::mutex> lock(seen.mutex);
+  EXPECT_GT(seen.feedbacks, 50) << "feedback once per cycle";
+  if (expected["status"] == "success") {
+    EXPECT_LT(distance(seen.last_feedback, {goal[0], goal[1]}), 0.5 + 0.1) << "the last feedback pose is at the goal";
+  }
+  EXPECT_GT(seen.path_poses, 10u) << "nav_msgs/Path of the global path";
+  EXPECT_GT(seen.markers, 1u) << "MarkerArray of the chosen and sampled rollouts";
+  EXPECT_GT(seen.cycle_time_reports, 2) << "cycle time on /diagnostics once a second";
 }
 
 }  // namespace
