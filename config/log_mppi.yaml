@@ -111,5 +111,27 @@ latency:
   delay: 0.05                   # s, 0 = off, [0, 1]
   velocity_time_constant: 0.05  # s, 0 = none, [0, 2]
 
+# The decremental model schedule (issue 11; src/model/actuator_dynamics.hpp, docs/DDP.md "Model
+# schedule"): rollout steps that start before rich_horizon use the rich model of the base (the
+# velocity lag of `latency`, a yaw-rate lag, the yaw rate reached per commanded rad/s and its growth
+# with speed, the path's curvature capped by friction), later steps the unicycle. Its values come
+# from here or, with identification: online, from recursive least squares on the command and
+# odometry history (the delay in whole control periods, both lags, the yaw-rate gain), which falls
+# back to these values until min_samples cycles with changing commands are in and whenever an
+# estimate leaves its bounds. Both planners of this file read the same section, so a baseline and
+# its DDP variant always compare like for like.
+dynamics:
+  model: kinematic               # kinematic | rich; our choice: kinematic, the paper's model
+  rich_horizon: 0.5              # s, [0, 60]; our choice
+  identification: off            # off | online; our choice
+  # An ideal base reaches the commanded yaw rate: 1 and 0 (a skid-steer one turns faster at speed;
+  # identification measures it).
+  yaw_rate_gain: 1.0             # [0.3, 3]
+  yaw_rate_gain_per_speed: 0.0   # 1/(m/s), [-1, 2]
+  yaw_time_constant: 0.05        # s, [0, 2]; as latency.velocity_time_constant (an assumption)
+  # The Jackal's wheel-ground mu 0.5 (jackal.urdf.xacro, shared/notes/jackal-physics.md) x 9.81.
+  max_lateral_acceleration: 4.9  # m/s^2, 0 = no cap, [0, 100]
+  min_samples: 40                # cycles, [10, 1000]; our choice: 2 s at 20 Hz
+
 diagnostics:
   max_rollouts: 64             # [0, 100000]

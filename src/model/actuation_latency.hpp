@@ -4,6 +4,7 @@
 #pragma once
 
 #include "config/config.hpp"
+#include "model/actuator_dynamics.hpp"
 #include "model/motion_model.hpp"
 #include "model/robot_spec.hpp"
 
@@ -20,7 +21,11 @@ struct ActuationLatency {
   /// follow the command with a first-order lag whose change per step is capped by the acceleration
   /// limits (as the base's speed limiter caps it: the plant of src/sim does the same), then the
   /// heading and position move (semi-implicit Euler, heading first). No-op when delay is 0.
-  void predict(MotionState& s, const MotionControl& command, const VelocityLimits& limits) const;
+  /// With `rich` (the model schedule's rich model), the yaw rate follows rich->yaw_rate_gain at the
+  /// current speed times the command with rich->yaw_time_constant, and the heading's rate is capped
+  /// by rich->max_lateral_acceleration / |v|, as the rollouts' rich steps do.
+  void predict(MotionState& s, const MotionControl& command, const VelocityLimits& limits,
+               const ActuatorDynamics* rich = nullptr) const;
 };
 
 }  // namespace ddpnav

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "geometry/geometry.hpp"
+#include "model/actuator_dynamics.hpp"
 #include "model/fidelity_schedule.hpp"
 #include "model/robot_spec.hpp"
 
@@ -62,9 +63,17 @@ class DiffDriveModel final : public MotionModel {
   void propagate(const MotionState& start, const FidelitySchedule& schedule, MotionBatch& batch,
                  int samples) const override;
   const VelocityLimits& limits() const { return limits_; }
+  /// The decremental model schedule: in propagate(), steps that start before `rich_horizon` (s)
+  /// use the rich model of `dynamics` (velocity and yaw-rate lags, the yaw-rate gain at the current
+  /// speed, the path's curvature capped by max_lateral_acceleration / |v|, then the acceleration
+  /// limits); later steps stay the unicycle. rich_horizon 0 (the default) = unicycle throughout.
+  void set_rich_dynamics(const ActuatorDynamics& dynamics, double rich_horizon);
+  double rich_horizon() const { return rich_horizon_; }
 
  private:
   VelocityLimits limits_;
+  ActuatorDynamics rich_;
+  double rich_horizon_ = 0.0;
 };
 
 struct BicycleLimits {

@@ -85,6 +85,9 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
   built_limits_ = limits_;
   max_diagnostic_rollouts_ = yaml.child("diagnostics").get_int("max_rollouts", 0, 100000);
   latency_ = ActuationLatency::from_config(yaml.child("latency"));
+  model_schedule_ = ModelScheduleConfig::from_config(yaml);
+  identifier_ = ActuatorIdentifier(model_schedule_);
+  dynamics_ = identifier_.estimate();
   batch_.allocate(capacity, engine_.steps());
   costs_.allocate(capacity);
   context_.batch = &batch_;
@@ -94,7 +97,36 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
   context_.max_angular_velocity = limits_.max_angular_velocity;
 }
 
-void SamplingPlanner::reset() { previous_command_ = {}; }
+void SamplingPlanner::reset() {
+  previous_command_ = {};
+  identifier_.reset();
+}
+
+void SamplingPlanner::predict_over_delay(double period) {
+  const ActuatorDynamics* rich = model_schedule_.rich ? &dynamics_ : nullptr;
+  if (!(period > 0.0) || !std::isfinite(period) || latency_.delay <= period + 1e-9) {
+    latency_.predict(start_, {previous_command_.linear, previous_command_.angular}, model_.limits(), rich);
+    return;
+  }
+  // A delay of m periods: over the next periods the base still executes the commands sent m, ...,
+  // 1 cycles ago (oldest first), not only the last one.
+  const int older = std::min(static_cast<int>(std::ceil(latency_.delay / period - 1e-9)) - 1, ActuatorIdentifier::kHistory - 1);
+  ActuationLatency chunk = latency_;
+  chunk.delay = latency_.delay - older * period;
+  for (int age = older; age >= 0; --age) {
+    chunk.predict(start_, {identifier_.command_linear(age), identifier_.command_angular(age)}, model_.limits(), rich);
+    chunk.delay = period;
+  }
+}
+
+void SamplingPlanner::update_dynamics(const Odometry& odometry, double period) {
+  identifier_.observe(odometry.linear_velocity, odometry.angular_velocity, previous_command_.linear,
+                      previous_command_.angular, period);
+  dynamics_ = identifier_.estimate();
+  latency_.delay = dynamics_.delay;
+  latency_.velocity_time_constant = dynamics_.velocity_time_constant;
+  model_.set_rich_dynamics(dynamics_, model_schedule_.rich ? model_schedule_.rich_horizon : 0.0);
+}
 
 bool SamplingPlanner::begin_cycle(const PlanningRequest& request, PlanDiagnostics& diagnostics) {
   diagnostics.mode = PlanMode::normal;
@@ -121,7 +153,8 @@ bool SamplingPlanner::begin_cycle(const PlanningRequest& request, PlanDiagnostic
     diagnostics.mode = PlanMode::bad_odometry;
     return false;
   }
-  latency_.predict(start_, {previous_command_.linear, previous_command_.angular}, model_.limits());
+  update_dynamics(*request.odometry, request.time_step);
+  predict_over_delay(request.time_step);
   const bool goal_ok = std::isfinite(request.local_goal.x) && std::isfinite(request.local_goal.y);
   if (!goal_ok) {
     diagnostics.mode = PlanMode::bad_goal;

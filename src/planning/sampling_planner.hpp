@@ -77,6 +77,11 @@ class SamplingPlanner : public Planner {
   int best_sample() const;
   /// Diagnostics for the chosen sample `best` (costs, terms, rollouts); the caller fills `chosen`.
   void fill_diagnostics(int best, PlanDiagnostics& diagnostics) const;
+  /// Feeds the identifier this cycle's odometry and last cycle's command, then sets the latency
+  /// prediction and the model schedule's rich model from its estimate (the YAML's while it has none).
+  void update_dynamics(const Odometry& odometry, double period);
+  /// Advances start_ over the actuation delay under the commands that will still act in it.
+  void predict_over_delay(double period);
   /// The safe stop with fallback set.
   VelocityCommand stop(PlanDiagnostics& diagnostics);
   /// Clamps, remembers it as the previous command and returns it.
@@ -101,6 +106,10 @@ class SamplingPlanner : public Planner {
   CostContext context_;
   CollisionStatistics collision_stats_;
   ActuationLatency latency_;
+  // The model schedule (`dynamics` section): the rich model of the near steps and its identifier.
+  ModelScheduleConfig model_schedule_;
+  ActuatorIdentifier identifier_;
+  ActuatorDynamics dynamics_;
   VelocityCommand previous_command_;
   int max_diagnostic_rollouts_ = 0;
 };

@@ -485,6 +485,53 @@ TEST(Planners, NoHeapAllocationAfterTheFirstCycle) {
   }
 }
 
+// The model schedule's rich model with online identification (issue 11), on every planner that
+// reads a `dynamics` section: the command stays finite and inside the limits while identification
+// has too little data, on constant odometry, across a jump in odometry and with NaN velocities;
+// the same seed gives the same commands, and no cycle allocates once warm.
+std::unique_ptr<Planner> make_identifying(const std::string& name, std::uint64_t seed = 1) {
+  ConfigStore store = test::shipped_config();
+  const std::string file = name.rfind("log-mppi", 0) == 0 ? "log_mppi" : name.rfind("mppi", 0) == 0 ? "mppi" : "dwa";
+  store.add_override(file + ".dynamics.model=rich");
+  store.add_override(file + ".dynamics.identification=online");
+  store.add_override(file + ".dynamics.min_samples=10");
+  return make_planner(name, store, test::options(1.5, seed));
+}
+
+TEST(Planners, IdentifyingRichModelStaysFiniteAndInLimits) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& name : built_planners()) {
+    auto planner = make_identifying(name);
+    Scene scene;
+    scene.add_circle({1.5, 0.4}, 0.3);
+    scene.goal = {4.0, 0.0};
+    scene.straight_path();
+    scene.build();
+    PlanDiagnostics diag;
+    for (int i = 0; i < 120; ++i) {
+      // 0-39 constant odometry, then a jump (40), NaN velocities (60-64), then alternating speeds.
+      scene.odometry.linear_velocity = i < 40 ? 0.5 : i == 40 ? 9.0 : (i % 3) * 0.6;
+      scene.odometry.angular_velocity = i < 40 ? 0.0 : i == 40 ? -15.0 : (i % 2 ? 1.2 : -1.2);
+      if (i >= 60 && i < 65) scene.odometry.linear_velocity = scene.odometry.angular_velocity = nan;
+      scene.odometry.stamp = 0.05 * i;
+      const VelocityCommand c = planner->plan(scene.request(), diag);
+      expect_within_limits(c, 1.5, name + " cycle " + std::to_string(i));
+    }
+    // Same seed, same commands, with identification on.
+    auto a = make_identifying(name, 9), b = make_identifying(name, 9);
+    for (int i = 0; i < 30; ++i) {
+      scene.odometry.linear_velocity = (i % 4) * 0.4;
+      scene.odometry.angular_velocity = (i % 3) * 0.5 - 0.5;
+      const VelocityCommand ca = a->plan(scene.request(), diag), cb = b->plan(scene.request(), diag);
+      EXPECT_EQ(ca, cb) << name << " cycle " << i;
+    }
+    // No allocation once warm, identification running.
+    test::AllocationCounter counter;
+    for (int i = 0; i < 5; ++i) a->plan(scene.request(), diag);
+    EXPECT_EQ(counter.count(), 0) << name;
+  }
+}
+
 TEST(Planners, MppiWarmStartShiftsByTheControlPeriod) {
   auto p = make("mppi-ddp");
   auto& mppi = dynamic_cast<MppiPlanner&>(*p);
