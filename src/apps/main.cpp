@@ -13,6 +13,7 @@
 #include "apps/commands.hpp"
 #include "config/config.hpp"
 #include "perception/scan_processing.hpp"
+#include "planning/planner_catalog.hpp"
 #include "sim/world.hpp"
 
 namespace {
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
   RunOptions run_options;
   auto* run_cmd = app.add_subcommand("run", "run one episode and print its result as JSON");
   run_cmd->add_option("--world", run_options.job.world, "file path, barn:N or gen:SEED")->required();
-  run_cmd->add_option("--planner", run_options.job.planner, "dwa, dwa-ddp, mppi, mppi-ddp, log-mppi, log-mppi-ddp, ddp")
+  run_cmd->add_option("--planner", run_options.job.planner, planner_list_text())
       ->required();
   run_cmd->add_option("--max-speed", run_options.job.max_speed, "maximum linear velocity (m/s)")->default_val(1.0);
   run_cmd->add_option("--seed", run_options.job.seed, "seed for noise and sampling")->default_val(1)->check(seed_validator());

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 
+#include "planning/planner_catalog.hpp"
+
 namespace ddpnav {
 namespace {
 
@@ -31,11 +33,8 @@ int speed_column(double v) {
 }  // namespace
 
 std::string paper_planner_label(const std::string& planner) {
-  static const std::map<std::string, std::string> labels = {
-      {"dwa", "DWA"},           {"dwa-ddp", "DWA-DDP"},           {"mppi", "MPPI"},      {"mppi-ddp", "MPPI-DDP"},
-      {"log-mppi", "Log-MPPI"}, {"log-mppi-ddp", "Log-MPPI-DDP"}, {"ddp", "DDP system"}};
-  auto it = labels.find(planner);
-  return it == labels.end() ? planner : it->second;
+  const PlannerInfo* info = find_planner_info(planner);
+  return info ? std::string(info->label) : planner;
 }
 
 std::optional<PaperFigures> paper_table1(const std::string& planner, double max_speed) {

@@ -22,6 +22,7 @@
 #include "bench/sweep_file.hpp"
 #include "bench/world_list.hpp"
 #include "config/config.hpp"
+#include "planning/planner_catalog.hpp"
 
 namespace ddpnav {
 namespace {
@@ -134,9 +135,8 @@ std::string duration_text(const std::optional<double>& s) {
 std::string json_value_text(const nlohmann::json& j) { return j.is_string() ? j.get<std::string>() : j.dump(); }
 
 int planner_rank(const std::string& p) {
-  const auto& names = paper_planner_names();
-  const auto it = std::find(names.begin(), names.end(), p);
-  return it == names.end() ? static_cast<int>(names.size()) : static_cast<int>(it - names.begin());
+  const PlannerInfo* info = find_planner_info(p);
+  return static_cast<int>(info ? info - kPlannerCatalog.data() : static_cast<std::ptrdiff_t>(kPlannerCatalog.size()));
 }
 
 std::vector<std::string> ordered_planners(const std::vector<Episode>& episodes) {
@@ -150,11 +150,8 @@ std::vector<std::string> ordered_planners(const std::vector<Episode>& episodes) 
 }
 
 std::string planner_color(const std::string& p) {
-  static const std::map<std::string, std::string> colors = {
-      {"dwa", "#6baed6"},      {"dwa-ddp", "#08519c"},      {"mppi", "#fc9272"}, {"mppi-ddp", "#cb181d"},
-      {"log-mppi", "#74c476"}, {"log-mppi-ddp", "#006d2c"}, {"ddp", "#6a3d9a"}};
-  auto it = colors.find(p);
-  if (it != colors.end()) return it->second;
+  if (const PlannerInfo* info = find_planner_info(p)) return std::string(info->colour);
+  // A planner not shipped (registered by an experiment): a colour from its name, stable across runs.
   static const char* extra[] = {"#ff7f00", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
   return extra[fnv1a64(p) % 6];
 }

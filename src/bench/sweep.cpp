@@ -173,11 +173,6 @@ std::string join(const std::vector<std::string>& items, const std::string& sep) 
 
 }  // namespace
 
-const std::vector<std::string>& paper_planner_names() {
-  static const std::vector<std::string> names = {"dwa", "dwa-ddp", "mppi", "mppi-ddp", "log-mppi", "log-mppi-ddp", "ddp"};
-  return names;
-}
-
 Shard parse_shard(const std::string& text) {
   const auto slash = text.find('/');
   auto bad = [&](const std::string& why) {

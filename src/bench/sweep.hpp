@@ -15,6 +15,7 @@
 #include "bench/progress.hpp"
 #include "bench/world_list.hpp"
 #include "config/config.hpp"
+#include "planning/planner_registry.hpp"
 
 namespace ddpnav {
 
@@ -28,9 +29,6 @@ using ConfiguredEpisodeFn = std::function<nlohmann::json(const EpisodeJob&, cons
 /// ConfigStore caches and ConfigNode's read-key bookkeeping are not safe to share across threads.
 /// Typical use: with_config_per_thread(store, [&](auto& job, auto& cfg) { return run_episode_job(job, cfg, barn); }).
 EpisodeFn with_config_per_thread(const ConfigStore& prototype, ConfiguredEpisodeFn fn);
-
-/// The paper's seven planners, in its table order.
-const std::vector<std::string>& paper_planner_names();
 
 /// Shard K of N (1-based). A job belongs to shard K when fnv1a64(key) mod N == K - 1: stable, and
 /// independent of --jobs, of the order of the lists and of which other jobs exist. (Hashing rather
@@ -59,7 +57,7 @@ struct SweepOptions {
   Shard shard;
   std::string program_version = "unknown";  // enters the config hash: pass DDPNAV_VERSION
   /// Planner names accepted before any work starts; empty accepts anything.
-  std::vector<std::string> allowed_planners = paper_planner_names();
+  std::vector<std::string> allowed_planners = planner_names();
 
   ProgressMode progress = ProgressMode::automatic;
   std::ostream* progress_stream = nullptr;  // nullptr: std::cerr (and isatty(stderr) decides the mode)

@@ -1,22 +1,25 @@
-// The planner registry: one table from name to factory. The baselines and their DDP variants are
-// the same class with a different schedule section; "ddp" (the standalone DDP system) is listed
-// is a line of the same table; register_planner() can replace any factory (tests, experiments).
+// The planner registry: a factory for each line of the planner catalog (planner_catalog.hpp). The
+// baselines and their DDP variants are the same class with a different schedule section; "ddp"
+// (the standalone DDP system) is a line of the same table; register_planner() can replace any
+// factory (tests, experiments).
 #include <mutex>
+#include <string>
 #include <stdexcept>
 
 #include "planning/ddp_system_planner.hpp"
 #include "planning/dwa_planner.hpp"
 #include "planning/mppi_planner.hpp"
+#include "planning/planner_catalog.hpp"
 #include "planning/planner_registry.hpp"
 
 namespace ddpnav {
 namespace {
 
 template <class Make>
-PlannerFactory family(const char* stem, const char* variant, Make make) {
+PlannerFactory family(std::string stem, std::string variant, Make make) {
   return [stem, variant, make](const std::string& name, const ConfigStore& config, const PlannerOptions& options) {
     const ConfigNode yaml = config.get(stem);
-    std::unique_ptr<Planner> planner = make(name, yaml, variant, options);
+    std::unique_ptr<Planner> planner = make(name, yaml, variant.c_str(), options);
     reject_unused_planner_keys(yaml, variant);
     return planner;
   };
@@ -37,19 +40,25 @@ struct Entry {
   PlannerFactory factory;  // empty: listed but not built into this binary yet
 };
 
+// A catalog line's factory, by its YAML file: the baselines and their DDP variants share a class.
+PlannerFactory shipped_factory(const PlannerInfo& info) {
+  const std::string stem(info.config), variant(info.variant);
+  if (stem == "dwa") return family(stem, variant, dwa);
+  if (stem == "mppi") return family(stem, variant, mppi);
+  if (stem == "log_mppi") return family(stem, variant, log_mppi);
+  if (stem == "ddp")  // the standalone DDP navigation system (ddp.yaml)
+    return [](const std::string&, const ConfigStore& config, const PlannerOptions& options) {
+      return make_ddp_system_planner(config, options);
+    };
+  throw std::logic_error("planner catalog: no factory for the config file '" + stem + "'");
+}
+
 std::vector<Entry>& table() {
-  static std::vector<Entry> entries{
-      {"dwa", family("dwa", "baseline", dwa)},
-      {"dwa-ddp", family("dwa", "ddp", dwa)},
-      {"mppi", family("mppi", "baseline", mppi)},
-      {"mppi-ddp", family("mppi", "ddp", mppi)},
-      {"log-mppi", family("log_mppi", "baseline", log_mppi)},
-      {"log-mppi-ddp", family("log_mppi", "ddp", log_mppi)},
-      // The standalone DDP navigation system (ddp.yaml).
-      {"ddp", [](const std::string&, const ConfigStore& config, const PlannerOptions& options) {
-         return make_ddp_system_planner(config, options);
-       }},
-  };
+  static std::vector<Entry> entries = [] {
+    std::vector<Entry> e;
+    for (const auto& info : kPlannerCatalog) e.push_back({std::string(info.name), shipped_factory(info)});
+    return e;
+  }();
   return entries;
 }
 

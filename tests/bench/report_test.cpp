@@ -207,14 +207,14 @@ TEST(Report, ReportsARealSweepFile) {
   ConfigStore store(testing::make_config_dir(dir));
   SweepOptions o;
   o.worlds = {"gen:1-30"};
-  o.planners = paper_planner_names();
+  o.planners = planner_names();
   o.speeds = {1.0, 1.5, 2.0};
   o.out_path = dir.file("s.jsonl");
   o.progress = ProgressMode::none;
   run_sweep(o, testing::FakeEpisode{}, store);
   const ReportTexts r = make_report({o.out_path});
   EXPECT_NE(r.markdown.find("630 episodes (distinct keys)"), std::string::npos);
-  for (const auto& p : paper_planner_names())
+  for (const auto& p : planner_names())
     EXPECT_NE(r.markdown.find("| " + p + " (" + paper_planner_label(p) + ") | 2.0 |"), std::string::npos) << p;
   EXPECT_NE(r.markdown.find("the 25 worlds with the lowest mean success of the baselines (dwa, mppi, log-mppi)"), std::string::npos);
 }
@@ -230,7 +230,7 @@ TEST(PaperResults, FiguresAsPublished) {
   EXPECT_DOUBLE_EQ(*paper_table5(1.4)->score, 0.484);
   EXPECT_FALSE(paper_table5(1.5).has_value());
   // Each Table I row's success + collision + timeout is 100 % up to the paper's rounding.
-  for (const auto& p : paper_planner_names())
+  for (const auto& p : planner_names())
     for (double v : {1.0, 1.5, 2.0}) {
       const auto f = *paper_table1(p, v);
       EXPECT_NEAR(*f.success_pct + *f.collision_pct + *f.timeout_pct, 100.0, 0.25) << p << " " << v;
