@@ -61,8 +61,8 @@ void flatten_into(const nlohmann::json& j, const std::string& prefix,
 
 }  // namespace
 
-std::uint64_t fnv1a64(std::string_view text) {
-  std::uint64_t h = 14695981039346656037ull;
+std::uint64_t fnv1a64(std::string_view text, std::uint64_t basis) {
+  std::uint64_t h = basis;
   for (unsigned char c : text) {
     h ^= c;
     h *= 1099511628211ull;

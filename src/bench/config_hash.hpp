@@ -13,8 +13,11 @@
 
 namespace ddpnav {
 
-/// FNV-1a, 64 bit: stable across platforms and releases (std::hash is neither).
-std::uint64_t fnv1a64(std::string_view text);
+/// FNV-1a 64's offset basis, the standard one (configuration hashes, shard assignment).
+inline constexpr std::uint64_t kFnv1a64Basis = 14695981039346656037ull;
+/// FNV-1a, 64 bit: stable across platforms and releases (std::hash is neither). The project's one
+/// string hash; `basis` exists for episode_seed, which has always used another start value.
+std::uint64_t fnv1a64(std::string_view text, std::uint64_t basis = kFnv1a64Basis);
 /// 16 lower-case hex digits.
 std::string hex64(std::uint64_t value);
 

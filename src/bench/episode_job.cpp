@@ -7,30 +7,20 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bench/config_hash.hpp"
 #include "model/robot_spec.hpp"
 #include "navigation/navigator.hpp"
 #include "planning/planner_registry.hpp"
 #include "render/renderer.hpp"
+#include "sim/random.hpp"
 #include "sim/simulation_config.hpp"
 
 namespace ddpnav {
 namespace {
 
-std::uint64_t fnv1a(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
+// episode_seed's start value for fnv1a64: the standard basis with its last digit lost. Every
+// recorded result depends on it, so it stays.
+constexpr std::uint64_t kEpisodeSeedBasis = 1469598103934665603ull;
 
 std::string speed_text(double v) {
   std::ostringstream s;
@@ -49,7 +39,9 @@ std::string EpisodeJob::key() const {
 std::uint64_t episode_seed(const EpisodeJob& job) {
   // The world and trial enter the seed so that trials differ and worlds do not share noise, while a
   // job's result depends on its key alone (never on --jobs, sharding or order).
-  return splitmix64(job.seed ^ splitmix64(fnv1a(job.world) + 0x632be59bd9b4e019ull * (static_cast<std::uint64_t>(job.trial) + 1)));
+  const std::uint64_t world_trial =
+      fnv1a64(job.world, kEpisodeSeedBasis) + 0x632be59bd9b4e019ull * (static_cast<std::uint64_t>(job.trial) + 1);
+  return splitmix64_mix(job.seed ^ splitmix64_mix(world_trial));
 }
 
 void check_max_speed(double max_speed, const ConfigStore& config) {

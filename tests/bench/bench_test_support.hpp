@@ -20,15 +20,9 @@
 #include "bench/config_hash.hpp"
 #include "bench/episode_job.hpp"
 #include "bench/sweep_file.hpp"
+#include "sim/random.hpp"
 
 namespace ddpnav::testing {
-
-inline std::uint64_t mix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 /// Results that depend on the key alone (like the real runner, through episode_seed), with a
 /// wall-clock field that does not (like plan_ms_median), so tests see both kinds.
@@ -38,7 +32,7 @@ struct FakeEpisode {
   nlohmann::json operator()(const EpisodeJob& job) const {
     const auto t0 = std::chrono::steady_clock::now();
     if (sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(sleep_ms));
-    const std::uint64_t h = mix64(fnv1a64(job.key()) ^ episode_seed(job));
+    const std::uint64_t h = splitmix64_mix(fnv1a64(job.key()) ^ episode_seed(job));
     const double u = static_cast<double>(h % 10000) / 10000.0;
     const double p_success = (job.planner == "ddp" ? 0.9 : 0.75) - 0.1 * (job.max_speed - 1.0);
     const double ot = 5.0 + static_cast<double>((h >> 16) % 200) / 100.0;

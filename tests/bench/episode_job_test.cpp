@@ -26,6 +26,21 @@ TEST(EpisodeSeed, LargestTrialIsDefined) {
   EXPECT_NE(episode_seed(job), top);
 }
 
+// Every recorded result depends on these values: a refactoring of the hash helpers must keep them
+// (computed independently from the definition: FNV-1a of the world from 1469598103934665603, SplitMix64).
+TEST(EpisodeSeed, ValuesAreStable) {
+  auto seed = [](const char* world, std::uint64_t s, int trial) {
+    EpisodeJob job;
+    job.world = world;
+    job.seed = s;
+    job.trial = trial;
+    return episode_seed(job);
+  };
+  EXPECT_EQ(seed("barn:0", 1, 0), 5173301771727614394ull);
+  EXPECT_EQ(seed("gen:7", 42, 3), 13221170521019662648ull);
+  EXPECT_EQ(seed("barn:299", 18446744073709551615ull, INT_MAX), 1122443172810913292ull);
+}
+
 std::string error_of(const ConfigStore& store) {
   try {
     validate_configuration(store);
