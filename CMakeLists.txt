@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(ddpnav VERSION 0.1.0 LANGUAGES CXX)
 
 # ddpnav: Decremental Dynamics Planning for robot navigation.
-# One static library per module under src/ (see docs/ARCHITECTURE.md); module sources are globbed so
+# One static library per module under src/ (README.md, "Layout": what each holds and how data flows); sources are globbed so
 # that adding a file never needs an edit here, and each module's tests are one GoogleTest binary.
 
 set(CMAKE_CXX_STANDARD 20)

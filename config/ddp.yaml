@@ -1,6 +1,6 @@
 # The standalone DDP navigation system (planner "ddp", src/planning/ddp_system_*.cpp).
 # Every value is range-checked when loaded (src/planning/ddp_system_config.cpp); the range of each
-# key is given in brackets. "paper code" = yuanjielu-64/barn_challenge_lu (notes/paper-code.md);
+# key is given in brackets. "paper code" = yuanjielu-64/barn_challenge_lu (../shared/notes/paper-code.md);
 # "ours" = chosen here and tuned on the BARN worlds (docs/DDP.md has the tuning log).
 # Speeds are fractions of the run's max speed (--max-speed), so one file serves 1.0, 1.5 and 2.0 m/s
 # (the paper's code edited C++ constants per speed instead).
