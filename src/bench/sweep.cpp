@@ -1,13 +1,10 @@
 #include "bench/sweep.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <cstring>
 #include <exception>
-#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -17,13 +14,11 @@
 #include <stdexcept>
 #include <thread>
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "bench/config_hash.hpp"
 #include "bench/sweep_file.hpp"
+#include "bench/sweep_output.hpp"
 #include "sim/world.hpp"
 
 namespace ddpnav {
@@ -44,127 +39,6 @@ std::string host_name() {
   return buf;
 }
 
-std::string errno_text() { return std::strerror(errno); }
-
-// The output file, opened for append and locked against a second writer. Every line goes out in
-// one write(2): a kill leaves at most the last line incomplete, and resume truncates that away.
-class SweepWriter {
- public:
-  explicit SweepWriter(const std::string& path) : path_(path) {
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw SweepFileError(path + ": cannot open for writing: " + errno_text());
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const int e = errno;
-      ::close(fd_);
-      if (e == EWOULDBLOCK) throw SweepFileError(path + ": another process is writing this file (a sweep is running)");
-      throw SweepFileError(path + ": cannot lock: " + std::strerror(e));
-    }
-  }
-  ~SweepWriter() {
-    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
-  }
-  SweepWriter(const SweepWriter&) = delete;
-  SweepWriter& operator=(const SweepWriter&) = delete;
-
-  /// The whole content (read under the lock).
-  std::string read_all() const {
-    std::string content;
-    char buf[1 << 16];
-    off_t offset = 0;
-    while (true) {
-      const ssize_t n = ::pread(fd_, buf, sizeof buf, offset);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        throw SweepFileError(path_ + ": read failed: " + errno_text());
-      }
-      if (n == 0) break;
-      content.append(buf, static_cast<std::size_t>(n));
-      offset += n;
-    }
-    return content;
-  }
-
-  void truncate(std::size_t size) {
-    if (::ftruncate(fd_, static_cast<off_t>(size)) != 0) throw SweepFileError(path_ + ": cannot truncate: " + errno_text());
-  }
-
-  /// A full disk (ENOSPC) or a file-size limit (EFBIG) can take part of a line and refuse the
-  /// rest. The file is then cut back to where the line began: a line another thread writes later
-  /// (once space is free again) would otherwise be glued to the fragment, leaving a damaged line
-  /// in the middle of the file that no resume may append to.
-  void write_line(const std::string& line) {
-    struct stat st {};
-    const off_t line_start = ::fstat(fd_, &st) == 0 ? st.st_size : -1;  // O_APPEND: the line goes at the end
-    const char* p = line.data();
-    std::size_t left = line.size();
-    while (left > 0) {  // a regular file takes it in one call; the loop only covers EINTR/short writes
-      const ssize_t n = ::write(fd_, p, left);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        const std::string why = errno_text();
-        const bool cut = line_start >= 0 && ::ftruncate(fd_, line_start) == 0;  // else a resume truncates it
-        throw SweepFileError(path_ + ": write failed: " + why + (cut ? "" : " (a partial last line is left)"));
-      }
-      p += n;
-      left -= static_cast<std::size_t>(n);
-    }
-  }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
-
-// What the existing file already holds (after dropping a partial last line).
-struct ExistingFile {
-  nlohmann::json header;
-  std::set<std::string> keys;
-  std::map<std::string, bool> success;  // key -> success, for the progress count
-};
-
-ExistingFile inspect_existing(SweepWriter& writer, const std::string& path, std::size_t& truncated) {
-  ExistingFile existing;
-  std::string content = writer.read_all();
-  const std::size_t last_newline = content.rfind('\n');
-  const std::size_t keep = last_newline == std::string::npos ? 0 : last_newline + 1;
-  truncated = content.size() - keep;
-  if (truncated > 0) {
-    writer.truncate(keep);
-    content.resize(keep);
-  }
-  std::size_t start = 0;
-  int line_number = 0;
-  while (start < content.size()) {
-    const std::size_t nl = content.find('\n', start);
-    ++line_number;
-    const std::string line = content.substr(start, nl - start);
-    start = nl + 1;
-    if (line.empty()) continue;
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      throw SweepFileError(path + ":" + std::to_string(line_number) +
-                           ": not a JSON line; refusing to append to a damaged file (" + e.what() + ")");
-    }
-    const std::string type = j.is_object() && j.contains("type") && j["type"].is_string() ? j["type"].get<std::string>() : "";
-    if (existing.header.is_null()) {
-      if (type != "header" || !j.contains("config_hash"))
-        throw SweepFileError(path + ": exists but is not a ddpnav bench file (its first line is no header); "
-                             "refusing to append (choose another --out)");
-      existing.header = std::move(j);
-      continue;
-    }
-    if (type != "episode") continue;
-    if (!j.contains("key") || !j["key"].is_string())
-      throw SweepFileError(path + ":" + std::to_string(line_number) + ": episode line without a \"key\"");
-    const std::string key = j["key"].get<std::string>();
-    existing.keys.insert(key);
-    existing.success[key] = j.contains("status") && j["status"] == "success";
-  }
-  return existing;
-}
-
 std::string join(const std::vector<std::string>& items, const std::string& sep) {
   std::string out;
   for (const auto& s : items) out += (out.empty() ? "" : sep) + s;
@@ -172,6 +46,11 @@ std::string join(const std::vector<std::string>& items, const std::string& sep) 
 }
 
 }  // namespace
+
+const std::vector<std::string>& paper_planner_names() {
+  static const std::vector<std::string> names = {"dwa", "dwa-ddp", "mppi", "mppi-ddp", "log-mppi", "log-mppi-ddp", "ddp"};
+  return names;
+}
 
 Shard parse_shard(const std::string& text) {
   const auto slash = text.find('/');
@@ -283,6 +162,159 @@ SweepPlan plan_sweep(const SweepOptions& options) {
   return plan;
 }
 
+namespace {
+
+// The episodes of the shard that the file does not hold yet, in plan order.
+struct PendingJobs {
+  std::vector<const EpisodeJob*> todo;
+  std::size_t already_done = 0;     // in the file already (skipped)
+  std::size_t already_success = 0;  // of those, successes (for the progress count)
+};
+
+PendingJobs pending_jobs(const std::vector<EpisodeJob>& shard, const ExistingFile& existing) {
+  PendingJobs pending;
+  for (const auto& job : shard) {
+    const std::string key = job.key();
+    if (existing.keys.count(key)) {
+      ++pending.already_done;
+      if (existing.success.at(key)) ++pending.already_success;
+    } else {
+      pending.todo.push_back(&job);
+    }
+  }
+  return pending;
+}
+
+// The header's record of this run's options.
+nlohmann::json sweep_record(const SweepOptions& options, const SweepPlan& plan, const ConfigStore& config, double session) {
+  return {
+      {"worlds", options.worlds},
+      {"world_count", plan.worlds.worlds.size()},
+      {"missing_worlds", plan.worlds.missing},
+      {"planners", options.planners},
+      {"speeds", options.speeds},
+      {"trials", options.trials},
+      {"seed", options.seed},
+      {"shard", options.shard.text()},
+      {"jobs", options.jobs},
+      {"barn_dir", options.barn_dir},
+      {"overrides", config.overrides()},
+      {"config_dir", config.directory()},
+      {"episodes", plan.all.size()},
+      {"started_unix", session},
+  };
+}
+
+void print_start(std::ostream& err, const SweepOptions& options, const SweepPlan& plan, const SweepSummary& summary) {
+  if (!plan.worlds.missing.empty())
+    err << "bench: left out " << plan.worlds.missing.size() << " BARN world(s) absent from '" << options.barn_dir
+        << "': " << compact_world_names(plan.worlds.missing) << '\n';
+  if (options.progress == ProgressMode::none) return;
+  err << "bench: " << summary.total << " episodes in shard " << options.shard.text() << " of " << plan.all.size();
+  if (summary.already_done) err << ", " << summary.already_done << " already in " << options.out_path << " (resumed)";
+  if (summary.truncated_bytes) err << ", dropped a partial last line of " << summary.truncated_bytes << " bytes";
+  err << "; " << options.jobs << " job(s), configuration " << summary.config_hash << '\n' << std::flush;
+}
+
+// The worker threads (the calling one too): each takes the next pending job, runs it and appends
+// its line. The first error (an episode's, or a failed write) stops new episodes from starting;
+// it is kept, with what failed, for run_sweep to report and rethrow.
+class EpisodePool {
+ public:
+  EpisodePool(const std::vector<const EpisodeJob*>& todo, const SweepOptions& options, const EpisodeFn& episode,
+              SweepWriter& writer, Progress& progress, std::string hash, double session)
+      : todo_(todo), options_(options), episode_(episode), writer_(writer), progress_(progress), hash_(std::move(hash)),
+        session_(session), host_(host_name()) {}
+
+  void run() {
+    const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(options_.jobs), std::max<std::size_t>(todo_.size(), 1));
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back([this] { work(); });
+    work();
+    for (auto& t : pool) t.join();
+  }
+  std::size_t ran() const { return ran_; }
+  std::exception_ptr error() const { return error_; }
+  const std::string& error_what() const { return error_what_; }  // "episode 'KEY' failed" or "writing episode 'KEY' failed"
+
+ private:
+  void work() {
+    while (!failed_.load() && !(options_.stop && options_.stop->load())) {
+      const std::size_t i = next_.fetch_add(1);
+      if (i >= todo_.size() || !run_one(*todo_[i])) return;
+    }
+  }
+
+  bool run_one(const EpisodeJob& job) {
+    const std::string key = job.key();
+    const double t0 = steady_now();
+    nlohmann::json line;
+    try {
+      line = episode_(job);
+      if (!line.is_object()) throw std::runtime_error("the episode function returned no JSON object");
+      if (!line.contains("status") || !line["status"].is_string())
+        throw std::runtime_error("the episode function returned no \"status\"");
+    } catch (...) {
+      fail("episode '" + key + "' failed");
+      return false;
+    }
+    complete_line(line, job, key, t0);
+    const std::string text = line.dump() + "\n";
+    try {
+      std::lock_guard<std::mutex> lock(mutex_);
+      writer_.write_line(text);
+      ++ran_;
+      progress_.episode_done(line["status"] == "success");
+    } catch (...) {
+      fail("writing episode '" + key + "' failed");
+      return false;
+    }
+    return true;
+  }
+
+  // Fill in the job's fields the episode function left out, so every line says what it is.
+  void complete_line(nlohmann::json& line, const EpisodeJob& job, const std::string& key, double t0) const {
+    if (!line.contains("world")) line["world"] = job.world;
+    if (!line.contains("planner")) line["planner"] = job.planner;
+    if (!line.contains("max_speed")) line["max_speed"] = job.max_speed;
+    if (!line.contains("seed")) line["seed"] = job.seed;
+    line["trial"] = job.trial;
+    line["key"] = key;
+    line["type"] = "episode";
+    line["config_hash"] = hash_;
+    line["timing"] = {{"wall_s", std::round((steady_now() - t0) * 1e4) / 1e4},
+                      {"finished_unix", std::round(unix_now() * 1000.0) / 1000.0},
+                      {"session", session_},
+                      {"host", host_}};
+  }
+
+  void fail(const std::string& what) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) {
+      error_ = std::current_exception();
+      error_what_ = what;
+    }
+    failed_ = true;
+  }
+
+  const std::vector<const EpisodeJob*>& todo_;
+  const SweepOptions& options_;
+  const EpisodeFn& episode_;
+  SweepWriter& writer_;
+  Progress& progress_;
+  const std::string hash_;
+  const double session_;
+  const std::string host_;
+  std::mutex mutex_;  // the writer, the progress and the error
+  std::atomic<std::size_t> next_{0};
+  std::atomic<bool> failed_{false};
+  std::exception_ptr error_;
+  std::string error_what_;
+  std::size_t ran_ = 0;
+};
+
+}  // namespace
+
 SweepSummary run_sweep(const SweepOptions& options, const EpisodeFn& episode, const ConfigStore& config) {
   if (!episode) throw std::invalid_argument("run_sweep: no episode function");
   if (options.out_path.empty()) throw std::invalid_argument("no output file given (--out FILE.jsonl)");
@@ -303,164 +335,26 @@ SweepSummary run_sweep(const SweepOptions& options, const EpisodeFn& episode, co
   summary.total = plan.shard.size();
   summary.missing_worlds = plan.worlds.missing;
 
-  const nlohmann::json sweep = {
-      {"worlds", options.worlds},
-      {"world_count", plan.worlds.worlds.size()},
-      {"missing_worlds", plan.worlds.missing},
-      {"planners", options.planners},
-      {"speeds", options.speeds},
-      {"trials", options.trials},
-      {"seed", options.seed},
-      {"shard", options.shard.text()},
-      {"jobs", options.jobs},
-      {"barn_dir", options.barn_dir},
-      {"overrides", config.overrides()},
-      {"config_dir", config.directory()},
-      {"episodes", plan.all.size()},
-      {"started_unix", session},
-  };
+  SweepOutput output = open_or_resume(options, configuration, hash, sweep_record(options, plan, config, session), err);
+  summary.truncated_bytes = output.truncated_bytes;
+  const PendingJobs pending = pending_jobs(plan.shard, output.existing);
+  summary.already_done = pending.already_done;
+  print_start(err, options, plan, summary);
 
-  const std::filesystem::path parent = std::filesystem::path(options.out_path).parent_path();
-  if (!parent.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(parent, ec);
-    if (ec) throw SweepFileError(options.out_path + ": cannot create the directory " + parent.string() + ": " + ec.message());
-  }
-  SweepWriter writer(options.out_path);
-  const ExistingFile existing = inspect_existing(writer, options.out_path, summary.truncated_bytes);
-  if (!existing.header.is_null()) {
-    const std::string old_hash = existing.header["config_hash"].is_string() ? existing.header["config_hash"].get<std::string>() : "?";
-    if (old_hash != hash) {
-      const auto diffs = configuration_differences(existing.header.value("config", nlohmann::json::object()), configuration);
-      std::string msg = options.out_path + " was written with configuration " + old_hash + " (version " +
-                        existing.header.value("version", std::string("?")) + "), this run's is " + hash + " (version " +
-                        options.program_version + "); refusing to mix them in one file (use another --out, or the "
-                        "same --config-dir and --set options): ";
-      if (diffs.empty()) msg += "only the program version differs";
-      // One line: the first few differences; --verbose lists them all.
-      constexpr std::size_t kShown = 3;
-      for (std::size_t i = 0; i < diffs.size() && i < kShown; ++i) msg += (i ? "; " : "") + one_line(diffs[i], 120);
-      if (diffs.size() > kShown)
-        msg += "; and " + std::to_string(diffs.size() - kShown) + " more difference(s)" +
-               (options.verbose ? " (listed above)" : " (--verbose lists them all)");
-      if (options.verbose)
-        for (const auto& d : diffs) err << "bench: configuration difference: " << one_line(d, 500) << '\n';
-      throw SweepFileError(msg);
-    }
-    // Same configuration but another product (e.g. a wrong --shard in a job array): the episodes are
-    // still valid and merge correctly, but the file's header no longer describes them all. Say so.
-    const nlohmann::json old_sweep = existing.header.value("sweep", nlohmann::json::object());
-    std::string differing;
-    for (const char* k : {"worlds", "planners", "speeds", "trials", "seed", "shard"})
-      if (old_sweep.value(k, nlohmann::json()) != sweep[k]) differing += std::string(differing.empty() ? "" : ", ") + k;
-    if (!differing.empty())
-      err << "bench: warning: " << options.out_path << " was started with other sweep options (" << differing
-          << "); appending this run's episodes to it\n";
-  } else {
-    const nlohmann::json header = {{"type", "header"},      {"format", kSweepFileFormat}, {"version", options.program_version},
-                                   {"config", configuration}, {"config_hash", hash},        {"sweep", sweep}};
-    writer.write_line(header.dump() + "\n");
-  }
-
-  std::vector<const EpisodeJob*> todo;
-  std::size_t already_success = 0;
-  for (const auto& job : plan.shard) {
-    const std::string key = job.key();
-    if (existing.keys.count(key)) {
-      ++summary.already_done;
-      if (existing.success.at(key)) ++already_success;
-    } else {
-      todo.push_back(&job);
-    }
-  }
-
-  if (!plan.worlds.missing.empty())
-    err << "bench: left out " << plan.worlds.missing.size() << " BARN world(s) absent from '" << options.barn_dir
-        << "': " << compact_world_names(plan.worlds.missing) << '\n';
-  if (options.progress != ProgressMode::none) {
-    err << "bench: " << summary.total << " episodes in shard " << options.shard.text() << " of " << plan.all.size();
-    if (summary.already_done) err << ", " << summary.already_done << " already in " << options.out_path << " (resumed)";
-    if (summary.truncated_bytes) err << ", dropped a partial last line of " << summary.truncated_bytes << " bytes";
-    err << "; " << options.jobs << " job(s), configuration " << hash << '\n' << std::flush;
-  }
-
-  Progress progress(summary.total, summary.already_done, already_success, options.progress, err, is_terminal,
+  Progress progress(summary.total, summary.already_done, pending.already_success, options.progress, err, is_terminal,
                     options.progress_interval_s);
-  const std::string host = host_name();
-  std::mutex mutex;
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::string error_what;  // "episode 'KEY' failed" or "writing episode 'KEY' failed"
-  std::size_t ran = 0;
-
-  auto fail = [&](const std::string& what) {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (!error) {
-      error = std::current_exception();
-      error_what = what;
-    }
-    failed = true;
-  };
-
-  auto worker = [&] {
-    while (!failed.load() && !(options.stop && options.stop->load())) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= todo.size()) return;
-      const EpisodeJob& job = *todo[i];
-      const std::string key = job.key();
-      const double t0 = steady_now();
-      nlohmann::json line;
-      try {
-        line = episode(job);
-        if (!line.is_object()) throw std::runtime_error("the episode function returned no JSON object");
-        if (!line.contains("status") || !line["status"].is_string())
-          throw std::runtime_error("the episode function returned no \"status\"");
-      } catch (...) {
-        fail("episode '" + key + "' failed");
-        return;
-      }
-      // Fill in the job's fields the episode function left out, so every line says what it is.
-      if (!line.contains("world")) line["world"] = job.world;
-      if (!line.contains("planner")) line["planner"] = job.planner;
-      if (!line.contains("max_speed")) line["max_speed"] = job.max_speed;
-      if (!line.contains("seed")) line["seed"] = job.seed;
-      line["trial"] = job.trial;
-      line["key"] = key;
-      line["type"] = "episode";
-      line["config_hash"] = hash;
-      line["timing"] = {{"wall_s", std::round((steady_now() - t0) * 1e4) / 1e4},
-                        {"finished_unix", std::round(unix_now() * 1000.0) / 1000.0},
-                        {"session", session},
-                        {"host", host}};
-      const std::string text = line.dump() + "\n";
-      try {
-        std::lock_guard<std::mutex> lock(mutex);
-        writer.write_line(text);
-        ++ran;
-        progress.episode_done(line["status"] == "success");
-      } catch (...) {
-        fail("writing episode '" + key + "' failed");
-        return;
-      }
-    }
-  };
-
-  const int threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(options.jobs), std::max<std::size_t>(todo.size(), 1)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();  // the calling thread works too
-  for (auto& t : pool) t.join();
+  EpisodePool pool(pending.todo, options, episode, *output.writer, progress, hash, session);
+  pool.run();
   progress.finish();
 
-  summary.ran = ran;
+  summary.ran = pool.ran();
   summary.successes = progress.successes();
   summary.wall_s = steady_now() - t_start;
-  summary.interrupted = !error && !summary.complete();
-  if (error) {
-    err << "bench: " << error_what << "; " << ran << " episode(s) of this run were written to "
+  summary.interrupted = !pool.error() && !summary.complete();
+  if (pool.error()) {
+    err << "bench: " << pool.error_what() << "; " << pool.ran() << " episode(s) of this run were written to "
         << options.out_path << " and a restart resumes from there\n" << std::flush;
-    std::rethrow_exception(error);
+    std::rethrow_exception(pool.error());
   }
   return summary;
 }
