@@ -1,6 +1,9 @@
 #include "perception/distance_field.hpp"
 
 #include <cmath>
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 #include <stdexcept>
 #include <string>
 
@@ -74,6 +77,50 @@ void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
   if (point_count_ == 0) return;
   tiles_.mark(g, local_.data(), local_.size(), config_.max_distance + kReachSlackCells * h);
   detail::propagate_features(g, local_.data(), nearest_index_, dist2_, &tiles_);
+}
+
+bool DistanceField::has_vector_lookups() {
+#if defined(__AVX2__)
+  return true;
+#else
+  return false;
+#endif
+}
+
+void DistanceField::clearances(const float* x, const float* y, int n, float* out) const {
+  int i = 0;
+#if defined(__AVX2__)
+  // Lanes across points: the same steps as clearance(float, float), with masks for the two early
+  // returns (outside the grid, or a cell without a feature) and gathers for the two table loads.
+  const __m256 ox = _mm256_set1_ps(origin_xf_), oy = _mm256_set1_ps(origin_yf_);
+  const __m256 inv = _mm256_set1_ps(inv_resolution_f_), side = _mm256_set1_ps(size_f_);
+  const __m256 cap = _mm256_set1_ps(max_distance_f_), zero = _mm256_setzero_ps();
+  const __m256i row = _mm256_set1_epi32(size_), none = _mm256_set1_epi32(-1);
+  const int* cells = nearest_index_.data();
+  const float* features = reinterpret_cast<const float*>(local_.data());  // x, y pairs
+  static_assert(sizeof(detail::LocalFeature) == 2 * sizeof(float));
+  for (; i + 8 <= n; i += 8) {
+    const __m256 lx = _mm256_sub_ps(_mm256_loadu_ps(x + i), ox), ly = _mm256_sub_ps(_mm256_loadu_ps(y + i), oy);
+    const __m256 fx = _mm256_mul_ps(lx, inv), fy = _mm256_mul_ps(ly, inv);
+    // Ordered compares: NaN fails them, as the scalar !(...) test.
+    const __m256 inside = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(fx, zero, _CMP_GE_OQ), _mm256_cmp_ps(fy, zero, _CMP_GE_OQ)),
+                                        _mm256_and_ps(_mm256_cmp_ps(fx, side, _CMP_LT_OQ), _mm256_cmp_ps(fy, side, _CMP_LT_OQ)));
+    const __m256i in_mask = _mm256_castps_si256(inside);
+    // Lanes outside are zeroed before the cast (their values may not fit an int).
+    const __m256i ix = _mm256_cvttps_epi32(_mm256_and_ps(fx, inside)), iy = _mm256_cvttps_epi32(_mm256_and_ps(fy, inside));
+    const __m256i cell = _mm256_add_epi32(_mm256_mullo_epi32(iy, row), ix);
+    const __m256i f = _mm256_mask_i32gather_epi32(none, cells, cell, in_mask, 4);
+    const __m256i found = _mm256_and_si256(in_mask, _mm256_cmpgt_epi32(f, none));
+    const __m256i at = _mm256_and_si256(_mm256_slli_epi32(f, 1), found);
+    const __m256 found_ps = _mm256_castsi256_ps(found);
+    const __m256 px = _mm256_mask_i32gather_ps(zero, features, at, found_ps, 4);
+    const __m256 py = _mm256_mask_i32gather_ps(zero, features + 1, at, found_ps, 4);
+    const __m256 dx = _mm256_sub_ps(lx, px), dy = _mm256_sub_ps(ly, py);
+    const __m256 d = _mm256_min_ps(_mm256_sqrt_ps(_mm256_fmadd_ps(dx, dx, _mm256_mul_ps(dy, dy))), cap);
+    _mm256_storeu_ps(out + i, _mm256_blendv_ps(cap, d, found_ps));
+  }
+#endif
+  clearances_scalar(x + i, y + i, n - i, out + i);
 }
 
 double DistanceField::clearance_refined(Vec2 p) const {

@@ -61,6 +61,16 @@ class DistanceField {
     const float dx = lx - local_[static_cast<std::size_t>(f)].x, dy = ly - local_[static_cast<std::size_t>(f)].y;
     return std::min(std::sqrt(dx * dx + dy * dy), max_distance_f_);
   }
+  /// clearance(float, float) of n points at once: out[i] = clearance(x[i], y[i]). Built for AVX2
+  /// (x86-64-v3) it runs 8 points a step with gathered grid and feature loads; otherwise, and for
+  /// the last n mod 8 points, it is clearances_scalar. The two agree to float rounding (FMA).
+  void clearances(const float* x, const float* y, int n, float* out) const;
+  /// The scalar path of clearances(), always compiled (tests compare the two).
+  void clearances_scalar(const float* x, const float* y, int n, float* out) const {
+    for (int i = 0; i < n; ++i) out[i] = clearance(x[i], y[i]);
+  }
+  /// Whether clearances() has a vector path in this build.
+  static bool has_vector_lookups();
   /// Like clearance(), but takes the nearest of the features of the four cells whose centres
   /// surround p: about four times the memory traffic, and the overestimate drops several-fold.
   double clearance_refined(Vec2 p) const;

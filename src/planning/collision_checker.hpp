@@ -69,10 +69,18 @@ class FootprintCollisionChecker {
     r.centre = field.clearance(x, y);
     r.queries = 1;
     r.body = r.centre - circumscribed_radius_;
-    if (r.body >= config_.exact_check_distance) return r;
+    refine(field, x, y, cos_yaw, sin_yaw, k, r);
+    return r;
+  }
+  /// The footprint-point part of pose_clearance_cs: r holds the centre clearance and the circle
+  /// bound (centre - circumscribed radius); where that cannot prove exact_check_distance, the
+  /// first k points (circle_refinement_points for k < 4) raise r.body and add to r.queries. The
+  /// batched rollout check looks the centres up for a whole column first and calls this only for
+  /// the states near an obstacle.
+  void refine(const DistanceField& field, float x, float y, float cos_yaw, float sin_yaw, int k, PoseClearance& r) const {
+    if (r.body >= config_.exact_check_distance) return;
     if (k < 4) k = config_.circle_refinement_points;
     if (k >= 4) refine_with_points(field, x, y, cos_yaw, sin_yaw, k, r);
-    return r;
   }
 
   /// Lower bound on the body's clearance during the motion from pose a to pose b, where the centre

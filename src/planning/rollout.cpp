@@ -12,7 +12,9 @@ void RolloutBatch::allocate(int capacity, int steps) {
   for (auto* a : {&v_cmd, &w_cmd, &x, &y, &yaw, &v, &w, &cos_yaw, &sin_yaw, &clearance}) a->setZero(capacity, steps);
   min_clearance.setZero(capacity);
   first_invalid.setConstant(capacity, -1);
-  for (auto* a : {&scratch_centre, &scratch_body, &scratch_translation, &scratch_rotation}) a->setZero(capacity);
+  for (auto* a : {&scratch_centre, &scratch_body, &scratch_translation, &scratch_rotation, &scratch_here_centre,
+                  &scratch_here_body, &scratch_segment})
+    a->setZero(capacity);
   samples_ = std::min(samples_, capacity);
 }
 
@@ -37,6 +39,24 @@ void RolloutEngine::propagate(const RolloutStart& start, RolloutBatch& batch) co
   model_->propagate(start, schedule_, batch, batch.samples());
 }
 
+namespace {
+
+/// FootprintCollisionChecker::path_bound over a column: min over s in [0, D] of
+/// max(ca - s, cb - (D - s)), written to out (vectorised by Eigen across the samples).
+template <class A, class B, class D, class Out>
+void path_bound_column(const A& ca, const B& cb, const D& travel, Out out) {
+  out = (0.5f * (ca - cb + travel)).max(0.0f).min(travel);  // s
+  out = (ca - out).max(cb - (travel - out));
+}
+
+}  // namespace
+
+// Column by column (step t over all samples at once): the centre lookups gathered for the whole
+// column (DistanceField::clearances), the footprint points only for the live states that the
+// whole-body circle cannot clear, the sweep bound vectorised, and a last scalar pass that applies
+// it to the live samples (and bisects the rare sweeps that need it). Equal to checking one sample
+// at a time with pose_clearance_cs / segment_clearance / swept_clearance up to float rounding
+// (tests/planning/rollout_batch_test.cpp compares the two on random batches).
 CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChecker& checker, const DistanceField& field,
                                                     const RolloutStart& start, RolloutBatch& b) const {
   CollisionStatistics stats;
@@ -47,12 +67,15 @@ CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChec
   stats.start_clearance = at_start.body;
   const double required = checker.required_clearance(at_start.body);
   stats.required_clearance = required;
+  const double radius = checker.circumscribed_radius();
+  const float radius_f = static_cast<float>(radius);
   Eigen::ArrayXf& prev_centre = b.scratch_centre;
   Eigen::ArrayXf& prev_body = b.scratch_body;
   prev_centre.head(n).setConstant(static_cast<float>(at_start.centre));
   prev_body.head(n).setConstant(static_cast<float>(at_start.body));
   b.first_invalid.head(n).setConstant(-1);
   b.min_clearance.head(n).setConstant(std::numeric_limits<float>::max());
+  b.valid_count_ = n;
   int alive = n;
   for (int t = 0; t < steps() && alive > 0; ++t) {
     const int k = schedule_.step(t).collision_points;
@@ -71,33 +94,63 @@ CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChec
     const float* ys = &b.y(0, t);
     const float* cs = &b.cos_yaw(0, t);
     const float* ss = &b.sin_yaw(0, t);
-    float* clear = &b.clearance(0, t);
+    // Centre clearances of the whole column (dead samples too: cheaper than compacting), then the
+    // whole-body circle bound.
+    auto centre = b.scratch_here_centre.head(n);
+    auto body = b.scratch_here_body.head(n);
+    field.clearances(xs, ys, n, centre.data());
+    body = centre - radius_f;
+    stats.field_queries += alive;
+    stats.states_checked += alive;
     for (int s = 0; s < n; ++s) {
       if (b.first_invalid[s] >= 0) continue;
-      const PoseClearance here = checker.pose_clearance_cs(field, xs[s], ys[s], cs[s], ss[s], k);
+      PoseClearance here{centre[s], centre[s] - radius, 0};
+      if (here.body >= checker.config().exact_check_distance) continue;
+      checker.refine(field, xs[s], ys[s], cs[s], ss[s], k, here);
+      body[s] = static_cast<float>(here.body);
       stats.field_queries += here.queries;
-      ++stats.states_checked;
-      const PoseClearance before{prev_centre[s], prev_body[s], 0};
-      double seg = checker.segment_clearance(before, here, tr[s], rot[s]);
-      if (seg < required && checker.config().sweep_subdivisions > 0 && before.body >= required && here.body >= required) {
-        // Both states are clear but the sweep bound is not: look at the motion between them.
-        const Pose2 pa = t == 0 ? Pose2{start.x, start.y, start.yaw} : Pose2{b.x(s, t - 1), b.y(s, t - 1), b.yaw(s, t - 1)};
-        int queries = 0;
-        seg = checker.swept_clearance(field, pa, before, {xs[s], ys[s], b.yaw(s, t)}, here, std::max(k, 4), required, queries);
-        stats.field_queries += queries;
-      }
-      clear[s] = static_cast<float>(seg);
-      b.min_clearance[s] = std::min(b.min_clearance[s], static_cast<float>(seg));
-      prev_centre[s] = static_cast<float>(here.centre);
-      prev_body[s] = static_cast<float>(here.body);
-      if (seg < required) {
-        b.first_invalid[s] = t;
-        --alive;
-      }
+    }
+    // segment_clearance over the column: the larger of the points' and the circle's path bound.
+    auto seg = b.scratch_segment.head(n);
+    path_bound_column(prev_body.head(n), body, tr + radius_f * rot, seg);
+    rot = seg;  // rot is read no more this step: it holds the points' bound
+    path_bound_column(prev_centre.head(n), centre, tr, seg);
+    seg = (seg - radius_f).max(rot);
+    apply_column(checker, field, start, t, k, required, stats, b);
+    alive = b.valid_count_;
+  }
+  return stats;
+}
+
+void RolloutEngine::apply_column(const FootprintCollisionChecker& checker, const DistanceField& field,
+                                 const RolloutStart& start, int t, int k, double required, CollisionStatistics& stats,
+                                 RolloutBatch& b) const {
+  const int n = b.samples();
+  const bool bisect = checker.config().sweep_subdivisions > 0;
+  float* clear = &b.clearance(0, t);
+  int alive = b.valid_count_;
+  for (int s = 0; s < n; ++s) {
+    if (b.first_invalid[s] >= 0) continue;
+    double seg = b.scratch_segment[s];
+    const PoseClearance before{b.scratch_centre[s], b.scratch_body[s], 0};
+    const PoseClearance here{b.scratch_here_centre[s], b.scratch_here_body[s], 0};
+    if (seg < required && bisect && before.body >= required && here.body >= required) {
+      // Both states are clear but the sweep bound is not: look at the motion between them.
+      const Pose2 pa = t == 0 ? Pose2{start.x, start.y, start.yaw} : Pose2{b.x(s, t - 1), b.y(s, t - 1), b.yaw(s, t - 1)};
+      int queries = 0;
+      seg = checker.swept_clearance(field, pa, before, {b.x(s, t), b.y(s, t), b.yaw(s, t)}, here, std::max(k, 4), required, queries);
+      stats.field_queries += queries;
+    }
+    clear[s] = static_cast<float>(seg);
+    b.min_clearance[s] = std::min(b.min_clearance[s], static_cast<float>(seg));
+    b.scratch_centre[s] = b.scratch_here_centre[s];
+    b.scratch_body[s] = b.scratch_here_body[s];
+    if (seg < required) {
+      b.first_invalid[s] = t;
+      --alive;
     }
   }
   b.valid_count_ = alive;
-  return stats;
 }
 
 CollisionStatistics RolloutEngine::check_costmap(const RollingCostmap& costmap, const FootprintCollisionChecker& checker,

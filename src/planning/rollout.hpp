@@ -37,6 +37,8 @@ struct RolloutBatch : MotionBatch {
   Eigen::ArrayXi first_invalid;
   // Per-sample scratch of the collision pass, sized with the batch (so no pass ever allocates).
   Eigen::ArrayXf scratch_centre, scratch_body, scratch_translation, scratch_rotation;
+  // The column being checked: centre and body clearance at step t's states, and the sweep bound.
+  Eigen::ArrayXf scratch_here_centre, scratch_here_body, scratch_segment;
 
   int samples_ = 0;
   int valid_count_ = 0;
@@ -83,6 +85,12 @@ class RolloutEngine {
   const Eigen::ArrayXf& intervals() const { return intervals_; }
 
  private:
+  /// check_collisions' last pass over step t's column: the sweep bound (scratch_segment) applied to
+  /// every live sample (bisected where both ends are clear but the bound is not), invalidations
+  /// counted into batch.valid_count_.
+  void apply_column(const FootprintCollisionChecker& checker, const DistanceField& field, const RolloutStart& start,
+                    int t, int k, double required, CollisionStatistics& stats, RolloutBatch& batch) const;
+
   const MotionModel* model_;
   FidelitySchedule schedule_;
   Eigen::ArrayXf intervals_;

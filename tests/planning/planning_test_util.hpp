@@ -23,6 +23,17 @@ struct AllocationCounter {
   std::int64_t count() const;
 };
 
+/// The Jackal's velocity and acceleration limits (config/robot.yaml), for engine-level tests.
+inline VelocityLimits jackal_limits() {
+  VelocityLimits l;
+  l.max_linear_velocity = 2.0;
+  l.min_linear_velocity = -0.5;
+  l.max_angular_velocity = 3.0;
+  l.max_linear_acceleration = 20.0;
+  l.max_angular_acceleration = 25.0;
+  return l;
+}
+
 inline ConfigStore shipped_config() { return ConfigStore(std::string(DDPNAV_SOURCE_DIR) + "/config"); }
 inline RobotSpec shipped_robot() { return RobotSpec::from_config(shipped_config().get("robot")); }
 

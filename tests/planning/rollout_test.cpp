@@ -10,15 +10,7 @@
 namespace ddpnav {
 namespace {
 
-VelocityLimits jackal_limits() {
-  VelocityLimits l;
-  l.max_linear_velocity = 2.0;
-  l.min_linear_velocity = -0.5;
-  l.max_angular_velocity = 3.0;
-  l.max_linear_acceleration = 20.0;
-  l.max_angular_acceleration = 25.0;
-  return l;
-}
+using test::jackal_limits;
 
 std::vector<FidelitySchedule> schedules() {
   return {FidelitySchedule::uniform(0.05, 20, 16), FidelitySchedule::decremental(2.0, 20, 1.7, 16),
