@@ -13,6 +13,7 @@
 #include "bench/config_hash.hpp"
 #include "bench/sweep_file.hpp"
 #include "bench_test_support.hpp"
+#include "../barn_data.hpp"
 
 namespace ddpnav {
 namespace {
@@ -600,9 +601,10 @@ namespace {
 
 // The real episode runner through the sweep: per-thread configuration, same lines for 1 and 2 jobs.
 TEST(SweepRealEpisodes, SameResultsWithOneOrTwoJobs) {
+  DDPNAV_REQUIRE_BARN();
   testing::ScratchDir dir("real");
   const ConfigStore store(ConfigStore::default_directory());
-  const std::string barn = DDPNAV_BARN_DIR;
+  const std::string barn = test::barn_data_dir();
   const EpisodeFn episode = with_config_per_thread(
       store, [barn](const EpisodeJob& job, const ConfigStore& config) { return run_episode_job(job, config, barn); });
   SweepOptions options;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "bench_test_support.hpp"
+#include "../barn_data.hpp"
 
 namespace ddpnav {
 namespace {
@@ -90,12 +91,13 @@ TEST(WorldList, BadSpecsNameTheProblem) {
 }
 
 TEST(WorldList, DefaultExistsFindsThePlainTextCopy) {
+  DDPNAV_REQUIRE_BARN();
   // The shipped copy has 240 of 300 worlds: 3, 8, 13, ... are absent.
-  EXPECT_TRUE(barn_world_exists(DDPNAV_BARN_DIR, 0));
-  EXPECT_FALSE(barn_world_exists(DDPNAV_BARN_DIR, 3));
+  EXPECT_TRUE(barn_world_exists(test::barn_data_dir(), 0));
+  EXPECT_FALSE(barn_world_exists(test::barn_data_dir(), 3));
   EXPECT_FALSE(barn_world_exists("", 0));
   WorldListOptions options;
-  options.barn_dir = DDPNAV_BARN_DIR;
+  options.barn_dir = test::barn_data_dir();
   options.skip_missing = true;
   const WorldList list = expand_world_specs({"barn:0-299"}, options);
   EXPECT_EQ(list.worlds.size(), 240u);

@@ -15,6 +15,7 @@
 #include "sim/episode.hpp"
 #include "sim/simulation_config.hpp"
 #include "sim/world.hpp"
+#include "../barn_data.hpp"
 
 namespace ddpnav {
 namespace {
@@ -83,7 +84,8 @@ TEST(DdpSystemEndToEnd, EscapesADeadEndAndReachesTheGoal) {
 }
 
 TEST(DdpSystemEndToEnd, BarnWorldZeroAtOneAndOneAndAHalfMetresPerSecond) {
-  const World world = load_world("barn:0", DDPNAV_BARN_DIR);
+  DDPNAV_REQUIRE_BARN();
+  const World world = load_world("barn:0", test::barn_data_dir());
   for (double v_max : {1.0, 1.5}) {
     const DdpEpisode e = run_ddp(world, v_max);
     EXPECT_EQ(e.result.status, EpisodeStatus::success) << "v_max " << v_max << ": " << to_string(e.result.status);
@@ -98,11 +100,12 @@ TEST(DdpSystemEndToEnd, BarnWorldZeroAtOneAndOneAndAHalfMetresPerSecond) {
 // so the navigator must close it and route round; in world 294 the robot stops in a pocket where
 // turning is blocked a few degrees either way and it has to back up to make room.
 TEST(DdpSystemEndToEnd, ClosesATooNarrowGapAndBacksUpToTurnInBarnWorlds) {
-  const DdpEpisode narrow = run_ddp(load_world("barn:282", DDPNAV_BARN_DIR), 1.5);
+  DDPNAV_REQUIRE_BARN();
+  const DdpEpisode narrow = run_ddp(load_world("barn:282", test::barn_data_dir()), 1.5);
   EXPECT_EQ(narrow.result.status, EpisodeStatus::success) << to_string(narrow.result.status);
   EXPECT_GE(narrow.max_keep_outs, 1);
   EXPECT_EQ(narrow.bad_commands, 0);
-  const DdpEpisode pocket = run_ddp(load_world("barn:294", DDPNAV_BARN_DIR), 1.5);
+  const DdpEpisode pocket = run_ddp(load_world("barn:294", test::barn_data_dir()), 1.5);
   EXPECT_EQ(pocket.result.status, EpisodeStatus::success) << to_string(pocket.result.status);
   // Under the former default plant the robot stopped in the pocket and had to back up (recovery);
   // under the gazebo profile (issue 10) it no longer gets there. Recovery itself stays covered by

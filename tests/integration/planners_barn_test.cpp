@@ -14,6 +14,7 @@
 #include "sim/episode.hpp"
 #include "sim/simulation_config.hpp"
 #include "sim/world.hpp"
+#include "../barn_data.hpp"
 
 namespace ddpnav {
 namespace {
@@ -27,7 +28,7 @@ struct CheckedEpisode {
 /// Runs one episode with the shipped configuration, checking the command of every cycle.
 CheckedEpisode run_checked(const std::string& planner, const std::string& world_spec, double max_speed) {
   const ConfigStore config(std::string(DDPNAV_SOURCE_DIR) + "/config");
-  const World world = load_world(world_spec, DDPNAV_BARN_DIR);
+  const World world = load_world(world_spec, test::barn_data_dir());
   const RobotSpec robot = RobotSpec::from_config(config.get("robot"));
   EpisodeJob job{world_spec, planner, max_speed, 1, 0};
   PlannerOptions options;
@@ -55,6 +56,7 @@ CheckedEpisode run_checked(const std::string& planner, const std::string& world_
 class PlannerInBarn : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PlannerInBarn, ReachesTheGoalOfWorldZeroAtOneMetrePerSecond) {
+  DDPNAV_REQUIRE_BARN();
   const CheckedEpisode e = run_checked(GetParam(), "barn:0", 1.0);
   EXPECT_EQ(e.result.status, EpisodeStatus::success) << GetParam() << " ended with " << to_string(e.result.status);
   EXPECT_GT(e.result.score, 0.125);
@@ -63,6 +65,7 @@ TEST_P(PlannerInBarn, ReachesTheGoalOfWorldZeroAtOneMetrePerSecond) {
 }
 
 TEST_P(PlannerInBarn, SucceedsInMostOfTenWorldsWithValidCommandsEveryCycle) {
+  DDPNAV_REQUIRE_BARN();
   // Ten worlds spread over the dataset's index range (which loosely orders difficulty).
   const std::vector<int> worlds = {0, 24, 50, 77, 101, 125, 150, 176, 200, 226};
   int successes = 0;

@@ -8,6 +8,7 @@
 
 #include "navigation/navigator.hpp"
 #include "synthetic_world.hpp"
+#include "../barn_data.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -59,6 +60,7 @@ class SeekPlanner final : public Planner {
 };
 
 TEST(NavigatorAllocation, NoHeapAllocationAfterWarmUp) {
+  DDPNAV_REQUIRE_BARN();
   const ConfigNode yaml = ConfigNode::load_file(std::string(DDPNAV_SOURCE_DIR) + "/config/navigation.yaml");
   NavigatorConfig config = NavigatorConfig::from_config(yaml);
   config.costmap = CostmapPolicy::always;  // the seek planner reads it, so every product is built

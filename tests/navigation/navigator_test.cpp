@@ -8,6 +8,7 @@
 
 #include "planning/planner_registry.hpp"
 #include "synthetic_world.hpp"
+#include "../barn_data.hpp"
 
 namespace ddpnav {
 namespace {
@@ -193,6 +194,7 @@ TEST(Navigator, BadSensorValuesAreSurvivedBadGeometryIsReported) {
 }
 
 TEST(Navigator, BarnMapPathKeepsClearOfTheCylinders) {
+  DDPNAV_REQUIRE_BARN();
   // Drive (teleport) along the dataset's reference path of world 0, scanning as we go; then the
   // global path from the start must keep the A* inflation from every cylinder it has seen, less
   // the map's cell rounding (a hit lies within a cell diagonal, 0.071 m, of its cell centre).
@@ -408,6 +410,7 @@ TEST(Navigator, BuildsTheCostmapOnlyForPlannersThatReadIt) {
 // The distance field (and costmap) cover local_reach_time * v_max + margin around the robot and
 // answer "free" beyond: every shipped planner's rollouts, footprint included, must stay inside.
 TEST(Navigator, EveryPlannersRolloutsStayInsideTheLocalProducts) {
+  DDPNAV_REQUIRE_BARN();
   const ConfigStore store(std::string(DDPNAV_SOURCE_DIR) + "/config");
   const ConfigNode yaml = store.get("navigation");
   const RobotSpec robot = RobotSpec::from_config(store.get("robot"));

@@ -11,11 +11,12 @@
 
 #include "geometry/geometry.hpp"
 #include "msgs/messages.hpp"
+#include "../barn_data.hpp"
 
 namespace ddpnav::testing {
 
 inline std::vector<Circle> load_barn_cylinders(int index) {
-  std::ifstream in(std::string(DDPNAV_BARN_DIR) + "/worlds/world_" + std::to_string(index) + ".txt");
+  std::ifstream in(test::barn_data_dir() + "/worlds/world_" + std::to_string(index) + ".txt");
   std::vector<Circle> out;
   std::string line;
   while (std::getline(in, line)) {
@@ -30,7 +31,7 @@ inline std::vector<Circle> load_barn_cylinders(int index) {
 
 /// The dataset's reference path of a BARN world (x_geom, y_geom columns).
 inline std::vector<Vec2> load_barn_path(int index) {
-  std::ifstream in(std::string(DDPNAV_BARN_DIR) + "/paths/path_" + std::to_string(index) + ".txt");
+  std::ifstream in(test::barn_data_dir() + "/paths/path_" + std::to_string(index) + ".txt");
   std::vector<Vec2> out;
   std::string line;
   while (std::getline(in, line)) {

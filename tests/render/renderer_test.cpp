@@ -1,4 +1,5 @@
 #include "render/renderer.hpp"
+#include "../barn_data.hpp"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -414,9 +415,10 @@ TEST_F(RenderTest, NonFinitePointsAreSkipped) {
 
 // A real BARN world (plain-text copy) with a run along its reference path, as the benchmark draws it.
 TEST_F(RenderTest, BarnWorldEpisode) {
-  const std::string barn = DDPNAV_BARN_DIR;
+  DDPNAV_REQUIRE_BARN();
+  const std::string barn = test::barn_data_dir();
   std::ifstream wf(barn + "/worlds/world_0.txt"), pf(barn + "/paths/path_0.txt");
-  if (!wf || !pf) GTEST_SKIP() << "BARN data not found under " << barn;
+  ASSERT_TRUE(wf && pf) << "world_0 or path_0 missing under " << barn;
   World world;
   world.name = "barn:0";
   std::string line;

@@ -10,6 +10,7 @@
 #include "sim/simulation_config.hpp"
 #include "sim/world.hpp"
 #include "test_util.hpp"
+#include "../barn_data.hpp"
 
 namespace ddpnav {
 namespace {
@@ -147,6 +148,7 @@ TEST(Episode, TimeoutCountsFromTheStartOfMotion) {
 }
 
 TEST(Episode, SameSeedSameEpisodeBitForBit) {
+  DDPNAV_REQUIRE_BARN();
   const World world = load_world("barn:0", test::barn_dir());
   const SimulationConfig noisy;  // default plant: lag, latency, slip, noise
   ScriptedController a({0.8, 0.3}), b({0.8, 0.3}), c({0.8, 0.3});

@@ -10,6 +10,7 @@
 #include "sim/generator.hpp"
 #include "sim/world.hpp"
 #include "test_util.hpp"
+#include "../barn_data.hpp"
 
 namespace ddpnav {
 namespace {
@@ -54,6 +55,7 @@ TEST(Generator, SameSeedSameWorldDifferentSeedDifferentWorld) {
 }
 
 TEST(Generator, HundredSeedsFallInTheDatasetRanges) {
+  DDPNAV_REQUIRE_BARN();
   auto ranges = summary_ranges();
   const Range fill = ranges["fill_inner"], obst = ranges["n_obst"], length = ranges["L_new"];
   std::set<std::pair<double, int>> parameter_sets;

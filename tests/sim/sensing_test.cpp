@@ -12,6 +12,7 @@
 #include "sim/lidar.hpp"
 #include "sim/world.hpp"
 #include "test_util.hpp"
+#include "../barn_data.hpp"
 
 namespace ddpnav {
 namespace {
@@ -67,6 +68,7 @@ TEST(Raycast, NearestOfSeveralAndRaysFromOutsideTheGrid) {
 }
 
 TEST(Raycast, GridMatchesBruteForceInBarnWorlds) {
+  DDPNAV_REQUIRE_BARN();
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> ux(-4.6, 0.1), uy(-0.5, 14.0), ua(-3.2, 3.2);
   for (const char* name : {"barn:0", "barn:150", "barn:299", "gen:5"}) {
@@ -87,6 +89,7 @@ TEST(Raycast, GridMatchesBruteForceInBarnWorlds) {
 }
 
 TEST(Raycast, FanSweepEqualsTheMarchBitForBit) {
+  DDPNAV_REQUIRE_BARN();
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> ux(-4.6, 0.1), uy(-1.0, 14.0), ua(-3.2, 3.2);
   for (const char* name : {"barn:0", "barn:150", "barn:299", "gen:11"}) {
@@ -144,6 +147,7 @@ TEST(FastMath, Atan2ErrorBound) {
 }
 
 TEST(Raycast, AxisAlignedRaysAlongLatticeEdges) {
+  DDPNAV_REQUIRE_BARN();
   // Rays running exactly along cell edges and cylinder tangents of the BARN lattice.
   const World w = load_world("barn:1", test::barn_dir());
   const CylinderIndex index(w.cylinders);
@@ -304,6 +308,7 @@ TEST(Collision, Rotation) {
 }
 
 TEST(Collision, GridMatchesBruteForceInBarnWorlds) {
+  DDPNAV_REQUIRE_BARN();
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> ux(-4.6, 0.1), uy(-0.2, 10.0), ua(-3.2, 3.2);
   for (const char* name : {"barn:0", "barn:299"}) {

@@ -8,9 +8,11 @@
 #include <string>
 #include <unistd.h>
 
+#include "../barn_data.hpp"
+
 namespace ddpnav::test {
 
-inline std::string barn_dir() { return DDPNAV_BARN_DIR; }
+inline std::string barn_dir() { return barn_data_dir(); }
 
 /// A scratch directory unique to this test process, removed at exit.
 class ScratchDir {

@@ -12,6 +12,7 @@
 #include "sim/cylinder_index.hpp"
 #include "sim/world.hpp"
 #include "test_util.hpp"
+#include "../barn_data.hpp"
 
 namespace ddpnav {
 namespace {
@@ -63,6 +64,7 @@ std::set<std::pair<long, long>> cylinder_set(const World& w) {
 }
 
 TEST(BarnWorlds, TextWorldsMatchSummaryOptimalTimeAndCounts) {
+  DDPNAV_REQUIRE_BARN();
   const auto summary = read_summary();
   ASSERT_EQ(summary.size(), 240u);
   for (const auto& [index, row] : summary) {
@@ -79,6 +81,7 @@ TEST(BarnWorlds, TextWorldsMatchSummaryOptimalTimeAndCounts) {
 }
 
 TEST(BarnWorlds, GazeboAndTextFormsAgree) {
+  DDPNAV_REQUIRE_BARN();
   for (int index : {0, 1, 150}) {
     SCOPED_TRACE("world " + std::to_string(index));
     const std::string n = std::to_string(index);
@@ -100,6 +103,7 @@ TEST(BarnWorlds, GazeboAndTextFormsAgree) {
 }
 
 TEST(BarnWorlds, World0KnownValues) {
+  DDPNAV_REQUIRE_BARN();
   const World w = load_world("barn:0", barn_dir());
   EXPECT_EQ(w.cylinders.size(), 209u);
   EXPECT_NEAR(w.optimal_time, 6.7961, 1e-4);
@@ -113,6 +117,7 @@ TEST(BarnWorlds, World0KnownValues) {
 }
 
 TEST(BarnWorlds, ContainmentCylindersMatchTheDataFile) {
+  DDPNAV_REQUIRE_BARN();
   std::ifstream in(barn_dir() + "/containment_wall.txt");
   std::set<std::pair<long, long>> file;
   for (std::string line; std::getline(in, line);) {
@@ -129,6 +134,7 @@ TEST(BarnWorlds, ContainmentCylindersMatchTheDataFile) {
 }
 
 TEST(BarnWorlds, ResolvesBarnIndexInAChallengeCheckoutLayout) {
+  DDPNAV_REQUIRE_BARN();
   ScratchDir dir;
   const std::string base = dir.path("jackal_helper/worlds/BARN");
   std::filesystem::create_directories(base + "/path_files");
@@ -167,6 +173,7 @@ std::string error_of(F&& f) {
 }
 
 TEST(WorldErrors, MissingFileAndIndexAndBadSpecs) {
+  DDPNAV_REQUIRE_BARN();
   EXPECT_THAT(error_of([] { load_world("/nonexistent/worlds/world_3.txt"); }), HasSubstr("world_3.txt: file not found"));
   EXPECT_THAT(error_of([] { load_world("barn:3", barn_dir()); }), HasSubstr("no world 3"));
   EXPECT_THAT(error_of([] { load_world("barn:7"); }), HasSubstr("--barn-dir"));
@@ -249,6 +256,7 @@ std::string npy_bytes(const std::string& header_dict, const std::vector<std::int
 }
 
 TEST(Npy, ReadsTheShippedPathFiles) {
+  DDPNAV_REQUIRE_BARN();
   const NpyInt64Array a = read_npy_int64(barn_dir() + "/gazebo/path_files/path_0.npy");
   ASSERT_EQ(a.shape.size(), 2u);
   EXPECT_EQ(a.shape[0], 43u);
