@@ -40,6 +40,14 @@ collision:
   escape_tolerance: 0.02       # m, [0, 0.5]
   circle_refinement_points: 4  # 0 or [4, 256]; see dwa.yaml
   sweep_subdivisions: 3        # [0, 8]; see dwa.yaml
+  # Late collisions guide instead of veto (issue 11; ddp.yaml's hard_horizon does the same): a
+  # sample whose first collision comes after hard_horizon + v / braking_deceleration (v its speed
+  # at its last clear state) stays valid, scored as braking to a stop there. Our choice: the
+  # baseline's whole horizon, 1.0 s, so only a longer (DDP) horizon's far steps are affected;
+  # 0 = every collision rejects the sample. Deceleration: the Jackal's wheel-ground mu 0.5
+  # (jackal.urdf.xacro) x 9.81, what its tyres can brake at (the controller allows 20).
+  hard_horizon: 0.0            # s, [0, 60]
+  braking_deceleration: 4.9    # m/s^2, [0.1, 100]
 
 schedule:
   # The paper's MPPI: 20 uniform steps of 0.05 s (1.0 s), every footprint point checked.

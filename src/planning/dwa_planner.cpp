@@ -43,30 +43,14 @@ DwaPlanner::DwaPlanner(std::string name, const ConfigNode& yaml, const std::stri
 void DwaPlanner::after_collision_check() {
   if (sampling_.braking_deceleration <= 0.0) return;
   RolloutBatch& b = batch_;
-  const int K = b.steps();
   for (int s = 0; s < b.samples(); ++s) {
     const int f = b.first_invalid[s];
     if (f <= 0) continue;
     const double free_time = schedule().step(f - 1).end_time();
     const double v = std::abs(b.v_cmd(s, 0));
     if (free_time < sampling_.min_free_time + v / sampling_.braking_deceleration) continue;
-    // Admissible: the robot can stop before the obstacle. It is scored as stopping at its last
-    // clear state, so a short free run earns little progress.
-    float min_clear = std::numeric_limits<float>::max();
-    for (int t = 0; t < f; ++t) min_clear = std::min(min_clear, b.clearance(s, t));
-    for (int t = f; t < K; ++t) {
-      b.x(s, t) = b.x(s, f - 1);
-      b.y(s, t) = b.y(s, f - 1);
-      b.yaw(s, t) = b.yaw(s, f - 1);
-      b.cos_yaw(s, t) = b.cos_yaw(s, f - 1);
-      b.sin_yaw(s, t) = b.sin_yaw(s, f - 1);
-      b.v(s, t) = 0.0f;
-      b.w(s, t) = 0.0f;
-      b.clearance(s, t) = b.clearance(s, f - 1);
-    }
-    b.min_clearance[s] = min_clear;
-    b.first_invalid[s] = -1;
-    ++b.valid_count_;
+    // Admissible: the robot can stop before the obstacle.
+    freeze_after(s, f);
   }
 }
 

@@ -78,6 +78,10 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
       source_(source),
       costs_(make_critics(yaml.child("critics"), allowed_critics)),
       path_(yaml.child("path").get_int("max_points", 8, 100000), yaml.child("path").get_double("spacing", 0.01, 1.0)) {
+  if (yaml.child("collision").has("hard_horizon")) {
+    hard_horizon_ = yaml.child("collision").get_double("hard_horizon", 0.0, 60.0);
+    braking_deceleration_ = yaml.child("collision").get_double("braking_deceleration", 0.1, 100.0);
+  }
   if (source_ == CollisionSource::costmap) {
     costmap_point_threshold_ = static_cast<std::uint8_t>(yaml.child("collision").get_int("point_cost_threshold", 1, 254));
     costmap_escape_time_ = yaml.child("collision").get_double("escape_time", 0.0, 10.0);
@@ -176,6 +180,7 @@ void SamplingPlanner::evaluate(const PlanningRequest& request, int samples) {
     collision_stats_ = engine_.check_collisions(checker_, *request.distance_field, start_, batch_);
   else
     collision_stats_ = engine_.check_costmap(*request.costmap, checker_, costmap_point_threshold_, start_, batch_, costmap_escape_time_);
+  admit_late_collisions();
   after_collision_check();
   costs_.evaluate(context_);
 }
@@ -227,6 +232,37 @@ void SamplingPlanner::fill_diagnostics(int best, PlanDiagnostics& d) const {
     double sum = 0.0;
     for (int i = 0; i < costs_.size(); ++i) sum += costs_.term(i, s);
     r.cost = r.valid ? costs_.total()[s] : sum;
+  }
+}
+
+void SamplingPlanner::freeze_after(int s, int f) {
+  // Scored as stopping at its last clear state, so a short free run earns little progress.
+  RolloutBatch& b = batch_;
+  float min_clear = std::numeric_limits<float>::max();
+  for (int t = 0; t < f; ++t) min_clear = std::min(min_clear, b.clearance(s, t));
+  for (int t = f; t < b.steps(); ++t) {
+    b.x(s, t) = b.x(s, f - 1);
+    b.y(s, t) = b.y(s, f - 1);
+    b.yaw(s, t) = b.yaw(s, f - 1);
+    b.cos_yaw(s, t) = b.cos_yaw(s, f - 1);
+    b.sin_yaw(s, t) = b.sin_yaw(s, f - 1);
+    b.v(s, t) = 0.0f;
+    b.w(s, t) = 0.0f;
+    b.clearance(s, t) = b.clearance(s, f - 1);
+  }
+  b.min_clearance[s] = min_clear;
+  b.first_invalid[s] = -1;
+  ++b.valid_count_;
+}
+
+void SamplingPlanner::admit_late_collisions() {
+  if (hard_horizon_ <= 0.0) return;
+  RolloutBatch& b = batch_;
+  for (int s = 0; s < b.samples(); ++s) {
+    const int f = b.first_invalid[s];
+    if (f <= 0) continue;
+    const double v = std::abs(b.v(s, f - 1));
+    if (schedule().step(f - 1).end_time() >= hard_horizon_ + v / braking_deceleration_) freeze_after(s, f);
   }
 }
 

@@ -82,6 +82,13 @@ class SamplingPlanner : public Planner {
   void update_dynamics(const Odometry& odometry, double period);
   /// Advances start_ over the actuation delay under the commands that will still act in it.
   void predict_over_delay(double period);
+  /// Sample s stays valid with its states from step f on frozen at step f - 1 (speed zero), as
+  /// braking to a stop there: DWA's admissible arcs and admit_late_collisions() share it.
+  void freeze_after(int s, int f);
+  /// Collisions the schedule finds after `collision.hard_horizon` + v / braking_deceleration (v the
+  /// speed at the last clear state) truncate a sample instead of rejecting it: late coarse steps
+  /// must guide, not veto (as the DDP system's hard_horizon). Off when the key is absent or 0.
+  void admit_late_collisions();
   /// The safe stop with fallback set.
   VelocityCommand stop(PlanDiagnostics& diagnostics);
   /// Clamps, remembers it as the previous command and returns it.
@@ -106,6 +113,8 @@ class SamplingPlanner : public Planner {
   CostContext context_;
   CollisionStatistics collision_stats_;
   ActuationLatency latency_;
+  double hard_horizon_ = 0.0;           // s, 0 = every collision rejects
+  double braking_deceleration_ = 4.9;   // m/s^2
   // The model schedule (`dynamics` section): the rich model of the near steps and its identifier.
   ModelScheduleConfig model_schedule_;
   ActuatorIdentifier identifier_;

@@ -152,6 +152,33 @@ TEST(Planners, WallAheadIsNotDrivenInto) {
   }
 }
 
+TEST(Planners, LateCollisionsTruncateInsteadOfRejectWithAHardHorizon) {
+  // A wall 2.2 m ahead, robot at 1.5 m/s: MPPI-DDP's 2 s rollouts that reach it only after
+  // hard_horizon + v / braking_deceleration stay valid (truncated), so more samples survive; the
+  // command stays finite and in limits, and the robot still never touches the wall.
+  for (const std::string file : {"mppi", "log_mppi"}) {
+    const std::string name = file == "mppi" ? "mppi-ddp" : "log-mppi-ddp";
+    ConfigStore store = test::shipped_config();
+    store.add_override(file + ".collision.hard_horizon=0.5");
+    auto with = make_planner(name, store, test::options(1.5));
+    auto without = make(name, 1.5);
+    Scene scene;
+    scene.add_segment({2.2, -3.0}, {2.2, 3.0});
+    scene.goal = {4.0, 0.0};
+    scene.odometry.linear_velocity = 1.5;
+    scene.straight_path();
+    scene.build();
+    PlanDiagnostics a, b;
+    const VelocityCommand ca = with->plan(scene.request(), a), cb = without->plan(scene.request(), b);
+    expect_within_limits(ca, 1.5, name);
+    expect_within_limits(cb, 1.5, name);
+    EXPECT_GT(a.samples_valid, b.samples_valid) << name;
+    IdealRobot robot;
+    robot.v = 1.5;
+    drive(*with, scene, robot, 60, 1.5);
+  }
+}
+
 TEST(Planners, LogMppiDdpFootprintPointsProtectTheBumper) {
   // Head-on toward a wall: Log-MPPI's centre-only check (inscribed radius 0.22 m < the 0.254 m
   // half-length) lets the bumper reach it; the DDP variant's early footprint points do not.
