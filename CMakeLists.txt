@@ -117,8 +117,10 @@ target_link_libraries(ddpnav PRIVATE ddpnav_bench CLI11::CLI11)
 target_compile_definitions(ddpnav PRIVATE DDPNAV_VERSION="${PROJECT_VERSION}")
 
 # Benchmarks: one Google Benchmark program over all benchmarks/*.cpp.
+# The sanitizer build (scripts/sanitize.sh) leaves them out: they are timings, not tests.
+option(DDPNAV_BENCHMARKS "Build the Google Benchmark program ddpnav_benchmarks" ON)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/benchmarks/*.cpp)
-if(bench_sources)
+if(bench_sources AND DDPNAV_BENCHMARKS)
   add_executable(ddpnav_benchmarks ${bench_sources})
   target_link_libraries(ddpnav_benchmarks PRIVATE ddpnav_bench benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(ddpnav_benchmarks PRIVATE DDPNAV_BARN_DIR="${DDPNAV_BARN_DIR}")

@@ -12,7 +12,7 @@ targets=("$@")
 ((${#targets[@]})) || targets=(barn_text_world gazebo_world npy_path config sweep_jsonl)
 # The targets live in the sanitizer build; configure it and build only them when needed.
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="${DDPNAV_ASAN_CXX:-clang++-14}" \
-  -DDDPNAV_SANITIZE=ON -DDDPNAV_FUZZ=ON >/dev/null
+  -DDDPNAV_SANITIZE=ON -DDDPNAV_FUZZ=ON -DDDPNAV_BENCHMARKS=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 [ -d "$build/fuzz-seeds" ] || ./scripts/fuzz_corpus.sh "$build/fuzz-seeds"
 mkdir -p "$build/fuzz-artifacts"

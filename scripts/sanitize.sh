@@ -8,7 +8,7 @@ build=${DDPNAV_ASAN_BUILD:-build-asan}
 cxx=${DDPNAV_ASAN_CXX:-clang++-14}
 start=$(date +%s)
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
-  -DDDPNAV_SANITIZE=ON -DDDPNAV_FUZZ=ON >/dev/null
+  -DDDPNAV_SANITIZE=ON -DDDPNAV_FUZZ=ON -DDDPNAV_BENCHMARKS=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)"
 built=$(date +%s)
 # halt_on_error: a report fails the test. The suppression file names third-party leaks only.

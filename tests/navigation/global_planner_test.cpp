@@ -153,7 +153,7 @@ TEST(GlobalPlanner, StartInsideTheInflationClimbsOut) {
   std::vector<Vec2> path;
   const auto r = planner.plan(grid, {-0.1, 0.0}, {-3.0, 0.0}, path);  // 0.15 m from the wall
   EXPECT_TRUE(r.reached_goal);
-  EXPECT_EQ(path.back(), Vec2(-3.0, 0.0));
+  EXPECT_EQ(path.back(), (Vec2{-3.0, 0.0}));
 }
 
 TEST(GlobalPlanner, ExpansionBoundStopsTheSearch) {
@@ -237,8 +237,8 @@ TEST(PointAheadOnPath, ArcLengthFromTheNearestPoint) {
   const Vec2 q = point_ahead_on_path(path, {2.4, 1.0}, 1.0, &seg);  // projects onto the second segment
   EXPECT_EQ(seg, 1);
   EXPECT_NEAR(q.y, 2.0, 1e-12);
-  EXPECT_EQ(point_ahead_on_path(path, {0.0, 0.0}, 10.0), Vec2(2.0, 3.0));  // shorter path: its end
-  EXPECT_EQ(point_ahead_on_path({}, {1.0, 1.0}, 4.0), Vec2(1.0, 1.0));
+  EXPECT_EQ(point_ahead_on_path(path, {0.0, 0.0}, 10.0), (Vec2{2.0, 3.0}));  // shorter path: its end
+  EXPECT_EQ(point_ahead_on_path({}, {1.0, 1.0}, 4.0), (Vec2{1.0, 1.0}));
   EXPECT_NEAR(path_length(path), 5.0, 1e-12);
 }
 
