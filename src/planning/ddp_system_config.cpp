@@ -11,19 +11,74 @@ DdpCostVector read_terms(const ConfigNode& section, double min, double max) {
   return out;
 }
 
-DdpModeParameters read_mode(const ConfigNode& m, bool allow_reverse) {
-  DdpModeParameters p;
-  p.speed_fraction = m.get_double("speed_fraction", 0.05, 1.0);
-  p.min_linear_velocity = allow_reverse ? m.get_double("min_linear_velocity", -2.0, 0.0) : 0.0;
-  p.max_angular_velocity = m.get_double("max_angular_velocity", 0.1, 20.0);
-  p.max_lateral_acceleration = m.get_double("max_lateral_acceleration", 0.0, 100.0);
-  p.samples = m.get_int("samples", 16, 20000);
-  p.margin = m.get_double("margin", 0.0, 0.5);
-  p.min_length = m.get_double("min_length", 0.0, 5.0);
-  p.hard_horizon = m.get_double("hard_horizon", 0.0, 60.0);
-  p.lookahead = m.get_double("lookahead", 0.0, 20.0);
+DdpModeParameters read_mode(const ConfigNode& m, const ParamTable<DdpModeParameters>& table) {
+  DdpModeParameters p = read_params(m, table);
   p.weights = read_terms(m.child("weights"), 0.0, 100.0);
   return p;
+}
+
+// Each parameter of ddp.yaml once: key, member, range (the ranges the file's comments give).
+DdpParamTables make_tables() {
+  using Mode = DdpModeParameters;
+  using Sampling = DdpSamplingParameters;
+  using Transitions = DdpTransitionParameters;
+  using Recovery = DdpRecoveryParameters;
+  DdpParamTables t;
+  t.sampling = {{"linear_stddev", &Sampling::linear_stddev, 0.0, 2.0},
+                {"angular_stddev", &Sampling::angular_stddev, 0.0, 5.0},
+                {"window_linear", &Sampling::window_linear, 0.01, 10.0},
+                {"window_angular", &Sampling::window_angular, 0.01, 20.0},
+                {"warm_start", &Sampling::warm_start},
+                {"switch_fraction", &Sampling::switch_fraction, 0.0, 1.0},
+                {"switch_time_min", &Sampling::switch_time_min, 0.0, 60.0},
+                {"switch_time_max", &Sampling::switch_time_max, 0.0, 60.0},
+                {"straighten_fraction", &Sampling::straighten_fraction, 0.0, 1.0}};
+  t.selection = {{"best_count", &DdpSelectionParameters::best_count, 1, 1000},
+                 {"temperature", &DdpSelectionParameters::temperature, 1e-6, 1e6},
+                 {"rank_factor", &DdpSelectionParameters::rank_factor},
+                 {"command_horizon", &DdpSelectionParameters::command_horizon, 0.0, 60.0}};
+  t.costs = {{"obstacle_influence", &DdpCostParameters::obstacle_influence, 0.01, 5.0},
+             {"obstacle_floor", &DdpCostParameters::obstacle_floor, 0.001, 1.0},
+             {"heading_min_distance", &DdpCostParameters::heading_min_distance, 0.0, 10.0}};
+  t.mode = {{"speed_fraction", &Mode::speed_fraction, 0.05, 1.0},
+            {"max_angular_velocity", &Mode::max_angular_velocity, 0.1, 20.0},
+            {"max_lateral_acceleration", &Mode::max_lateral_acceleration, 0.0, 100.0},
+            {"samples", &Mode::samples, 16, 20000},
+            {"margin", &Mode::margin, 0.0, 0.5},
+            {"min_length", &Mode::min_length, 0.0, 5.0},
+            {"hard_horizon", &Mode::hard_horizon, 0.0, 60.0},
+            {"lookahead", &Mode::lookahead, 0.0, 20.0}};
+  t.recovery_mode = t.mode;  // recovery may back up: the only mode with min_linear_velocity
+  t.recovery_mode.push_back({"min_linear_velocity", &Mode::min_linear_velocity, -2.0, 0.0});
+  t.transitions = {{"high_to_low_gain", &Transitions::high_to_low_gain, 0.0, 1.0},
+                   {"high_to_low_offset", &Transitions::high_to_low_offset, -1.0, 2.0},
+                   {"high_to_low_time", &Transitions::high_to_low_time, 0.0, 10.0},
+                   {"low_to_high_gain", &Transitions::low_to_high_gain, 0.0, 1.0},
+                   {"low_to_high_offset", &Transitions::low_to_high_offset, -1.0, 2.0},
+                   {"low_to_high_time", &Transitions::low_to_high_time, 0.0, 10.0},
+                   {"low_to_brake_speed", &Transitions::low_to_brake_speed, 0.0, 2.0},
+                   {"low_to_brake_time", &Transitions::low_to_brake_time, 0.0, 10.0},
+                   {"brake_stopped_speed", &Transitions::brake_stopped_speed, 0.001, 1.0},
+                   {"brake_max_time", &Transitions::brake_max_time, 0.05, 10.0}};
+  t.recovery = {{"max_time", &Recovery::max_time, 0.5, 60.0},
+                {"success_cycles", &Recovery::success_cycles, 1, 1000},
+                {"path_lookahead", &Recovery::path_lookahead, 0.1, 10.0},
+                {"aligned_heading", &Recovery::aligned_heading, 0.01, 3.14},
+                {"rotate_speed", &Recovery::rotate_speed, 0.05, 10.0},
+                {"rotate_flip_time", &Recovery::rotate_flip_time, 0.1, 30.0},
+                {"front_blocked_distance", &Recovery::front_blocked_distance, 0.0, 1.0},
+                {"reverse_speed", &Recovery::reverse_speed, 0.01, 2.0},
+                {"reverse_time", &Recovery::reverse_time, 0.05, 10.0},
+                {"reverse_distance", &Recovery::reverse_distance, 0.01, 5.0},
+                {"memory_radius", &Recovery::memory_radius, 0.5, 5.0},
+                {"memory_fov_half_angle", &Recovery::memory_fov_half_angle, 0.0, 3.14159}};
+  t.slowdown = {{"min_speed_clearance", &DdpSlowdownParameters::min_speed_clearance, 0.0, 5.0},
+                {"full_speed_clearance", &DdpSlowdownParameters::full_speed_clearance, 0.0, 10.0},
+                {"min_speed_fraction", &DdpSlowdownParameters::min_speed_fraction, 0.0, 1.0}};
+  t.collision = {{"exact_check_distance", &DdpSystemConfig::exact_check_distance, 0.0, 10.0},
+                 {"escape_tolerance", &DdpSystemConfig::escape_tolerance, 0.0, 0.5}};
+  t.top_level = {{"compute_budget_ms", &DdpSystemConfig::compute_budget_ms, 0.0, 1000.0}};
+  return t;
 }
 
 }  // namespace
@@ -33,81 +88,43 @@ const char* ddp_cost_term_name(DdpCostTerm term) {
   return i >= 0 && i < kDdpCostTerms ? kTermNames[i] : "?";
 }
 
+const DdpParamTables& ddp_param_tables() {
+  static const DdpParamTables tables = make_tables();
+  return tables;
+}
+
 DdpSystemConfig DdpSystemConfig::from_config(const ConfigNode& y) {
-  DdpSystemConfig c;
+  const DdpParamTables& t = ddp_param_tables();
+  DdpSystemConfig c{};
   c.schedule = y.child("schedule");
 
   const ConfigNode s = y.child("sampling");
-  c.sampling.linear_stddev = s.get_double("linear_stddev", 0.0, 2.0);
-  c.sampling.angular_stddev = s.get_double("angular_stddev", 0.0, 5.0);
-  c.sampling.window_linear = s.get_double("window_linear", 0.01, 10.0);
-  c.sampling.window_angular = s.get_double("window_angular", 0.01, 20.0);
-  c.sampling.warm_start = s.get_bool("warm_start");
-  c.sampling.switch_fraction = s.get_double("switch_fraction", 0.0, 1.0);
-  c.sampling.switch_time_min = s.get_double("switch_time_min", 0.0, 60.0);
-  c.sampling.switch_time_max = s.get_double("switch_time_max", 0.0, 60.0);
-  c.sampling.straighten_fraction = s.get_double("straighten_fraction", 0.0, 1.0);
+  read_params(s, t.sampling, c.sampling);
   if (c.sampling.switch_time_max < c.sampling.switch_time_min)
     throw ConfigError(s.file() + ": key '" + s.qualified("switch_time_max") + "': must be >= sampling.switch_time_min");
 
-  const ConfigNode sel = y.child("selection");
-  c.selection.best_count = sel.get_int("best_count", 1, 1000);
-  c.selection.temperature = sel.get_double("temperature", 1e-6, 1e6);
-  c.selection.rank_factor = sel.get_bool("rank_factor");
-  c.selection.command_horizon = sel.get_double("command_horizon", 0.0, 60.0);
-
+  read_params(y.child("selection"), t.selection, c.selection);
   const ConfigNode costs = y.child("costs");
-  c.costs.obstacle_influence = costs.get_double("obstacle_influence", 0.01, 5.0);
-  c.costs.obstacle_floor = costs.get_double("obstacle_floor", 0.001, 1.0);
-  c.costs.heading_min_distance = costs.get_double("heading_min_distance", 0.0, 10.0);
+  read_params(costs, t.costs, c.costs);
   c.costs.normalization_floor = read_terms(costs.child("normalization_floor"), 0.0, 1e6);
 
   const ConfigNode modes = y.child("modes");
-  c.high_speed = read_mode(modes.child("high_speed"), false);
-  c.low_speed = read_mode(modes.child("low_speed"), false);
-  c.recovery_mode = read_mode(modes.child("recovery"), true);
+  c.high_speed = read_mode(modes.child("high_speed"), t.mode);
+  c.low_speed = read_mode(modes.child("low_speed"), t.mode);
+  c.recovery_mode = read_mode(modes.child("recovery"), t.recovery_mode);
 
-  const ConfigNode t = y.child("transitions");
-  c.transitions.high_to_low_gain = t.get_double("high_to_low_gain", 0.0, 1.0);
-  c.transitions.high_to_low_offset = t.get_double("high_to_low_offset", -1.0, 2.0);
-  c.transitions.high_to_low_time = t.get_double("high_to_low_time", 0.0, 10.0);
-  c.transitions.low_to_high_gain = t.get_double("low_to_high_gain", 0.0, 1.0);
-  c.transitions.low_to_high_offset = t.get_double("low_to_high_offset", -1.0, 2.0);
-  c.transitions.low_to_high_time = t.get_double("low_to_high_time", 0.0, 10.0);
-  c.transitions.low_to_brake_speed = t.get_double("low_to_brake_speed", 0.0, 2.0);
-  c.transitions.low_to_brake_time = t.get_double("low_to_brake_time", 0.0, 10.0);
-  c.transitions.brake_stopped_speed = t.get_double("brake_stopped_speed", 0.001, 1.0);
-  c.transitions.brake_max_time = t.get_double("brake_max_time", 0.05, 10.0);
-
-  const ConfigNode r = y.child("recovery");
-  c.recovery.max_time = r.get_double("max_time", 0.5, 60.0);
-  c.recovery.success_cycles = r.get_int("success_cycles", 1, 1000);
-  c.recovery.path_lookahead = r.get_double("path_lookahead", 0.1, 10.0);
-  c.recovery.aligned_heading = r.get_double("aligned_heading", 0.01, 3.14);
-  c.recovery.rotate_speed = r.get_double("rotate_speed", 0.05, 10.0);
-  c.recovery.rotate_flip_time = r.get_double("rotate_flip_time", 0.1, 30.0);
-  c.recovery.front_blocked_distance = r.get_double("front_blocked_distance", 0.0, 1.0);
-  c.recovery.reverse_speed = r.get_double("reverse_speed", 0.01, 2.0);
-  c.recovery.reverse_time = r.get_double("reverse_time", 0.05, 10.0);
-  c.recovery.reverse_distance = r.get_double("reverse_distance", 0.01, 5.0);
-  c.recovery.memory_radius = r.get_double("memory_radius", 0.5, 5.0);
-  c.recovery.memory_fov_half_angle = r.get_double("memory_fov_half_angle", 0.0, 3.14159);
+  read_params(y.child("transitions"), t.transitions, c.transitions);
+  read_params(y.child("recovery"), t.recovery, c.recovery);
 
   const ConfigNode sd = y.child("slowdown");
-  c.slowdown.min_speed_clearance = sd.get_double("min_speed_clearance", 0.0, 5.0);
-  c.slowdown.full_speed_clearance = sd.get_double("full_speed_clearance", 0.0, 10.0);
-  c.slowdown.min_speed_fraction = sd.get_double("min_speed_fraction", 0.0, 1.0);
+  read_params(sd, t.slowdown, c.slowdown);
   if (c.slowdown.full_speed_clearance < c.slowdown.min_speed_clearance)
     throw ConfigError(sd.file() + ": key '" + sd.qualified("full_speed_clearance") +
                       "': must be >= slowdown.min_speed_clearance");
 
   c.latency = ActuationLatency::from_config(y.child("latency"));
-
-  const ConfigNode col = y.child("collision");
-  c.exact_check_distance = col.get_double("exact_check_distance", 0.0, 10.0);
-  c.escape_tolerance = col.get_double("escape_tolerance", 0.0, 0.5);
-
-  c.compute_budget_ms = y.get_double("compute_budget_ms", 0.0, 1000.0);
+  read_params(y.child("collision"), t.collision, c);
+  read_params(y, t.top_level, c);
   return c;
 }
 

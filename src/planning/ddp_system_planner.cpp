@@ -737,9 +737,7 @@ std::unique_ptr<Planner> make_ddp_system_planner(const ConfigStore& config, cons
   const ConfigNode yaml = config.get("ddp");
   auto planner = std::make_unique<DdpSystemPlanner>(DdpSystemConfig::from_config(yaml), options);
   // Read after construction: the schedule section is consumed by FidelitySchedule::from_config.
-  std::string unused;
-  for (const auto& key : yaml.unused_keys()) unused += (unused.empty() ? "" : ", ") + key;
-  if (!unused.empty()) throw ConfigError(yaml.file() + ": unknown or unused keys: " + unused);
+  yaml.reject_unused_keys();
   return planner;
 }
 

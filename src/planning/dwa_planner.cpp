@@ -24,16 +24,18 @@ double grid_value(double lo, double hi, int i, int n) { return n == 1 ? 0.5 * (l
 
 }  // namespace
 
-DwaSampling DwaSampling::from_config(const ConfigNode& section) {
-  DwaSampling s;
-  s.linear_samples = section.get_int("linear_samples", 1, 1000);
-  s.angular_samples = section.get_int("angular_samples", 1, 1000);
-  s.window_linear = section.get_double("window_linear", 0.0, 20.0);
-  s.window_angular = section.get_double("window_angular", 0.0, 50.0);
-  s.braking_deceleration = section.get_double("braking_deceleration", 0.0, 100.0);
-  s.min_free_time = section.get_double("min_free_time", 0.0, 60.0);
-  return s;
+const ParamTable<DwaSampling>& dwa_sampling_params() {
+  static const ParamTable<DwaSampling> table = {
+      {"linear_samples", &DwaSampling::linear_samples, 1, 1000},
+      {"angular_samples", &DwaSampling::angular_samples, 1, 1000},
+      {"window_linear", &DwaSampling::window_linear, 0.0, 20.0},
+      {"window_angular", &DwaSampling::window_angular, 0.0, 50.0},
+      {"braking_deceleration", &DwaSampling::braking_deceleration, 0.0, 100.0},
+      {"min_free_time", &DwaSampling::min_free_time, 0.0, 60.0}};
+  return table;
 }
+
+DwaSampling DwaSampling::from_config(const ConfigNode& section) { return read_params(section, dwa_sampling_params()); }
 
 DwaPlanner::DwaPlanner(std::string name, const ConfigNode& yaml, const std::string& variant, const PlannerOptions& options)
     : SamplingPlanner(std::move(name), yaml, variant, options, CollisionSource::distance_field, dwa_critics(),

@@ -36,19 +36,24 @@ std::unique_ptr<SamplingDistribution> make_distribution(const MppiSampling& s) {
 
 }  // namespace
 
+const ParamTable<MppiSampling>& mppi_sampling_params() {
+  static const ParamTable<MppiSampling> table = {
+      {"samples", &MppiSampling::samples, 2, 100000},
+      {"linear_std", &MppiSampling::linear_std, 0.0, 10.0},
+      {"angular_std", &MppiSampling::angular_std, 0.0, 20.0},
+      {"temperature", &MppiSampling::temperature, 1e-6, 1e6},
+      {"noise_correlation_time", &MppiSampling::noise_correlation_time, 0.0, 100.0},
+      {"best_n", &MppiSampling::best_n, 1, 100000},
+      {"rank_weighting", &MppiSampling::rank_weighting},
+      {"include_stop_sample", &MppiSampling::include_stop_sample}};
+  return table;
+}
+
 MppiSampling MppiSampling::from_config(const ConfigNode& section) {
-  MppiSampling s;
-  s.samples = section.get_int("samples", 2, 100000);
-  s.linear_std = section.get_double("linear_std", 0.0, 10.0);
-  s.angular_std = section.get_double("angular_std", 0.0, 20.0);
-  s.temperature = section.get_double("temperature", 1e-6, 1e6);
-  s.noise_correlation_time = section.get_double("noise_correlation_time", 0.0, 100.0);
+  MppiSampling s = read_params(section, mppi_sampling_params());
   s.noise = section.get_string("noise", {"gaussian", "normal_log_normal"}) == "gaussian" ? NoiseKind::gaussian
                                                                                           : NoiseKind::normal_log_normal;
   s.averaging = section.get_string("averaging", {"all", "best_n"}) == "all" ? Averaging::all : Averaging::best_n;
-  s.best_n = section.get_int("best_n", 1, 100000);
-  s.rank_weighting = section.get_bool("rank_weighting");
-  s.include_stop_sample = section.get_bool("include_stop_sample");
   return s;
 }
 

@@ -8,6 +8,7 @@
 
 #include "planning/sampling.hpp"
 #include "planning/sampling_distribution.hpp"
+#include "config/param_table.hpp"
 #include "planning/sampling_planner.hpp"
 
 namespace ddpnav {
@@ -16,21 +17,26 @@ enum class NoiseKind { gaussian, normal_log_normal };
 enum class Averaging { all, best_n };
 
 struct MppiSampling {
-  int samples = 1000;
-  double linear_std = 0.2;   // m/s: std of the normal factor of the per-step perturbation
-  double angular_std = 0.5;  // rad/s
-  double temperature = 0.3;  // lambda, in cost units
+  int samples{};
+  double linear_std{};   // m/s: std of the normal factor of the per-step perturbation
+  double angular_std{};  // rad/s
+  double temperature{};  // lambda, in cost units
   /// Correlation time (s) of the perturbations along a sample: each step's noise is an
   /// Ornstein-Uhlenbeck draw, eps_t = a eps_{t-1} + sqrt(1 - a^2) z_t with a = exp(-dt_t / tau),
   /// which keeps the per-step std and makes it schedule-agnostic. 0 = white noise (Williams 2016).
-  double noise_correlation_time = 0.0;
-  NoiseKind noise = NoiseKind::gaussian;
-  Averaging averaging = Averaging::all;
-  int best_n = 10;
-  bool rank_weighting = false;      // best_n: multiply by ((N - k) / N)^2 (the paper's code)
-  bool include_stop_sample = true;  // one sample is the all-zero sequence: braking is always on the menu
+  double noise_correlation_time{};
+  NoiseKind noise{};
+  Averaging averaging{};
+  int best_n{};
+  bool rank_weighting{};      // best_n: multiply by ((N - k) / N)^2 (the paper's code)
+  bool include_stop_sample{};  // one sample is the all-zero sequence: braking is always on the menu
+  /// Reads mppi.yaml / log_mppi.yaml `sampling` (numbers and flags through mppi_sampling_params()).
   static MppiSampling from_config(const ConfigNode& section);
 };
+
+/// The one declaration (key, member, range) of each numeric and boolean `sampling` key; the struct
+/// above has no defaults.
+const ParamTable<MppiSampling>& mppi_sampling_params();
 
 class MppiPlanner final : public SamplingPlanner {
  public:

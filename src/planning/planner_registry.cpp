@@ -113,13 +113,12 @@ std::unique_ptr<Planner> make_planner(const std::string& name, const ConfigStore
 }
 
 void reject_unused_planner_keys(const ConfigNode& yaml, const std::string& variant) {
-  std::string unused;
-  const std::string own = "schedule." + variant + ".";
-  for (const auto& key : yaml.unused_keys()) {
-    const bool other_schedule = key.rfind("schedule.", 0) == 0 && key.rfind(own, 0) != 0;
-    if (!other_schedule) unused += (unused.empty() ? "" : ", ") + key;
-  }
-  if (!unused.empty()) throw ConfigError(yaml.file() + ": unknown or unused keys: " + unused);
+  // Each planner reads only its own schedule; the other variant's section is that planner's. Any
+  // other unread key (a typo, a misplaced section) is an error naming the nearest key that was read.
+  std::vector<std::string> others;
+  for (const char* v : {"baseline", "ddp"})
+    if (variant != v) others.push_back(std::string("schedule.") + v + ".");
+  yaml.reject_unused_keys(others);
 }
 
 }  // namespace ddpnav

@@ -25,8 +25,8 @@ using PlannerFactory =
 /// std::invalid_argument for a name not in the list.
 void register_planner(const std::string& name, PlannerFactory factory);
 
-/// Throws ConfigError listing keys of `yaml` that no planner read, except those under
-/// `schedule.<variant>` sections of other variants (each planner reads only its own schedule).
+/// Throws ConfigError naming the first key of `yaml` that the planner did not read (with the nearest
+/// key that it did), except those under the other variant's `schedule.<baseline|ddp>` section.
 void reject_unused_planner_keys(const ConfigNode& yaml, const std::string& variant);
 
 }  // namespace ddpnav

@@ -2,6 +2,7 @@
 #include "bench/episode_job.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <climits>
 #include <filesystem>
@@ -83,6 +84,59 @@ TEST(ValidateConfiguration, ARobotFootprintTypoSuggestsTheKey) {
   const std::string what = error_of(ConfigStore((dir.path() / "config").string()));
   EXPECT_NE(what.find("footprint.pionts"), std::string::npos) << what;
   EXPECT_NE(what.find("did you mean 'footprint.points'"), std::string::npos) << what;
+}
+
+/// The dotted path of the first scalar below `node` (depth first), or "" when it holds none.
+std::string first_scalar_path(const YAML::Node& node, const std::string& path) {
+  if (node.IsScalar()) return path;
+  if (!node.IsMap()) return "";
+  for (const auto& kv : node) {
+    const std::string found = first_scalar_path(kv.second, path + "." + kv.first.as<std::string>());
+    if (!found.empty()) return found;
+  }
+  return "";
+}
+
+TEST(ValidateConfiguration, ATypoAnywhereNamesTheFileTheKeyAndTheNearestKey) {
+  // Every shipped file (planner files and plant profiles included), one typo per top-level section:
+  // the first scalar key of the section gets a misspelt twin ("<key>x") beside it. Planner files
+  // listed their unused keys without a suggestion; now every file names the nearest known key.
+  const std::filesystem::path shipped = ConfigStore::default_directory();
+  int checked = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(shipped)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string rel = std::filesystem::relative(entry.path(), shipped).string();  // "plants/ode.yaml"
+    const YAML::Node original = YAML::LoadFile(entry.path().string());
+    for (const auto& section : original) {
+      const std::string top = section.first.as<std::string>();
+      const std::string key = first_scalar_path(section.second, top);
+      if (key.empty()) continue;
+      ScratchDir dir("typo");
+      const auto config = dir.path() / "config";
+      std::filesystem::copy(shipped, config, std::filesystem::copy_options::recursive);
+      YAML::Node edited = YAML::Clone(original);
+      YAML::Node parent = edited;
+      std::string leaf = key;
+      for (auto dot = leaf.find('.'); dot != std::string::npos; dot = leaf.find('.')) {
+        parent.reset(parent[leaf.substr(0, dot)]);
+        leaf = leaf.substr(dot + 1);
+      }
+      parent[leaf + "x"] = YAML::Clone(parent[leaf]);
+      YAML::Emitter out;
+      out << edited;
+      testing::write_text((config / rel).string(), out.c_str());
+      ConfigStore store(config.string());
+      if (rel.rfind("plants/", 0) == 0)  // a profile is read when plant.yaml selects it
+        store.add_override("plant.profile=" + entry.path().stem().string());
+      const std::string what = error_of(store);
+      const std::string where = rel + " " + key + "x";
+      EXPECT_NE(what.find(rel), std::string::npos) << where << ": " << what;
+      EXPECT_NE(what.find("unknown key '" + key + "x'"), std::string::npos) << where << ": " << what;
+      EXPECT_NE(what.find("did you mean '" + key + "'"), std::string::npos) << where << ": " << what;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 40);
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "model/motion_model.hpp"
@@ -110,6 +112,59 @@ TEST(DdpSystemConfig, ShippedFileLoadsWithPaperDefaults) {
   EXPECT_EQ(s.step(0).collision_points, 16);
   EXPECT_EQ(s.step(10).collision_points, static_cast<int>(std::ceil(16 * (1.0 - std::pow(0.5, 1.7)))));  // 12
   EXPECT_NEAR(planner.mode_max_speed(DdpMode::low_speed), 0.75, 1e-12);
+}
+
+/// Sets `section.key` of ddp.yaml to a different in-range value for each entry of `table` and checks
+/// that exactly the declared member takes it: the table is the one place a key meets its member.
+template <class S, class Part>
+int expect_each_key_fills_its_member(const std::string& section, const ParamTable<S>& table, Part part) {
+  int checked = 0;
+  for (const Param<S>& p : table) {
+    const DdpSystemConfig base = default_config();
+    std::ostringstream text;
+    text.precision(17);
+    double expected = 0.0;
+    if (const auto* d = std::get_if<double S::*>(&p.member)) {
+      const double old = part(base).*(*d);
+      expected = old < p.max ? old + 0.01 * (p.max - old) : old - 0.01 * (old - p.min);
+      text << expected;
+    } else if (const auto* i = std::get_if<int S::*>(&p.member)) {
+      const int old = part(base).*(*i);
+      expected = old < p.max ? old + 1 : old - 1;
+      text << expected;
+    } else {
+      expected = part(base).*std::get<bool S::*>(p.member) ? 0.0 : 1.0;
+      text << (expected != 0.0 ? "true" : "false");
+    }
+    ConfigStore store(std::string(DDPNAV_SOURCE_DIR) + "/config");
+    store.add_override("ddp." + (section.empty() ? "" : section + ".") + p.key + "=" + text.str());
+    const DdpSystemConfig changed = DdpSystemConfig::from_config(store.get("ddp"));
+    double got = 0.0;
+    if (const auto* d = std::get_if<double S::*>(&p.member)) got = part(changed).*(*d);
+    else if (const auto* i = std::get_if<int S::*>(&p.member)) got = part(changed).*(*i);
+    else got = part(changed).*std::get<bool S::*>(p.member) ? 1.0 : 0.0;
+    EXPECT_DOUBLE_EQ(got, expected) << section << "." << p.key;
+    ++checked;
+  }
+  return checked;
+}
+
+TEST(DdpSystemConfig, EachDeclaredKeyFillsItsMember) {
+  const DdpParamTables& t = ddp_param_tables();
+  int n = 0;
+  n += expect_each_key_fills_its_member("sampling", t.sampling, [](const DdpSystemConfig& c) { return c.sampling; });
+  n += expect_each_key_fills_its_member("selection", t.selection, [](const DdpSystemConfig& c) { return c.selection; });
+  n += expect_each_key_fills_its_member("costs", t.costs, [](const DdpSystemConfig& c) { return c.costs; });
+  n += expect_each_key_fills_its_member("modes.high_speed", t.mode, [](const DdpSystemConfig& c) { return c.high_speed; });
+  n += expect_each_key_fills_its_member("modes.low_speed", t.mode, [](const DdpSystemConfig& c) { return c.low_speed; });
+  n += expect_each_key_fills_its_member("modes.recovery", t.recovery_mode,
+                                        [](const DdpSystemConfig& c) { return c.recovery_mode; });
+  n += expect_each_key_fills_its_member("transitions", t.transitions, [](const DdpSystemConfig& c) { return c.transitions; });
+  n += expect_each_key_fills_its_member("recovery", t.recovery, [](const DdpSystemConfig& c) { return c.recovery; });
+  n += expect_each_key_fills_its_member("slowdown", t.slowdown, [](const DdpSystemConfig& c) { return c.slowdown; });
+  n += expect_each_key_fills_its_member("collision", t.collision, [](const DdpSystemConfig& c) { return c; });
+  n += expect_each_key_fills_its_member("", t.top_level, [](const DdpSystemConfig& c) { return c; });
+  EXPECT_EQ(n, 69);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
 }
 
 TEST(DdpSystemConfig, BadValueNamesFileKeyAndRange) {

@@ -107,6 +107,16 @@ struct WindowFixture {
   MotionBatch b;
   SamplingRequest r;
   WindowFixture() {
+    // Every sampling parameter set here: the struct has no defaults (ddp.yaml is their one source).
+    p.linear_stddev = 0.05;
+    p.angular_stddev = 0.05;
+    p.window_linear = 1.0;
+    p.window_angular = 1.25;
+    p.warm_start = true;
+    p.switch_fraction = 0.0;
+    p.switch_time_min = 0.2;
+    p.switch_time_max = 1.2;
+    p.straighten_fraction = 0.5;
     b.v_cmd.setZero(200, 20);
     b.w_cmd.setZero(200, 20);
     r.schedule = &schedule;
