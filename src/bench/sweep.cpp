@@ -100,6 +100,48 @@ EpisodeFn with_config_per_thread(const ConfigStore& prototype, ConfiguredEpisode
   };
 }
 
+// Progress of planning a sweep, shown only for a large one (a gen: range of a million worlds plans
+// for seconds): what is being done, then a line per kPlanProgressStep episodes, then the time taken.
+class PlanProgress {
+ public:
+  explicit PlanProgress(const SweepOptions& options)
+      : err_(options.progress_stream ? *options.progress_stream : std::cerr),
+        on_(options.progress != ProgressMode::none && large(options.worlds)),
+        t0_(std::chrono::steady_clock::now()) {}
+  void note(const std::string& what) {
+    if (on_) err_ << "bench: planning: " << what << '\n' << std::flush;
+  }
+  void planned(std::size_t n, std::size_t total) {
+    if (on_ && n % kPlanProgressStep == 0) err_ << "bench: planning: " << n << " of " << total << " episodes\n" << std::flush;
+  }
+  void done(std::size_t n) {
+    if (!on_) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    err_ << "bench: planning: " << n << " episodes planned in " << std::round(s * 10.0) / 10.0 << " s\n" << std::flush;
+  }
+
+ private:
+  static constexpr std::size_t kPlanProgressStep = 1'000'000;
+  // Only index lists of at least kLargeWorldCount worlds are worth the lines; counting them is
+  // cheap (a vector of numbers, no names).
+  static bool large(const std::vector<std::string>& specs) {
+    constexpr std::size_t kLargeWorldCount = 100'000;
+    std::size_t worlds = 0;
+    for (const auto& spec : specs) {
+      if (spec.rfind("gen:", 0) != 0 && spec.rfind("barn:", 0) != 0) continue;
+      try {
+        worlds += parse_index_list(spec.substr(spec.find(':') + 1), spec).size();
+      } catch (const WorldSpecError&) {
+        return false;  // the expansion reports the bad spec
+      }
+    }
+    return worlds >= kLargeWorldCount;
+  }
+  std::ostream& err_;
+  bool on_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
 SweepPlan plan_sweep(const SweepOptions& options) {
   if (options.planners.empty()) throw std::invalid_argument("no planners given (e.g. --planners dwa,ddp)");
   if (!options.allowed_planners.empty()) {
@@ -126,6 +168,9 @@ SweepPlan plan_sweep(const SweepOptions& options) {
   wl.barn_dir = options.barn_dir;
   wl.exists = options.barn_exists;
   wl.skip_missing = options.skip_missing_worlds;
+  // A large product (gen:0-999999) takes seconds to plan: say so first, then report progress.
+  PlanProgress planning(options);
+  planning.note("expanding --worlds");
   plan.worlds = expand_world_specs(options.worlds, wl);
 
   // Duplicate planners or speeds in the lists are harmless repeats: keep the first.
@@ -138,6 +183,10 @@ SweepPlan plan_sweep(const SweepOptions& options) {
 
   // Trial outermost, then world, planner, speed: a sweep stopped early holds every planner on the
   // same worlds, so its partial tables still compare like with like.
+  const std::size_t total = plan.worlds.worlds.size() * planners.size() * speeds.size() * static_cast<std::size_t>(options.trials);
+  planning.note(std::to_string(plan.worlds.worlds.size()) + " worlds x " + std::to_string(planners.size()) + " planner(s) x " +
+                std::to_string(speeds.size()) + " speed(s) x " + std::to_string(options.trials) + " trial(s) = " +
+                std::to_string(total) + " episodes");
   std::set<std::string> keys;
   for (int trial = 0; trial < options.trials; ++trial)
     for (const auto& world : plan.worlds.worlds)
@@ -156,9 +205,11 @@ SweepPlan plan_sweep(const SweepOptions& options) {
             throw std::invalid_argument(s.str());
           }
           plan.all.push_back(job);
+          planning.planned(plan.all.size(), total);
         }
   for (const auto& job : plan.all)
     if (in_shard(job, options.shard)) plan.shard.push_back(job);
+  planning.done(plan.all.size());
   return plan;
 }
 

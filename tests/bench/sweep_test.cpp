@@ -91,6 +91,34 @@ TEST(Sweep, ProductOrderAndValidation) {
   rejects([](SweepOptions& b) { b.worlds = {"barn:5"}; b.barn_exists = [](int) { return false; }; }, "barn:5");
 }
 
+TEST(Sweep, ALargePlanShowsProgressASmallOneStaysQuiet) {
+  // gen:0-999999 planned silently for seconds before the first line (issue 14): a large product
+  // now says what it is and how far planning got; a small one prints nothing extra.
+  SweepOptions o = small_sweep("unused.jsonl");
+  o.worlds = {"gen:0-99999", "gen:100000-149999"};
+  o.planners = {"dwa"};
+  o.speeds = {1.0};
+  o.trials = 1;
+  o.progress = ProgressMode::lines;
+  std::ostringstream lines;
+  o.progress_stream = &lines;
+  EXPECT_EQ(plan_sweep(o).all.size(), 150000u);
+  EXPECT_NE(lines.str().find("bench: planning: expanding --worlds\n"), std::string::npos) << lines.str();
+  EXPECT_NE(lines.str().find("150000 worlds x 1 planner(s) x 1 speed(s) x 1 trial(s) = 150000 episodes"), std::string::npos)
+      << lines.str();
+  EXPECT_NE(lines.str().find("150000 episodes planned in"), std::string::npos) << lines.str();
+  o.progress = ProgressMode::none;
+  std::ostringstream quiet;
+  o.progress_stream = &quiet;
+  plan_sweep(o);
+  EXPECT_EQ(quiet.str(), "");
+  SweepOptions small = small_sweep("unused.jsonl");
+  small.progress = ProgressMode::lines;
+  small.progress_stream = &quiet;
+  plan_sweep(small);
+  EXPECT_EQ(quiet.str(), "");
+}
+
 TEST(Sweep, ShardsPartitionTheJobsStably) {
   SweepOptions o = small_sweep("unused.jsonl");
   o.worlds = {"gen:1-40"};
