@@ -101,7 +101,7 @@ EpisodeFn with_config_per_thread(const ConfigStore& prototype, ConfiguredEpisode
 }
 
 // Progress of planning a sweep, shown only for a large one (a gen: range of a million worlds plans
-// for seconds): what is being done, then a line per kPlanProgressStep episodes, then the time taken.
+// for seconds): what is being done, then up to ten lines of episodes planned, then the time taken.
 class PlanProgress {
  public:
   explicit PlanProgress(const SweepOptions& options)
@@ -112,7 +112,8 @@ class PlanProgress {
     if (on_) err_ << "bench: planning: " << what << '\n' << std::flush;
   }
   void planned(std::size_t n, std::size_t total) {
-    if (on_ && n % kPlanProgressStep == 0) err_ << "bench: planning: " << n << " of " << total << " episodes\n" << std::flush;
+    const std::size_t step = std::max(kPlanProgressStep, total / 10);  // ten lines at most
+    if (on_ && n % step == 0) err_ << "bench: planning: " << n << " of " << total << " episodes\n" << std::flush;
   }
   void done(std::size_t n) {
     if (!on_) return;
@@ -121,7 +122,7 @@ class PlanProgress {
   }
 
  private:
-  static constexpr std::size_t kPlanProgressStep = 1'000'000;
+  static constexpr std::size_t kPlanProgressStep = 100'000;
   // Only index lists of at least kLargeWorldCount worlds are worth the lines; counting them is
   // cheap (a vector of numbers, no names).
   static bool large(const std::vector<std::string>& specs) {

@@ -106,6 +106,7 @@ TEST(Sweep, ALargePlanShowsProgressASmallOneStaysQuiet) {
   EXPECT_NE(lines.str().find("bench: planning: expanding --worlds\n"), std::string::npos) << lines.str();
   EXPECT_NE(lines.str().find("150000 worlds x 1 planner(s) x 1 speed(s) x 1 trial(s) = 150000 episodes"), std::string::npos)
       << lines.str();
+  EXPECT_NE(lines.str().find("bench: planning: 100000 of 150000 episodes\n"), std::string::npos) << lines.str();
   EXPECT_NE(lines.str().find("150000 episodes planned in"), std::string::npos) << lines.str();
   o.progress = ProgressMode::none;
   std::ostringstream quiet;
