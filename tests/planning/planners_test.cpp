@@ -2,9 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "planning/dwa_planner.hpp"
 #include "planning/mppi_planner.hpp"
@@ -59,6 +62,28 @@ IdealRobot drive(Planner& planner, Scene& scene, IdealRobot robot, int cycles, d
     }
   }
   return robot;
+}
+
+
+// The positive control of the no-allocation tests: the counter must see malloc, operator new and a
+// growing vector in both builds (the release build's malloc replacement and, under ASan, the
+// sanitizer's allocation hook), or those tests would pass without measuring anything.
+void* volatile kept_allocation = nullptr;
+TEST(AllocationCounter, SeesMallocNewAndAGrowingVector) {
+  test::AllocationCounter counter;
+  kept_allocation = std::malloc(24);
+  std::free(kept_allocation);
+  const std::int64_t after_malloc = counter.count();
+  int* p = new int(7);
+  kept_allocation = p;
+  delete p;
+  const std::int64_t after_new = counter.count();
+  std::vector<double> v;
+  for (int i = 0; i < 100; ++i) v.push_back(i);
+  kept_allocation = v.data();
+  EXPECT_GE(after_malloc, 1);
+  EXPECT_GE(after_new, after_malloc + 1);
+  EXPECT_GE(counter.count(), after_new + 2);
 }
 
 TEST(Registry, NamesAndFactories) {
