@@ -23,6 +23,39 @@ nlohmann::json reproducible_part(const nlohmann::json& episode) {
   return copy;
 }
 
+bool for_each_sweep_line(const std::string& content, const std::string& path, const std::string& not_json_note,
+                         const std::function<void(SweepLine&)>& on_line) {
+  std::size_t start = 0;
+  int line_number = 0;
+  while (start < content.size()) {
+    const std::size_t nl = content.find('\n', start);
+    if (nl == std::string::npos) return true;
+    ++line_number;
+    const std::string text = content.substr(start, nl - start);
+    start = nl + 1;
+    if (text.empty()) continue;
+    SweepLine line;
+    line.number = line_number;
+    try {
+      line.json = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      throw SweepFileError(path + ":" + std::to_string(line_number) + ": not a JSON line" + not_json_note + " (" +
+                           e.what() + ")");
+    }
+    const nlohmann::json& j = line.json;
+    if (j.is_object() && j.contains("type") && j["type"].is_string()) line.type = j["type"].get<std::string>();
+    on_line(line);
+  }
+  return false;
+}
+
+std::string episode_key(const SweepLine& line, const std::string& path) {
+  const nlohmann::json& j = line.json;
+  if (!j.contains("key") || !j["key"].is_string())
+    throw SweepFileError(path + ":" + std::to_string(line.number) + ": episode line without a \"key\"");
+  return j["key"].get<std::string>();
+}
+
 SweepFile read_sweep_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SweepFileError(path + ": cannot open the sweep file for reading");
@@ -33,41 +66,21 @@ SweepFile read_sweep_file(const std::string& path) {
 
   SweepFile file;
   file.path = path;
-  std::size_t start = 0;
-  int line_number = 0;
-  while (start < content.size()) {
-    const std::size_t nl = content.find('\n', start);
-    if (nl == std::string::npos) {
-      file.trailing_partial_line = true;
-      break;
-    }
-    ++line_number;
-    const std::string line = content.substr(start, nl - start);
-    start = nl + 1;
-    if (line.empty()) continue;
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      throw SweepFileError(path + ":" + std::to_string(line_number) + ": not a JSON line (" + e.what() + ")");
-    }
-    const std::string type = j.is_object() && j.contains("type") && j["type"].is_string() ? j["type"].get<std::string>() : "";
+  file.trailing_partial_line = for_each_sweep_line(content, path, "", [&](SweepLine& line) {
+    const std::string where = path + ":" + std::to_string(line.number);
     if (file.header.is_null()) {
-      if (type != "header")
-        throw SweepFileError(path + ":" + std::to_string(line_number) +
-                             ": the first line is not a ddpnav bench header (\"type\":\"header\")");
-      if (!j.contains("config_hash") || !j["config_hash"].is_string())
-        throw SweepFileError(path + ":" + std::to_string(line_number) + ": the header has no config_hash");
-      file.header = std::move(j);
-      continue;
+      if (line.type != "header")
+        throw SweepFileError(where + ": the first line is not a ddpnav bench header (\"type\":\"header\")");
+      if (!line.json.contains("config_hash") || !line.json["config_hash"].is_string())
+        throw SweepFileError(where + ": the header has no config_hash");
+      file.header = std::move(line.json);
+      return;
     }
-    if (type == "header")
-      throw SweepFileError(path + ":" + std::to_string(line_number) + ": a second header line (files concatenated? use merge)");
-    if (type != "episode") continue;  // other record types are for future use
-    if (!j.contains("key") || !j["key"].is_string())
-      throw SweepFileError(path + ":" + std::to_string(line_number) + ": episode line without a \"key\"");
-    file.episodes.push_back(std::move(j));
-  }
+    if (line.type == "header") throw SweepFileError(where + ": a second header line (files concatenated? use merge)");
+    if (line.type != "episode") return;  // other record types are for future use
+    episode_key(line, path);
+    file.episodes.push_back(std::move(line.json));
+  });
   if (file.header.is_null()) throw SweepFileError(path + ": no complete header line (not a ddpnav bench file)");
   return file;
 }

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,6 +27,23 @@ const std::vector<std::string>& volatile_episode_fields();
 /// The episode line without its volatile fields: what must be equal for equal keys whatever
 /// --jobs, sharding or host.
 nlohmann::json reproducible_part(const nlohmann::json& episode);
+
+/// One complete line of a sweep file, parsed.
+struct SweepLine {
+  int number = 0;        // 1-based line number in the file
+  nlohmann::json json;
+  std::string type;      // the "type" member when it is a string, else ""
+};
+
+/// The JSON-lines loop every reader of a sweep file shares (read_sweep_file, a resume): calls
+/// `on_line` for each complete non-empty line of `content` in order. A line that is not JSON
+/// throws SweepFileError "PATH:N: not a JSON line" + `not_json_note` + the parser's message.
+/// Returns true when `content` ends in a line without a newline (which is not parsed).
+bool for_each_sweep_line(const std::string& content, const std::string& path, const std::string& not_json_note,
+                         const std::function<void(SweepLine&)>& on_line);
+
+/// The "key" of an episode line; throws SweepFileError naming PATH:N when it has none.
+std::string episode_key(const SweepLine& line, const std::string& path);
 
 struct SweepFile {
   std::string path;

@@ -17,38 +17,22 @@ namespace {
 
 std::string errno_text() { return std::strerror(errno); }
 
+// `content` ends at a newline: open_or_resume cut a partial last line before.
 ExistingFile parse_existing(const std::string& content, const std::string& path) {
   ExistingFile existing;
-  std::size_t start = 0;
-  int line_number = 0;
-  while (start < content.size()) {
-    const std::size_t nl = content.find('\n', start);
-    ++line_number;
-    const std::string line = content.substr(start, nl - start);
-    start = nl + 1;
-    if (line.empty()) continue;
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      throw SweepFileError(path + ":" + std::to_string(line_number) +
-                           ": not a JSON line; refusing to append to a damaged file (" + e.what() + ")");
-    }
-    const std::string type = j.is_object() && j.contains("type") && j["type"].is_string() ? j["type"].get<std::string>() : "";
+  for_each_sweep_line(content, path, "; refusing to append to a damaged file", [&](SweepLine& line) {
     if (existing.header.is_null()) {
-      if (type != "header" || !j.contains("config_hash"))
+      if (line.type != "header" || !line.json.contains("config_hash"))
         throw SweepFileError(path + ": exists but is not a ddpnav bench file (its first line is no header); "
                              "refusing to append (choose another --out)");
-      existing.header = std::move(j);
-      continue;
+      existing.header = std::move(line.json);
+      return;
     }
-    if (type != "episode") continue;
-    if (!j.contains("key") || !j["key"].is_string())
-      throw SweepFileError(path + ":" + std::to_string(line_number) + ": episode line without a \"key\"");
-    const std::string key = j["key"].get<std::string>();
+    if (line.type != "episode") return;
+    const std::string key = episode_key(line, path);
     existing.keys.insert(key);
-    existing.success[key] = j.contains("status") && j["status"] == "success";
-  }
+    existing.success[key] = line.json.contains("status") && line.json["status"] == "success";
+  });
   return existing;
 }
 
