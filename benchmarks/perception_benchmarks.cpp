@@ -122,6 +122,22 @@ void BM_DistanceFieldBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_DistanceFieldBuild)->Apply(half_extents)->Unit(benchmark::kMicrosecond);
 
+// The 2.0 m/s window (4.7 m half extent) with the clearance cap (max_distance) in cm as the
+// second argument: the propagation runs only in tiles within the cap of a point, so the cap
+// sizes the work in an obstacle field seen from inside.
+void BM_DistanceFieldBuildCap(benchmark::State& state) {
+  const Fixture& f = fixture();
+  DistanceFieldConfig config;
+  config.half_extent = static_cast<double>(state.range(0)) / 100.0;
+  config.max_distance = static_cast<double>(state.range(1)) / 100.0;
+  DistanceField field(config);
+  for (auto _ : state) {
+    field.build(f.points, f.pose.position());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_DistanceFieldBuildCap)->Args({470, 100})->Args({470, 150})->Args({470, 200})->Args({470, 300})->Unit(benchmark::kMicrosecond);
+
 void BM_ScanToDistanceField(benchmark::State& state) {
   const Fixture& f = fixture();
   DistanceField field;

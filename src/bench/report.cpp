@@ -1,5 +1,6 @@
 #include "bench/report.hpp"
 
+#include <cstdio>
 #include <fstream>
 
 #include "bench/completeness.hpp"
@@ -21,8 +22,11 @@ std::string summary_text(const ReportInputs& in, std::size_t file_count) {
     total += g.episodes.size();
     duplicates += g.duplicates;
   }
-  std::optional<double> wall, compute, first, last;
+  std::optional<double> wall, compute, first, last, cpu;
+  std::size_t cpu_episodes = 0;
   for (const auto& i : infos) {
+    if (i.cpu_s) cpu = cpu.value_or(0.0) + *i.cpu_s;
+    cpu_episodes += i.cpu_episodes;
     if (i.wall_s) wall = wall.value_or(0.0) + *i.wall_s;
     if (i.compute_s) compute = compute.value_or(0.0) + *i.compute_s;
     if (i.first_start) first = std::min(first.value_or(*i.first_start), *i.first_start);
@@ -36,6 +40,12 @@ std::string summary_text(const ReportInputs& in, std::size_t file_count) {
              "several runs); first start to last episode: " +
              duration_text(first && last ? std::optional<double>(*last - *first) : std::nullopt) +
              "; compute time (sum of per-episode wall times): " + duration_text(compute) + ".";
+  if (cpu && cpu_episodes > 0) {
+    char per[64];
+    std::snprintf(per, sizeof per, "%.4f", *cpu / static_cast<double>(cpu_episodes));
+    summary += " CPU time (sum of per-episode worker-thread CPU times, " + std::to_string(cpu_episodes) +
+               " episodes): " + duration_text(cpu) + ", " + per + " core-seconds per episode.";
+  }
   return summary;
 }
 

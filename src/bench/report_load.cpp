@@ -61,6 +61,10 @@ FileInfo file_info(const SweepFile& f) {
       compute += t["wall_s"].get<double>();
       timed = true;
     }
+    if (t.contains("cpu_s") && t["cpu_s"].is_number()) {
+      info.cpu_s = info.cpu_s.value_or(0.0) + t["cpu_s"].get<double>();
+      ++info.cpu_episodes;
+    }
     if (t.contains("session") && t["session"].is_number() && t.contains("finished_unix") && t["finished_unix"].is_number()) {
       const double s = t["session"].get<double>(), end = t["finished_unix"].get<double>();
       auto [it, inserted] = session_end.emplace(s, end);

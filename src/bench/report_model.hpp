@@ -68,6 +68,8 @@ struct FileInfo {
   std::string path, hash, shard;
   std::size_t episodes = 0, sessions = 0;
   std::optional<double> wall_s, compute_s, first_start, last_end;
+  std::optional<double> cpu_s;   // sum of the episodes' timing.cpu_s (worker-thread CPU seconds)
+  std::size_t cpu_episodes = 0;  // episodes that carry it (older files have none)
   bool partial = false;
   std::size_t missing_worlds = 0;
 };

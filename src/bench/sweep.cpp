@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include <time.h>
 #include <unistd.h>
 
 #include "bench/config_hash.hpp"
@@ -29,6 +30,15 @@ constexpr int kMaxTrials = 100000;
 
 double unix_now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// The calling thread's CPU time (s): an episode runs on one worker thread, so the difference over
+// it is the core-seconds the episode used, which other processes sharing the cores inflate far
+// less than its wall time.
+double thread_cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
 double steady_now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
@@ -300,6 +310,7 @@ class EpisodePool {
   bool run_one(const EpisodeJob& job) {
     const std::string key = job.key();
     const double t0 = steady_now();
+    const double cpu0 = thread_cpu_now();
     nlohmann::json line;
     try {
       line = episode_(job);
@@ -310,7 +321,7 @@ class EpisodePool {
       fail("episode '" + key + "' failed");
       return false;
     }
-    complete_line(line, job, key, t0);
+    complete_line(line, job, key, t0, cpu0);
     const std::string text = line.dump() + "\n";
     try {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -325,7 +336,7 @@ class EpisodePool {
   }
 
   // Fill in the job's fields the episode function left out, so every line says what it is.
-  void complete_line(nlohmann::json& line, const EpisodeJob& job, const std::string& key, double t0) const {
+  void complete_line(nlohmann::json& line, const EpisodeJob& job, const std::string& key, double t0, double cpu0) const {
     if (!line.contains("world")) line["world"] = job.world;
     if (!line.contains("planner")) line["planner"] = job.planner;
     if (!line.contains("max_speed")) line["max_speed"] = job.max_speed;
@@ -335,6 +346,7 @@ class EpisodePool {
     line["type"] = "episode";
     line["config_hash"] = hash_;
     line["timing"] = {{"wall_s", std::round((steady_now() - t0) * 1e4) / 1e4},
+                      {"cpu_s", std::round((thread_cpu_now() - cpu0) * 1e4) / 1e4},
                       {"finished_unix", std::round(unix_now() * 1000.0) / 1000.0},
                       {"session", session_},
                       {"host", host_}};

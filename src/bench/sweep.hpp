@@ -103,7 +103,7 @@ struct SweepSummary {
 /// Runs (or resumes) a sweep. The output file's first line is the header {"type":"header",
 /// "format", "version", "config", "config_hash", "sweep"}; each episode is one line: the episode
 /// function's object plus "type":"episode", "key", "trial", "config_hash" and "timing" {"wall_s",
-/// "finished_unix", "session", "host"}.
+/// "cpu_s" (the worker thread's CPU time), "finished_unix", "session", "host"}.
 /// Resuming: a trailing partial line is truncated away, keys already present are skipped; a file
 /// whose header has another config_hash is refused (SweepFileError listing the differences), as is
 /// a file another process is writing. An exception from the episode function stops the sweep

@@ -13,7 +13,7 @@
 namespace ddpnav {
 
 const std::vector<std::string>& volatile_episode_fields() {
-  static const std::vector<std::string> fields = {"timing", "plan_ms_median", "plan_ms_max"};
+  static const std::vector<std::string> fields = {"timing", "plan_ms_median", "plan_ms_max", "plan_cpu_ms_median"};
   return fields;
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <time.h>
+
 #include "sim/cylinder_index.hpp"
 #include "sim/lidar.hpp"
 #include "sim/plant.hpp"
@@ -31,6 +33,22 @@ namespace {
 
 /// Step index of the k-th event of a periodic process at `rate` on the physics clock: the first
 /// physics step at or after k / rate. Integer steps keep the schedule free of accumulated error.
+/// This thread's CPU time (ms): the controller's own compute, whatever else shares the cores.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+/// Median (the mean of the two middle values for an even count); reorders v.
+double median_of(std::vector<double>& v) {
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  double median = v[mid];
+  if (v.size() % 2 == 0) median = 0.5 * (median + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
+  return median;
+}
+
 std::int64_t event_step(std::int64_t k, double rate, double physics_rate) {
   return static_cast<std::int64_t>(std::ceil(static_cast<double>(k) * physics_rate / rate - 1e-9));
 }
@@ -68,8 +86,9 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
   result.optimal_time = world.optimal_time;
   result.trajectory.reserve(max_cycles);
   result.commands.reserve(max_cycles);
-  std::vector<double> plan_ms;
+  std::vector<double> plan_ms, plan_cpu_ms;
   plan_ms.reserve(max_cycles);
+  plan_cpu_ms.reserve(max_cycles);
   // Commands in flight: slot k holds what the controller said latency cycles ago.
   const int latency = pc.command_latency_cycles;
   std::vector<VelocityCommand> pipeline(static_cast<std::size_t>(latency) + 1);
@@ -106,9 +125,11 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
         odom.angular_velocity += pc.odom_angular_velocity_noise * odom_noise.gaussian();
 
       if (truth_observer) truth_observer(t, s.pose);
+      const double cpu0 = thread_cpu_ms();
       const auto t0 = std::chrono::steady_clock::now();
       VelocityCommand command = controller.compute_command(scan, odom);
       const auto t1 = std::chrono::steady_clock::now();
+      plan_cpu_ms.push_back(thread_cpu_ms() - cpu0);
       plan_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       if (!std::isfinite(command.linear) || !std::isfinite(command.angular)) {
         command = {};
@@ -172,11 +193,8 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
   result.score = harness_score(result.status == EpisodeStatus::success, result.time, result.optimal_time);
   if (!plan_ms.empty()) {
     result.plan_ms_max = *std::max_element(plan_ms.begin(), plan_ms.end());
-    const std::size_t mid = plan_ms.size() / 2;
-    std::nth_element(plan_ms.begin(), plan_ms.begin() + static_cast<std::ptrdiff_t>(mid), plan_ms.end());
-    double median = plan_ms[mid];
-    if (plan_ms.size() % 2 == 0) median = 0.5 * (median + *std::max_element(plan_ms.begin(), plan_ms.begin() + static_cast<std::ptrdiff_t>(mid)));
-    result.plan_ms_median = median;
+    result.plan_ms_median = median_of(plan_ms);
+    result.plan_cpu_ms_median = median_of(plan_cpu_ms);
   }
   return result;
 }

@@ -25,6 +25,9 @@ struct EpisodeResult {
   int cycles = 0;             // controller calls
   double plan_ms_median = 0.0;  // wall-clock per controller call (informational only)
   double plan_ms_max = 0.0;
+  // The same from the calling thread's CPU clock: what the controller itself used, much less
+  // inflated than wall time when other processes share the cores (informational only).
+  double plan_cpu_ms_median = 0.0;
   double distance_travelled = 0.0;  // m
   Pose2 final_pose;
   std::vector<Pose2> trajectory;           // base pose at every control cycle

@@ -80,6 +80,18 @@ TEST(Report, TableOneMatchesHandComputedNumbers) {
   EXPECT_NE(md.find("Sweep wall time: 15s (15.0 s)"), std::string::npos) << md;
   EXPECT_NE(md.find("compute time (sum of per-episode wall times): 26s (26.0 s)"), std::string::npos) << md;
   EXPECT_NE(md.find("No swept parameter"), std::string::npos);
+  // These lines carry no timing.cpu_s: no CPU sentence.
+  EXPECT_EQ(md.find("core-seconds per episode"), std::string::npos) << md;
+}
+
+TEST(Report, SumsTheEpisodesCpuTime) {
+  ScratchDir dir("report_cpu");
+  std::vector<json> episodes = synthetic_episodes();
+  for (std::size_t i = 0; i < episodes.size(); ++i) episodes[i]["timing"]["cpu_s"] = i < 3 ? 0.5 : 0.1;  // 1.5 + 10 x 0.1
+  write_text(dir.file("a.jsonl"), jsonl(header("h1", 1.7), episodes));
+  const std::string md = make_report({dir.file("a.jsonl")}).markdown;
+  EXPECT_NE(md.find("CPU time (sum of per-episode worker-thread CPU times, 13 episodes): 3s (2.5 s), 0.1923 core-seconds per episode."),
+            std::string::npos) << md;
 }
 
 TEST(Report, TableTwoUsesTheHardestWorldsByBaselineSuccess) {

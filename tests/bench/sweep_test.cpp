@@ -216,6 +216,9 @@ TEST(Sweep, SameResultsWithOneOrTwoJobs) {
   EXPECT_TRUE(e.contains("plan_ms_median"));
   EXPECT_FALSE(reproducible_part(e).contains("plan_ms_median"));
   EXPECT_FALSE(reproducible_part(e).contains("timing"));
+  // The worker thread's CPU time is recorded beside the wall time (core-seconds per episode).
+  ASSERT_TRUE(e["timing"].contains("cpu_s"));
+  EXPECT_GE(e["timing"]["cpu_s"].get<double>(), 0.0);
 }
 
 // The real proof of "nothing lost": kill -9 a sweep in a child process part-way, then resume.
