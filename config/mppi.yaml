@@ -59,7 +59,13 @@ schedule:
   # footprint-point rule.
   ddp:
     type: decremental
-    horizon: 2.0               # s, [0.01, 60]
+    # Horizon: ours, 1.0 s (the baseline's), not the paper's 2.0 s. Under a plant that brakes and
+    # turns worse than the model (the gazebo and field profiles) the paper's horizon rejects nearly
+    # every sample in clutter at speed and the planner asks for a stop the base cannot make
+    # (docs/DDP.md, issue 11); at 1.0 s the variant keeps K = 20, p = 1.7 and the decremental
+    # footprint points, at the baseline's compute. Chosen on held-out generated worlds
+    # (gen:1001-1060), confirmed on BARN under gazebo, field and ideal (docs/DDP.md tables).
+    horizon: 1.0               # s, [0.01, 60]; paper 2.0
     steps: 20                  # [1, 1000]
     exponent: 1.7              # [0.1, 10]
 

@@ -334,8 +334,9 @@ class NamedPlanner final : public Planner {
 TEST(Navigator, BuildsTheDistanceFieldOnlyForPlannersThatReadItAndSizesItToTheirReach) {
   // Log-MPPI checks the costmap only; every other shipped planner reads the distance field. The
   // window follows the planner's rollout reach: a 1 s baseline at 1.5 m/s gets (1.0 + 0.05 delay
-  // + 0.05 slack) x 1.5 + 0.5 = 2.15 m, 86 cells a side; a 2 s one 146; the DDP system, which
-  // reports no reach, local_reach_time's 146.
+  // + 0.05 slack) x 1.5 + 0.5 = 2.15 m, 86 cells a side, and so do the -DDP variants, whose
+  // shipped horizon is the baseline's 1 s (docs/DDP.md); the DDP system, which reports no reach,
+  // gets local_reach_time's 146.
   const ConfigStore store(std::string(DDPNAV_SOURCE_DIR) + "/config");
   const ConfigNode yaml = store.get("navigation");
   const RobotSpec robot = RobotSpec::from_config(store.get("robot"));
@@ -347,8 +348,8 @@ TEST(Navigator, BuildsTheDistanceFieldOnlyForPlannersThatReadItAndSizesItToTheir
     bool field;
     int cells;  // of the product the planner reads
   };
-  for (const Case& c : {Case{"dwa", true, 86}, Case{"mppi-ddp", true, 146}, Case{"ddp", true, 146},
-                        Case{"log-mppi", false, 86}, Case{"log-mppi-ddp", false, 146}}) {
+  for (const Case& c : {Case{"dwa", true, 86}, Case{"mppi-ddp", true, 86}, Case{"ddp", true, 146},
+                        Case{"log-mppi", false, 86}, Case{"log-mppi-ddp", false, 86}}) {
     PlannerOptions options;
     options.max_speed = 1.5;
     options.robot = robot;

@@ -112,14 +112,17 @@ TEST(Registry, BaselineAndDdpDifferOnlyInTheSchedule) {
     EXPECT_EQ(b.costs().size(), d.costs().size());
     EXPECT_EQ(b.batch().capacity(), d.batch().capacity());
   }
-  // The paper's schedules.
+  // The paper's K and p over our 1.0 s horizon (the paper's 1.8 / 2.0 s lose under model mismatch,
+  // docs/DDP.md): intervals T ((t+1)^p - t^p) / K^p.
   auto dwa_ddp = make("dwa-ddp");
   const auto& s = dynamic_cast<const SamplingPlanner&>(*dwa_ddp).schedule();
-  EXPECT_NEAR(s.horizon(), 1.8, 1e-9);
+  EXPECT_NEAR(s.horizon(), 1.0, 1e-9);
   EXPECT_EQ(s.steps(), 20);
-  EXPECT_NEAR(s.step(0).interval, 0.0366, 5e-5);
+  EXPECT_NEAR(s.step(0).interval, std::pow(1.0 / 20.0, 1.3), 1e-9);  // 0.0203 s
   auto mppi_ddp = make("mppi-ddp");
-  EXPECT_NEAR(dynamic_cast<const SamplingPlanner&>(*mppi_ddp).schedule().step(19).interval, 0.1670, 5e-5);
+  const auto& m = dynamic_cast<const SamplingPlanner&>(*mppi_ddp).schedule();
+  EXPECT_NEAR(m.horizon(), 1.0, 1e-9);
+  EXPECT_NEAR(m.step(19).interval, 1.0 - std::pow(19.0 / 20.0, 1.7), 1e-9);  // 0.0835 s
   auto dwa = make("dwa");
   EXPECT_NEAR(dynamic_cast<const SamplingPlanner&>(*dwa).schedule().horizon(), 1.0, 1e-9);
 }
@@ -146,7 +149,7 @@ TEST(Registry, ConfigErrorsNameTheFileAndKey) {
   store2.add_override("dwa.schedule.ddp.exponent=1.4");  // a valid override of the other variant
   EXPECT_NO_THROW(make_planner("dwa", store2, test::options()));
   auto p = make_planner("dwa-ddp", store2, test::options());
-  EXPECT_NEAR(dynamic_cast<const SamplingPlanner&>(*p).schedule().step(0).interval, 1.8 * std::pow(0.05, 1.4), 1e-9);
+  EXPECT_NEAR(dynamic_cast<const SamplingPlanner&>(*p).schedule().step(0).interval, 1.0 * std::pow(0.05, 1.4), 1e-9);
 }
 
 TEST(Planners, FreeSpaceDrivesTowardTheGoal) {
@@ -178,15 +181,19 @@ TEST(Planners, WallAheadIsNotDrivenInto) {
 }
 
 TEST(Planners, LateCollisionsTruncateInsteadOfRejectWithAHardHorizon) {
-  // A wall 2.2 m ahead, robot at 1.5 m/s: MPPI-DDP's 2 s rollouts that reach it only after
-  // hard_horizon + v / braking_deceleration stay valid (truncated), so more samples survive; the
-  // command stays finite and in limits, and the robot still never touches the wall.
+  // A wall 2.2 m ahead, robot at 1.5 m/s: the paper's 2 s MPPI-DDP rollouts (the shipped horizon
+  // is 1.0 s, which never reaches the wall) that reach it only after hard_horizon + v /
+  // braking_deceleration stay valid (truncated), so more samples survive; the command stays
+  // finite and in limits, and the robot still never touches the wall.
   for (const std::string file : {"mppi", "log_mppi"}) {
     const std::string name = file == "mppi" ? "mppi-ddp" : "log-mppi-ddp";
+    ConfigStore paper = test::shipped_config();
+    paper.add_override(file + ".schedule.ddp.horizon=2.0");
     ConfigStore store = test::shipped_config();
+    store.add_override(file + ".schedule.ddp.horizon=2.0");
     store.add_override(file + ".collision.hard_horizon=0.5");
     auto with = make_planner(name, store, test::options(1.5));
-    auto without = make(name, 1.5);
+    auto without = make_planner(name, paper, test::options(1.5));
     Scene scene;
     scene.add_segment({2.2, -3.0}, {2.2, 3.0});
     scene.goal = {4.0, 0.0};
@@ -232,16 +239,20 @@ TEST(Planners, LogMppiDdpFootprintPointsProtectTheBumper) {
 }
 
 TEST(Planners, DwaAdmissibleArcsBrakeBeforeTheObstacle) {
-  // A wall 1.3 m ahead, 1.8 s horizon: every forward arc meets it, but slow enough ones can stop
-  // in time (Fox et al.'s admissible velocities), so DWA-DDP drives on instead of freezing; with
-  // the rule off (braking_deceleration 0) only arcs that turn away in time stay valid.
+  // A wall 1.3 m ahead, the paper's 1.8 s DWA-DDP horizon (the shipped one is 1.0 s): every
+  // forward arc meets it, but slow enough ones can stop in time (Fox et al.'s admissible
+  // velocities), so DWA-DDP drives on instead of freezing; with the rule off (braking_deceleration
+  // 0) only arcs that turn away in time stay valid.
   Scene scene;
   scene.add_segment({1.3 + 0.254, -3.0}, {1.3 + 0.254, 3.0});
   scene.goal = {3.0, 0.0};
   scene.build();
   PlanDiagnostics on, off;
-  auto with_rule = make("dwa-ddp");
+  ConfigStore paper = test::shipped_config();
+  paper.add_override("dwa.schedule.ddp.horizon=1.8");
+  auto with_rule = make_planner("dwa-ddp", paper, test::options());
   ConfigStore store = test::shipped_config();
+  store.add_override("dwa.schedule.ddp.horizon=1.8");
   store.add_override("dwa.sampling.braking_deceleration=0");
   auto without = make_planner("dwa-ddp", store, test::options());
   const VelocityCommand c_on = with_rule->plan(scene.request(), on);
