@@ -158,11 +158,17 @@ recovery:
 
 # Speed limit from the body clearance: full speed above full_speed_clearance, ramping down to
 # min_speed_fraction of the mode's max speed at min_speed_clearance (ours; the paper's code slows
-# through its low-speed mode only).
+# through its low-speed mode only), but never below min_speed (or the mode's speed if lower).
 slowdown:
   min_speed_clearance: 0.05  # m, [0, 5]
   full_speed_clearance: 0.3  # m, [0, 10]
   min_speed_fraction: 0.6    # [0, 1]
+  # Ours (issue 11): from 1 m/s the base stops within 0.1 m at its tyres' mu g (0.5 x 9.81 m/s^2,
+  # jackal.urdf.xacro), so slowing below it near obstacles buys little stopping room but made the
+  # robot slow at 1.0 m/s (score 0.467 against MPPI's 0.496). 60 held-out worlds (gen:2001-2060,
+  # 1 trial, gazebo): score 0.467 / 0.482 / 0.491 -> 0.489 / 0.494 / 0.494 at 1.0 / 1.5 / 2.0 m/s,
+  # success 100 % in both (docs/DDP.md has field and ideal). 0 = the fraction rule alone.
+  min_speed: 1.0             # m/s, [0, 10]
 
 # The command planned now acts only after the actuation delay; until then the last command drives
 # the robot. Rollouts start from the state predicted over the delay (ours; the paper's code plans

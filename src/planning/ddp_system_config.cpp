@@ -74,7 +74,8 @@ DdpParamTables make_tables() {
                 {"memory_fov_half_angle", &Recovery::memory_fov_half_angle, 0.0, 3.14159}};
   t.slowdown = {{"min_speed_clearance", &DdpSlowdownParameters::min_speed_clearance, 0.0, 5.0},
                 {"full_speed_clearance", &DdpSlowdownParameters::full_speed_clearance, 0.0, 10.0},
-                {"min_speed_fraction", &DdpSlowdownParameters::min_speed_fraction, 0.0, 1.0}};
+                {"min_speed_fraction", &DdpSlowdownParameters::min_speed_fraction, 0.0, 1.0},
+                {"min_speed", &DdpSlowdownParameters::min_speed, 0.0, 10.0}};
   t.collision = {{"exact_check_distance", &DdpSystemConfig::exact_check_distance, 0.0, 10.0},
                  {"escape_tolerance", &DdpSystemConfig::escape_tolerance, 0.0, 0.5}};
   t.top_level = {{"compute_budget_ms", &DdpSystemConfig::compute_budget_ms, 0.0, 1000.0}};

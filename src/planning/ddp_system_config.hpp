@@ -85,11 +85,13 @@ struct DdpRecoveryParameters {
 };
 
 /// Speed limit from the body clearance: full speed above `full_speed_clearance`, a linear ramp down
-/// to `min_speed_fraction` at `min_speed_clearance`.
+/// to `min_speed_fraction` at `min_speed_clearance`, never below `min_speed` (or the mode's max speed
+/// if that is lower).
 struct DdpSlowdownParameters {
   double min_speed_clearance{};   // m
   double full_speed_clearance{};  // m
   double min_speed_fraction{};    // of the mode's max speed
+  double min_speed{};             // m/s: the cap never goes below this
 };
 
 struct DdpSystemConfig {

@@ -125,7 +125,8 @@ void DdpSystemPlanner::reset() {
 double DdpSystemPlanner::speed_cap(const ModeSetup& mode, double body_clearance) const {
   const auto& s = config_.slowdown;
   const double f = ramp(body_clearance, s.min_speed_clearance, s.full_speed_clearance);
-  return mode.v_max * (s.min_speed_fraction + (1.0 - s.min_speed_fraction) * f);
+  const double cap = mode.v_max * (s.min_speed_fraction + (1.0 - s.min_speed_fraction) * f);
+  return std::max(cap, std::min(mode.v_max, s.min_speed));
 }
 
 DdpSystemPlanner::Start DdpSystemPlanner::predict_start(const Odometry& odom, const DistanceField& field) const {

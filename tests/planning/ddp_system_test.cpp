@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <sstream>
@@ -164,7 +165,7 @@ TEST(DdpSystemConfig, EachDeclaredKeyFillsItsMember) {
   n += expect_each_key_fills_its_member("slowdown", t.slowdown, [](const DdpSystemConfig& c) { return c.slowdown; });
   n += expect_each_key_fills_its_member("collision", t.collision, [](const DdpSystemConfig& c) { return c; });
   n += expect_each_key_fills_its_member("", t.top_level, [](const DdpSystemConfig& c) { return c; });
-  EXPECT_EQ(n, 69);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
+  EXPECT_EQ(n, 70);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
 }
 
 TEST(DdpSystemConfig, BadValueNamesFileKeyAndRange) {
@@ -250,6 +251,34 @@ TEST(DdpSystemPlanner, FreeSpaceDrivesToTheGoal) {
   EXPECT_LT(distance(loop.state.pose().position(), loop.goal), 0.3);
   // 8 m at up to 1.5 m/s: the robot keeps speed in open space (well under 2x the straight-line time).
   EXPECT_LT(cycles * 0.05, 2.0 * 8.0 / 1.5);
+}
+
+TEST(DdpSystemPlanner, ClearanceSlowdownNeverCapsBelowItsMinimumSpeed) {
+  // A wall 0.33 m to the left along a straight corridor: body clearance ~0.12 m, inside the
+  // slowdown ramp (0.05 .. 0.3 m), so the fraction rule caps the speed near 0.7 v_max.
+  const PlannerOptions o = options(1.0);
+  std::vector<Vec2> pts;
+  for (double x = -2.0; x <= 8.0; x += 0.05) pts.push_back({x, 0.33});
+  auto fastest_over = [&](double min_speed) {
+    DdpSystemConfig c = default_config();
+    c.slowdown.min_speed = min_speed;
+    DdpSystemPlanner planner(c, o);
+    Loop loop(pts, {0.0, 0.0, 0.0}, {8.0, 0.0}, o.robot, 1.0);
+    double fastest = 0.0;
+    for (int i = 0; i < 20; ++i) {
+      const VelocityCommand cmd = planner.plan(loop.sense(), loop.diagnostics);
+      loop.apply(cmd);
+      fastest = std::max(fastest, cmd.linear);
+      EXPECT_LE(cmd.linear, 1.0 + 1e-9) << "cycle " << i;
+      EXPECT_GT(body_clearance(pts, loop.state.pose(), o.robot.footprint), 0.0) << "cycle " << i;
+    }
+    return fastest;
+  };
+  const double capped = fastest_over(0.0);
+  const double floored = fastest_over(1.0);
+  std::printf("fastest command in the first second: %.3f m/s capped, %.3f m/s floored\n", capped, floored);
+  EXPECT_LT(capped, 0.85);
+  EXPECT_GT(floored, capped + 0.08);
 }
 
 TEST(DdpSystemPlanner, TurnsTowardASidewaysGoal) {
