@@ -39,6 +39,10 @@ Episode parse_episode(const nlohmann::json& e, const std::string& where) {
     ep.wall_s = e["timing"]["wall_s"].get<double>();
   if (e.contains("cycles") && e["cycles"].is_number()) ep.cycles = e["cycles"].get<double>();
   if (e.contains("plan_ms_median") && e["plan_ms_median"].is_number()) ep.plan_ms_median = e["plan_ms_median"].get<double>();
+  if (e.contains("plan_cpu_ms_median") && e["plan_cpu_ms_median"].is_number())
+    ep.plan_cpu_ms_median = e["plan_cpu_ms_median"].get<double>();
+  if (e.contains("timing") && e["timing"].is_object() && e["timing"].contains("cpu_s") && e["timing"]["cpu_s"].is_number())
+    ep.cpu_s = e["timing"]["cpu_s"].get<double>();
   return ep;
 }
 

@@ -31,6 +31,9 @@ struct Episode {
   // cycles and the median wall time of one controller cycle (plan_ms_median: the navigator's
   // compute_command, i.e. perception, global path and planner together).
   std::optional<double> wall_s, cycles, plan_ms_median;
+  // The same from CPU clocks (timing.cpu_s: the worker thread's; plan_cpu_ms_median: the
+  // controller's), which time sharing with other processes inflates far less.
+  std::optional<double> cpu_s, plan_cpu_ms_median;
 };
 
 inline constexpr double kMaxReportSpeed = 1000.0;  // m/s; keeps speed_key's llround in range

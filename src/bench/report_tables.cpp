@@ -102,8 +102,9 @@ Table table1(const Group& g) {
 void compute_table(Document& d, const Group& g, const std::string& suffix) {
   struct Cost {
     std::size_t n = 0;
-    double wall = 0.0, cycles = 0.0;
-    std::vector<double> plan_ms;
+    double wall = 0.0, cycles = 0.0, cpu = 0.0;
+    std::size_t cpu_n = 0;
+    std::vector<double> plan_ms, plan_cpu_ms;
   };
   std::map<std::string, Cost> cost;
   double total = 0.0;
@@ -114,6 +115,11 @@ void compute_table(Document& d, const Group& g, const std::string& suffix) {
     c.wall += *e.wall_s;
     c.cycles += *e.cycles;
     if (e.plan_ms_median) c.plan_ms.push_back(*e.plan_ms_median);
+    if (e.plan_cpu_ms_median) c.plan_cpu_ms.push_back(*e.plan_cpu_ms_median);
+    if (e.cpu_s) {
+      c.cpu += *e.cpu_s;
+      ++c.cpu_n;
+    }
     total += *e.wall_s;
   }
   if (cost.empty() || total <= 0.0) return;
@@ -123,9 +129,20 @@ void compute_table(Document& d, const Group& g, const std::string& suffix) {
                "navigator's compute_command: scan processing, distance field, occupancy grid, A* when due, and the "
                "planner): the median over episodes of each episode's median (plan_ms_median), and its share is of "
                "the mean cycle; the rest of a cycle is the simulation (plant, lidar, collision).");
+  const bool cpu = std::any_of(cost.begin(), cost.end(), [](const auto& kv) { return kv.second.cpu_n > 0; });
+  if (cpu)
+    paragraph(d, "CPU s / episode is the worker thread's CPU time (core-seconds) and controller CPU ms the median over "
+                 "episodes of each episode's median controller CPU time per cycle (plan_cpu_ms_median): unlike wall "
+                 "time they do not count the waits while other processes hold the cores.");
+  auto median = [](std::vector<double>& v) {
+    auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+  };
   Table t;
   t.header = {"planner", "episodes", "compute s / episode", "share of compute %", "cycles / episode", "ms / cycle",
               "controller ms", "controller share %"};
+  if (cpu) t.header.insert(t.header.end(), {"CPU s / episode", "controller CPU ms"});
   for (const auto& p : ordered_planners(g.episodes)) {
     auto it = cost.find(p);
     if (it == cost.end()) continue;
@@ -141,6 +158,10 @@ void compute_table(Document& d, const Group& g, const std::string& suffix) {
     t.rows.push_back({planner_cell(p), std::to_string(c.n), fixed(c.wall / static_cast<double>(c.n), 3),
                       fixed(100.0 * c.wall / total, 1), fixed(c.cycles / static_cast<double>(c.n), 0),
                       fixed(per_cycle_ms, 2), plan, share});
+    if (cpu) {
+      t.rows.back().push_back(c.cpu_n ? fixed(c.cpu / static_cast<double>(c.cpu_n), 3) : std::string(kDash));
+      t.rows.back().push_back(c.plan_cpu_ms.empty() ? std::string(kDash) : fixed(median(c.plan_cpu_ms), 2));
+    }
   }
   table(d, std::move(t));
 }

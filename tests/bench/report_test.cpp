@@ -87,9 +87,17 @@ TEST(Report, TableOneMatchesHandComputedNumbers) {
 TEST(Report, SumsTheEpisodesCpuTime) {
   ScratchDir dir("report_cpu");
   std::vector<json> episodes = synthetic_episodes();
-  for (std::size_t i = 0; i < episodes.size(); ++i) episodes[i]["timing"]["cpu_s"] = i < 3 ? 0.5 : 0.1;  // 1.5 + 10 x 0.1
+  for (std::size_t i = 0; i < episodes.size(); ++i) {
+    episodes[i]["timing"]["cpu_s"] = i < 3 ? 0.5 : 0.1;  // 1.5 + 10 x 0.1
+    episodes[i]["cycles"] = 100;
+    episodes[i]["plan_cpu_ms_median"] = episodes[i]["planner"] == "dwa" ? 0.25 : 0.5;
+  }
   write_text(dir.file("a.jsonl"), jsonl(header("h1", 1.7), episodes));
   const std::string md = make_report({dir.file("a.jsonl")}).markdown;
+  // Per planner: dwa has 7 episodes (3 x 0.5 + 4 x 0.1 = 1.9 s), ddp 6 x 0.1.
+  EXPECT_NE(md.find("| CPU s / episode | controller CPU ms |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.271 | 0.25 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.100 | 0.50 |"), std::string::npos) << md;
   EXPECT_NE(md.find("CPU time (sum of per-episode worker-thread CPU times, 13 episodes): 3s (2.5 s), 0.1923 core-seconds per episode."),
             std::string::npos) << md;
 }
