@@ -173,10 +173,18 @@ GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2
   int gx, gy;
   bool goal_inside = grid.to_cell(goal, gx, gy);
   if (!goal_inside) {
+    // Clamped while still a double: converting a NaN or a value beyond int's range (a goal at
+    // 1e300 m) to int is undefined behaviour (UBSan found the NaN case).
     const double h = grid.resolution();
-    gx = std::clamp(static_cast<int>(std::floor((goal.x - grid.origin().x) / h)), 0, nx - 1);
-    gy = std::clamp(static_cast<int>(std::floor((goal.y - grid.origin().y) / h)), 0, ny - 1);
-    if (!std::isfinite(goal.x) || !std::isfinite(goal.y)) gx = sx, gy = sy;
+    const auto cell = [h](double v, double origin, int n) {
+      return static_cast<int>(std::clamp(std::floor((v - origin) / h), 0.0, static_cast<double>(n - 1)));
+    };
+    if (std::isfinite(goal.x) && std::isfinite(goal.y)) {
+      gx = cell(goal.x, grid.origin().x, nx);
+      gy = cell(goal.y, grid.origin().y, ny);
+    } else {
+      gx = sx, gy = sy;
+    }
   }
   if (++search_id_ == 0) {
     std::fill(nodes_.begin(), nodes_.end(), Node{});

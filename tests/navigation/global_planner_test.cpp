@@ -144,6 +144,14 @@ TEST(GlobalPlanner, GoalOutsideTheGridIsApproachedThroughTheEdge) {
   // Non-finite goal: no plan toward nowhere, a one-point path.
   planner.plan(grid, {0.0, 0.0}, {std::nan(""), 1.0}, path);
   EXPECT_EQ(path.size(), 1u);
+  // A goal far beyond int's range of cells is still aimed at through the nearest edge (the cell
+  // index used to be converted to int before the clamp: undefined, in practice the bottom row).
+  planner.plan(grid, {0.0, 0.0}, {0.0, 1e300}, path);
+  ASSERT_FALSE(path.empty());
+  EXPECT_NEAR(path.back().y, 5.95, 1e-9);
+  planner.plan(grid, {0.0, 0.0}, {-1e300, 0.0}, path);
+  ASSERT_FALSE(path.empty());
+  EXPECT_NEAR(path.back().x, -5.95, 1e-9);
 }
 
 TEST(GlobalPlanner, StartInsideTheInflationClimbsOut) {
