@@ -14,6 +14,11 @@ namespace ddpnav {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kMaxCells = std::size_t(1) << 22;
+// A sparse world (a few cylinders kilometres apart) gets no more cells than its cylinders need:
+// fuzz_barn_text_world found two cylinders 26 km apart spending the whole kMaxCells grid (4M cells,
+// 1.6 s and 150 MB under ASan) on every load. BARN and gen worlds use ~10 cells per cylinder.
+constexpr std::size_t kMinCells = std::size_t(1) << 16;
+constexpr std::size_t kCellsPerCylinder = 1024;
 
 /// Cell index of a coordinate already scaled to cells, clamped into [0, n - 1]. The clamp comes
 /// first so that the conversion is always defined; truncation equals floor for the values left.
@@ -60,12 +65,13 @@ CylinderIndex::CylinderIndex(const std::vector<Circle>& cylinders, double cell_s
   // more cells than an int holds (converting such a double to int is undefined behaviour).
   if (!std::isfinite(xmax - xmin) || !std::isfinite(ymax - ymin))
     throw std::invalid_argument("CylinderIndex: the cylinders span more than a double can hold");
+  const double max_cells = static_cast<double>(std::clamp(kCellsPerCylinder * cylinders.size(), kMinCells, kMaxCells));
   while (true) {
     x0_ = std::floor(xmin / h_) * h_;
     y0_ = std::floor(ymin / h_) * h_;
     const double wx = std::max(1.0, std::ceil((xmax - x0_) / h_));
     const double wy = std::max(1.0, std::ceil((ymax - y0_) / h_));
-    if (wx * wy <= static_cast<double>(kMaxCells)) {
+    if (wx * wy <= max_cells) {
       nx_ = static_cast<int>(wx);
       ny_ = static_cast<int>(wy);
       break;

@@ -235,6 +235,19 @@ TEST(CylinderIndex, FarCylindersStayFindable) {
   EXPECT_GE(index.entries(), 3u);  // each listed at least in its own cell
 }
 
+TEST(CylinderIndex, SparseWorldGetsASmallGridAndExactAnswers) {
+  // Two cylinders 26 km apart (fuzz_barn_text_world's slow input) used to get the whole 4M-cell
+  // grid; the cells now scale with the cylinder count, and the answers do not depend on the grid.
+  const std::vector<Circle> cylinders = {{{0.0, 0.0}, 0.075}, {{-0.9, 26100.0}, 0.05}};
+  const CylinderIndex index(cylinders);
+  EXPECT_LE(static_cast<std::size_t>(index.cells_x()) * static_cast<std::size_t>(index.cells_y()), std::size_t(1) << 16);
+  EXPECT_DOUBLE_EQ(index.raycast({0.0, -1.0}, {0.0, 1.0}, 30.0), 1.0 - 0.075);
+  EXPECT_NEAR(index.raycast({-0.9, 26000.0}, {0.0, 1.0}, 200.0), 100.0 - 0.05, 1e-9);
+  EXPECT_TRUE(std::isinf(index.raycast({5.0, 5.0}, {1.0, 0.0}, 30.0)));
+  EXPECT_TRUE(index.intersects_rectangle({-0.9, 26100.2, 0.0}, RectangleFootprint{0.5, 0.4}));
+  EXPECT_FALSE(index.intersects_rectangle({-0.9, 26101.0, 0.0}, RectangleFootprint{0.5, 0.4}));
+}
+
 std::string npy_bytes(const std::string& header_dict, const std::vector<std::int64_t>& values, int major = 1) {
   std::string header = header_dict;
   const std::size_t prefix = major == 1 ? 10 : 12;
