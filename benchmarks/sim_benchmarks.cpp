@@ -112,10 +112,11 @@ void BM_PhysicsStep_World299(benchmark::State& state) {
   plant.reset(w.start);
   plant.set_target({0.3, 0.2});
   const double dt = 1.0 / config.physics_rate;
+  const CollisionBody body = config.body_geometry.body();
   int k = 0;
   for (auto _ : state) {
     plant.step(dt);
-    const bool hit = index.intersects_rectangle(plant.state().pose, config.collision_body);
+    const bool hit = body.intersects(index, plant.state().pose);
     benchmark::DoNotOptimize(hit);
     if (++k == 2000) {  // stay near the start area, in reach of obstacles
       plant.reset(w.start);
@@ -182,10 +183,11 @@ void BM_OdePhysicsStep_World299(benchmark::State& state) {
   plant.reset(w.start);
   plant.set_target({0.3, 0.2});
   const CylinderIndex index(w.cylinders);
+  const CollisionBody body = config.body_geometry.body();
   int k = 0;
   for (auto _ : state) {
     plant.step(1.0 / config.physics_rate);
-    benchmark::DoNotOptimize(plant.collided(index, config.collision_body, nullptr));
+    benchmark::DoNotOptimize(plant.collided(index, body, nullptr));
     if (++k == 2000) {
       plant.reset(w.start);
       k = 0;

@@ -19,10 +19,17 @@ harness:
   poll_period: 0.1       # s, [0, 10]
 
 collision_body:
-  # Jackal collision envelope, chassis and wheels (jackal.urdf.xacro: wheels at x = +-0.131
-  # r = 0.098, track 0.37559 + 0.04 wheel width): 0.458 x 0.416 m centred on base_link.
-  length: 0.458    # m, [0.05, 5]
-  width: 0.416     # m, [0.05, 5]
+  # The Jackal's collision geoms in plan view, which is what Gazebo, the harness's contact
+  # sensor and our ODE plant test (jackal.urdf.xacro; ../shared/notes/jackal-physics.md section 1):
+  # the chassis box centred on base_link and four wheels, each seen from above a 2r x width
+  # rectangle. Their envelope is 0.458 x 0.416 m; judging with that rectangle instead also hit
+  # cylinders in the gaps between the wheels and 2 cm in front of the box (docs/PLANT.md).
+  chassis_length: 0.420  # m, [0.05, 5]
+  chassis_width: 0.310   # m, [0.05, 5]
+  wheel_x: 0.131         # m, [0.01, 5]: wheel centres at (+-wheel_x, +-wheel_y)
+  wheel_y: 0.187795      # m, [0.01, 5]: half the wheel separation, 0.37559 / 2
+  wheel_radius: 0.098    # m, [0.01, 1]
+  wheel_width: 0.040     # m, [0.01, 1]
 
 # The plant profile: which model moves the body and with what parameters (config/plants/NAME.yaml,
 # or a path to a profile file; the CLI's --plant NAME sets it). ideal: exact; gazebo: the fast plant

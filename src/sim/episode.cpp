@@ -61,8 +61,9 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
   config.validate();
   check_world(world);
   const CylinderIndex index(world.cylinders);
+  const CollisionBody collision_body = config.body_geometry.body();
   int hit = -1;
-  if (index.intersects_rectangle(world.start, config.collision_body, &hit)) {
+  if (collision_body.intersects(index, world.start, &hit)) {
     std::ostringstream s;
     const Circle& c = world.cylinders[static_cast<std::size_t>(hit)];
     s << world.name << ": the robot body at the start (" << world.start.x << ", " << world.start.y << ", yaw "
@@ -135,7 +136,7 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
         command = {};
         ++result.invalid_commands;
       }
-      result.min_clearance = std::min(result.min_clearance, index.clearance(s.pose, config.collision_body, 1.0));
+      result.min_clearance = std::min(result.min_clearance, collision_body.clearance(index, s.pose, 1.0));
       result.trajectory.push_back(s.pose);
       result.commands.push_back(command);
       pipeline[pipeline_head] = command;
@@ -152,7 +153,7 @@ EpisodeResult run_episode(const World& world, Controller& controller, const Simu
     const Pose2& pose = plant.state().pose;
     result.distance_travelled += distance(before, pose.position());
 
-    if (plant.collided(index, config.collision_body, &hit)) {
+    if (plant.collided(index, collision_body, &hit)) {
       result.status = EpisodeStatus::collision;
       result.collision_cylinder = hit;
       result.min_clearance = 0.0;

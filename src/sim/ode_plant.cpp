@@ -386,7 +386,7 @@ void OdeJackalPlant::step(double dt) {
   state_.angular_velocity = av[2];
 }
 
-bool OdeJackalPlant::collided(const CylinderIndex&, const RectangleFootprint&, int* which) const {
+bool OdeJackalPlant::collided(const CylinderIndex&, const CollisionBody&, int* which) const {
   if (hit_ < 0) return false;
   if (which) *which = hit_;
   return true;

@@ -62,7 +62,7 @@ class OdeJackalPlant final : public PlantModel {
   void step(double dt) override;
   const PlantState& state() const override { return state_; }
   Odometry odometry() const override { return odom_; }
-  bool collided(const CylinderIndex& index, const RectangleFootprint& body, int* which) const override;
+  bool collided(const CylinderIndex& index, const CollisionBody& body, int* which) const override;
 
   /// The controller's rate-limited (v, w) now (before the wheels).
   VelocityCommand controller_output() const;

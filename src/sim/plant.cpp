@@ -302,8 +302,8 @@ Odometry Plant::odometry() const {
   return odom_;
 }
 
-bool Plant::collided(const CylinderIndex& index, const RectangleFootprint& body, int* which) const {
-  return index.intersects_rectangle(state_.pose, body, which);
+bool Plant::collided(const CylinderIndex& index, const CollisionBody& body, int* which) const {
+  return body.intersects(index, state_.pose, which);
 }
 
 }  // namespace ddpnav

@@ -78,7 +78,7 @@ class Plant final : public PlantModel {
   const PlantState& state() const override { return state_; }
   Odometry odometry() const override;
   /// The body rectangle against the cylinders at the pose after the last step.
-  bool collided(const CylinderIndex& index, const RectangleFootprint& body, int* which) const override;
+  bool collided(const CylinderIndex& index, const CollisionBody& body, int* which) const override;
 
   /// The tracked wheel-controller velocities (before slip and noise).
   double tracked_linear() const { return v_; }

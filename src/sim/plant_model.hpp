@@ -4,6 +4,7 @@
 
 #include "geometry/geometry.hpp"
 #include "msgs/messages.hpp"
+#include "sim/collision_body.hpp"
 
 namespace ddpnav {
 
@@ -34,8 +35,9 @@ class PlantModel {
   /// rate; stamp left 0): it may drift from state() under slip.
   virtual Odometry odometry() const = 0;
   /// True when the robot touched an obstacle during the last step(); `which` gets the cylinder's
-  /// index. `body` is the harness's plan-view collision envelope (the fast plant's whole body).
-  virtual bool collided(const CylinderIndex& index, const RectangleFootprint& body, int* which) const = 0;
+  /// index. `body` is the harness's plan-view collision geoms (the fast plant's whole body; the
+  /// ODE plant tests its own geoms, the same chassis and wheels in 3D).
+  virtual bool collided(const CylinderIndex& index, const CollisionBody& body, int* which) const = 0;
 };
 
 }  // namespace ddpnav

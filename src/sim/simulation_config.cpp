@@ -20,7 +20,12 @@ SimulationConfig SimulationConfig::from_config(const ConfigStore& store) {
   c.motion_threshold = harness.get_double("motion_threshold", 0.0, 5.0);
   c.poll_period = harness.get_double("poll_period", 0.0, 10.0);
   const ConfigNode body = plant.child("collision_body");
-  c.collision_body = {body.get_double("length", 0.05, 5.0), body.get_double("width", 0.05, 5.0)};
+  c.body_geometry.chassis_length = body.get_double("chassis_length", 0.05, 5.0);
+  c.body_geometry.chassis_width = body.get_double("chassis_width", 0.05, 5.0);
+  c.body_geometry.wheel_x = body.get_double("wheel_x", 0.01, 5.0);
+  c.body_geometry.wheel_y = body.get_double("wheel_y", 0.01, 5.0);
+  c.body_geometry.wheel_radius = body.get_double("wheel_radius", 0.01, 1.0);
+  c.body_geometry.wheel_width = body.get_double("wheel_width", 0.01, 1.0);
   c.lidar = LidarConfig::from_config(store.get("lidar"));
   c.plant_profile = plant.get_string("profile");
   const ConfigNode profile = load_plant_profile(store, c.plant_profile, plant.file() + ": key 'profile'");
@@ -62,8 +67,12 @@ void SimulationConfig::validate() const {
   check(goal_tolerance, 0.01, 10.0, "goal_tolerance");
   check(motion_threshold, 0.0, 5.0, "motion_threshold");
   check(poll_period, 0.0, 10.0, "poll_period");
-  check(collision_body.length, 0.05, 5.0, "collision_body.length");
-  check(collision_body.width, 0.05, 5.0, "collision_body.width");
+  check(body_geometry.chassis_length, 0.05, 5.0, "collision_body.chassis_length");
+  check(body_geometry.chassis_width, 0.05, 5.0, "collision_body.chassis_width");
+  check(body_geometry.wheel_x, 0.01, 5.0, "collision_body.wheel_x");
+  check(body_geometry.wheel_y, 0.01, 5.0, "collision_body.wheel_y");
+  check(body_geometry.wheel_radius, 0.01, 1.0, "collision_body.wheel_radius");
+  check(body_geometry.wheel_width, 0.01, 1.0, "collision_body.wheel_width");
   plant.validate();
   if (plant_model == PlantModelKind::ode) ode.validate();
   lidar.validate();

@@ -12,9 +12,23 @@
 #include "sim/lidar.hpp"
 #include "sim/ode_plant.hpp"
 #include "sim/plant.hpp"
+#include "sim/collision_body.hpp"
 #include "sim/world.hpp"
 
 namespace ddpnav {
+
+/// The Jackal's collision geoms in plan view (plant.yaml `collision_body`; jackal.urdf.xacro).
+struct BodyGeometry {
+  double chassis_length = 0.420;  // m, box along body x
+  double chassis_width = 0.310;   // m, box along body y
+  double wheel_x = 0.131;         // m, wheel centres at (+-wheel_x, +-wheel_y)
+  double wheel_y = 0.187795;      // m
+  double wheel_radius = 0.098;    // m
+  double wheel_width = 0.040;     // m
+  CollisionBody body() const {
+    return CollisionBody::chassis_and_wheels({chassis_length, chassis_width}, wheel_x, wheel_y, wheel_radius, wheel_width);
+  }
+};
 
 struct SimulationConfig {
   double physics_rate = 200.0;  // Hz: plant integration and collision checks (>= 100)
@@ -24,7 +38,8 @@ struct SimulationConfig {
   double goal_tolerance = 1.0;     // m, robot centre to goal
   double motion_threshold = 0.1;   // m from the start: the clock starts
   double poll_period = 0.1;        // s: run.py samples goal and timeout every 0.1 s; 0 = every physics step
-  RectangleFootprint collision_body{0.458, 0.416};  // Jackal chassis + wheels envelope (m)
+  // The harness's contact test: the plan view of the Jackal's collision geoms (plant.yaml).
+  BodyGeometry body_geometry;
   // The plant profile: which model moves the body and its parameters. For the ODE model `plant`
   // holds only the limits, the command latency and the odometry noise.
   std::string plant_profile = "default";  // profile name or file it came from

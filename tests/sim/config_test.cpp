@@ -17,8 +17,10 @@ TEST(SimulationConfigFiles, ShippedDefaultsLoadAndMatchTheStructDefaults) {
   EXPECT_EQ(c.timeout, 100.0);
   EXPECT_EQ(c.goal_tolerance, 1.0);
   EXPECT_EQ(c.motion_threshold, 0.1);
-  EXPECT_EQ(c.collision_body.length, 0.458);
-  EXPECT_EQ(c.collision_body.width, 0.416);
+  EXPECT_EQ(c.body_geometry.chassis_length, 0.420);
+  EXPECT_EQ(c.body_geometry.wheel_y, 0.187795);
+  EXPECT_NEAR(c.body_geometry.body().envelope().length, 0.458, 1e-12);
+  EXPECT_NEAR(c.body_geometry.body().envelope().width, 0.41559, 1e-12);
   EXPECT_EQ(c.plant.max_linear_velocity, d.plant.max_linear_velocity);
   EXPECT_EQ(c.plant.max_angular_acceleration, d.plant.max_angular_acceleration);
   EXPECT_EQ(c.plant_profile, "gazebo");

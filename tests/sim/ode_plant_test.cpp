@@ -149,7 +149,7 @@ TEST(OdeJackal, ContactWithACylinderIsACollision) {
   p.set_target({0.5, 0.0});
   int which = -1;
   int steps = 0;
-  while (!p.collided(index, {0.458, 0.416}, &which) && steps < 1000) {
+  while (!p.collided(index, BodyGeometry{}.body(), &which) && steps < 1000) {
     p.step(dt);
     ++steps;
   }
