@@ -172,7 +172,7 @@ BENCHMARK(BM_Clearance<true>)->Name("BM_ClearanceRefined");
 
 void BM_CostmapUpdate(benchmark::State& state) {
   const Fixture& f = fixture();
-  RollingCostmap costmap(CostmapConfig{0.05, static_cast<double>(state.range(0)) / 100.0, 0.22, 0.55, 10.0});
+  RollingCostmap costmap(CostmapConfig{0.05, static_cast<double>(state.range(0)) / 100.0, 0.22, 0.55, 10.0, 4096});
   for (auto _ : state) {
     costmap.update(f.points, f.pose.position());
     benchmark::ClobberMemory();
@@ -181,10 +181,8 @@ void BM_CostmapUpdate(benchmark::State& state) {
 BENCHMARK(BM_CostmapUpdate)->Apply(half_extents)->Unit(benchmark::kMicrosecond);
 
 OccupancyGridConfig barn_grid() {
-  OccupancyGridConfig c;  // navigation.yaml: 24 x 24 m at 0.1 m, laid around start and goal
-  c.resolution = 0.1;
-  c.width = 24.0;
-  c.height = 24.0;
+  // navigation.yaml's grid: 24 x 24 m at 0.1 m, laid around start and goal
+  OccupancyGridConfig c = OccupancyGridConfig::from_config(ConfigStore().get("navigation").child("occupancy_grid"));
   c.origin = {-2.25 - 12.0, 8.0 - 12.0};
   return c;
 }
@@ -217,7 +215,7 @@ OccupancyGrid barn_map_after_driving() {
 // that flipped a cell); 0: the same map (the costs are reused, A* alone).
 void BM_GlobalPlanBarn(benchmark::State& state) {
   OccupancyGrid grid = barn_map_after_driving();
-  GlobalPlanner planner(GlobalPlannerConfig{0.22, 1.0, 3.0, 3.0, 0});
+  GlobalPlanner planner(GlobalPlannerConfig::from_config(ConfigStore().get("navigation").child("global_planner")));
   std::vector<Vec2> path;
   GlobalPlanResult r;
   const bool changing = state.range(0) != 0;

@@ -103,11 +103,31 @@ void BM_Scan720_StartPose_World0(benchmark::State& state) {
 }
 BENCHMARK(BM_Scan720_StartPose_World0);
 
+/// The shipped configuration under plant profile `profile` (the structs have no defaults).
+SimulationConfig shipped_config(const std::string& profile = "gazebo") {
+  ConfigStore store;
+  store.add_override("plant.profile=" + profile);
+  return SimulationConfig::from_config(store);
+}
+
+/// The fast plant as its struct defaults were before they were deleted (for the "former" row of
+/// docs/PLANT.md's speed table).
+SimulationConfig former_plant_config() {
+  ConfigStore store;
+  for (const char* o : {"plant.profile=ideal", "plants/ideal.tracking.velocity_time_constant=0.05",
+                        "plants/ideal.tracking.command_latency_cycles=1", "plants/ideal.slip.yaw_rate_efficiency=0.95",
+                        "plants/ideal.slip.lateral_slip_coefficient=0.01", "plants/ideal.noise.linear_velocity=0.02",
+                        "plants/ideal.noise.angular_velocity=0.02", "plants/ideal.odometry.linear_velocity_noise=0.01",
+                        "plants/ideal.odometry.angular_velocity_noise=0.01", "plants/ideal.laser.range_noise_stddev=0.001"})
+    store.add_override(o);
+  return SimulationConfig::from_config(store);
+}
+
 void BM_PhysicsStep_World299(benchmark::State& state) {
   const World w = barn_or_skip(state, 299);
   if (w.cylinders.empty()) return;
   const CylinderIndex index(w.cylinders);
-  const SimulationConfig config;
+  const SimulationConfig config = former_plant_config();
   Plant plant(config.plant, 1);
   plant.reset(w.start);
   plant.set_target({0.3, 0.2});
@@ -131,10 +151,10 @@ void BM_CollisionCheck_World299(benchmark::State& state) {
   if (w.cylinders.empty()) return;
   const CylinderIndex index(w.cylinders);
   const std::vector<Pose2> poses = poses_along(w);
-  const RectangleFootprint body{0.458, 0.416};
+  const CollisionBody body = shipped_config().body_geometry.body();
   std::size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(index.intersects_rectangle(poses[k], body));
+    benchmark::DoNotOptimize(body.intersects(index, poses[k]));
     k = (k + 1) % poses.size();
   }
 }
@@ -164,12 +184,11 @@ void run_turn_in_place_episodes(benchmark::State& state, const World& w, const S
 }
 
 /// One 50 ms control period (10 physics steps with collision checks, 2.5 scans, odometry, one
-/// controller call), default noisy plant and laser; episode setup amortised over 2000 periods.
+/// controller call), the former default noisy plant and laser; episode setup amortised over 2000 periods.
 void BM_ControlPeriod_World0(benchmark::State& state) {
   const World w = barn_or_skip(state, 0);
   if (w.cylinders.empty()) return;
-  const SimulationConfig config;
-  run_turn_in_place_episodes(state, w, config);
+  run_turn_in_place_episodes(state, w, former_plant_config());
 }
 BENCHMARK(BM_ControlPeriod_World0)->Unit(benchmark::kMillisecond);
 
@@ -178,8 +197,11 @@ BENCHMARK(BM_ControlPeriod_World0)->Unit(benchmark::kMillisecond);
 void BM_OdePhysicsStep_World299(benchmark::State& state) {
   const World w = barn_or_skip(state, 299);
   if (w.cylinders.empty()) return;
-  const SimulationConfig config;
-  OdeJackalPlant plant(OdeJackalConfig{}, DriveLimits{}, w.cylinders);
+  const SimulationConfig config = shipped_config("ode");
+  const PlantConfig& p = config.plant;
+  const DriveLimits limits{p.max_linear_velocity, p.max_angular_velocity, p.max_linear_acceleration,
+                           p.max_angular_acceleration};
+  OdeJackalPlant plant(config.ode, limits, w.cylinders);
   plant.reset(w.start);
   plant.set_target({0.3, 0.2});
   const CylinderIndex index(w.cylinders);
@@ -198,17 +220,13 @@ void BM_OdePhysicsStep_World299(benchmark::State& state) {
 BENCHMARK(BM_OdePhysicsStep_World299);
 
 /// BM_ControlPeriod_World0 under each shipped plant profile, and under the fast plant's former
-/// defaults (the struct defaults; "former"): what a plant costs per control period, the planner
-/// left out. Real-time factor = 50 ms / time per period.
+/// struct defaults ("former": first-order lag, kinematic slip and noise, written as overrides of
+/// the ideal profile now that the structs have no defaults): what a plant costs per control
+/// period, the planner left out. Real-time factor = 50 ms / time per period.
 void control_period_benchmark(benchmark::State& state, const std::string& profile) {
   const World w = barn_or_skip(state, 0);
   if (w.cylinders.empty()) return;
-  SimulationConfig config;
-  if (profile != "former") {
-    ConfigStore store;
-    store.add_override("plant.profile=" + profile);
-    config = SimulationConfig::from_config(store);
-  }
+  const SimulationConfig config = profile == "former" ? former_plant_config() : shipped_config(profile);
   run_turn_in_place_episodes(state, w, config);
 }
 void BM_ControlPeriod_World0_Former(benchmark::State& s) { control_period_benchmark(s, "former"); }

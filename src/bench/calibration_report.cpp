@@ -146,7 +146,8 @@ void run_calibration(const ConfigStore& store, const CalibrateOptions& o, std::o
     runs.push_back(record_run(*plant, seq, options.control_rate, options.physics_rate));
   }
   const FitResult fit = fit_fast_plant(start.plant, sequences, runs, options);
-  PlantConfig ideal = PlantConfig::ideal();
+  // The exact plant (the shipped `ideal` profile) under the start profile's limits.
+  PlantConfig ideal = profile_config(store, "ideal").plant;
   ideal.max_linear_velocity = start.plant.max_linear_velocity;
   ideal.max_angular_velocity = start.plant.max_angular_velocity;
   ideal.max_linear_acceleration = start.plant.max_linear_acceleration;

@@ -9,14 +9,20 @@
 
 namespace ddpnav {
 
+const ParamTable<GlobalPlannerConfig>& global_planner_params() {
+  using C = GlobalPlannerConfig;
+  static const ParamTable<C> table = {
+      {"inflation_radius", &C::inflation_radius, 0.0, 5.0},
+      {"cost_range", &C::cost_range, 0.0, 20.0},
+      {"cost_weight", &C::cost_weight, 0.0, 1000.0},
+      {"cost_decay", &C::cost_decay, 0.0, 100.0},
+      {"max_expansions", &C::max_expansions, 0, 100000000},
+  };
+  return table;
+}
+
 GlobalPlannerConfig GlobalPlannerConfig::from_config(const ConfigNode& section) {
-  GlobalPlannerConfig c;
-  c.inflation_radius = section.get_double("inflation_radius", 0.0, 5.0);
-  c.cost_range = section.get_double("cost_range", 0.0, 20.0);
-  c.cost_weight = section.get_double("cost_weight", 0.0, 1000.0);
-  c.cost_decay = section.get_double("cost_decay", 0.0, 100.0);
-  c.max_expansions = section.get_int("max_expansions", 0, 100000000);
-  return c;
+  return read_params(section, global_planner_params());
 }
 
 GlobalPlanner::GlobalPlanner(const GlobalPlannerConfig& config) : config_(config) {

@@ -7,20 +7,26 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "geometry/geometry.hpp"
 #include "perception/occupancy_grid.hpp"
 
 namespace ddpnav {
 
+// No defaults (members are zero until read): navigation.yaml's `global_planner` values, declared
+// once in global_planner_params().
 struct GlobalPlannerConfig {
-  double inflation_radius = 0.22;  // m: cells whose centre is closer to an occupied cell are blocked
-  double cost_range = 1.0;         // m beyond inflation_radius over which obstacles add cost
-  double cost_weight = 3.0;        // extra cost per metre at the inflation boundary (1 = double length)
-  double cost_decay = 3.0;         // 1/m: the extra cost is cost_weight exp(-cost_decay (d - inflation_radius))
-  int max_expansions = 0;          // bound on A* expansions per plan (0: the whole grid)
+  double inflation_radius{};  // m: cells whose centre is closer to an occupied cell are blocked
+  double cost_range{};         // m beyond inflation_radius over which obstacles add cost
+  double cost_weight{};        // extra cost per metre at the inflation boundary (1 = double length)
+  double cost_decay{};         // 1/m: the extra cost is cost_weight exp(-cost_decay (d - inflation_radius))
+  int max_expansions{};          // bound on A* expansions per plan (0: the whole grid)
   /// Reads a `global_planner` section (all fields; inflation_radius may be overridden by the navigator).
   static GlobalPlannerConfig from_config(const ConfigNode& section);
 };
+
+/// The `global_planner` keys, members and ranges (one declaration; from_config walks it).
+const ParamTable<GlobalPlannerConfig>& global_planner_params();
 
 struct GlobalPlanResult {
   bool reached_goal = false;  // the path ends at the goal

@@ -60,13 +60,13 @@ DistanceFieldConfig field_config(const ConfigNode& yaml, const NavigatorConfig& 
   return f;
 }
 CostmapConfig costmap_config(const ConfigNode& yaml, const NavigatorConfig& c, double reach_time, double max_speed) {
-  CostmapConfig m = yaml.has("costmap") ? CostmapConfig::from_config(yaml.child("costmap")) : CostmapConfig{};
+  CostmapConfig m = CostmapConfig::from_config(yaml.child("costmap"));
   m.half_extent = std::max(local_half_extent(c, reach_time, max_speed, m.half_extent), m.resolution);
   return m;
 }
 
 OccupancyGridConfig grid_config(const ConfigNode& yaml) {
-  return yaml.has("occupancy_grid") ? OccupancyGridConfig::from_config(yaml.child("occupancy_grid")) : OccupancyGridConfig{};
+  return OccupancyGridConfig::from_config(yaml.child("occupancy_grid"));
 }
 GlobalPlannerConfig global_config(const NavigatorConfig& c) {
   GlobalPlannerConfig g = c.global_planner;

@@ -9,14 +9,22 @@
 
 namespace ddpnav {
 
+const ParamTable<CostmapConfig>& costmap_params() {
+  using C = CostmapConfig;
+  static const ParamTable<C> table = {
+      {"resolution", &C::resolution, 0.005, 1.0},
+      {"half_extent", &C::half_extent, 0.5, 50.0},
+      {"inscribed_radius", &C::inscribed_radius, 0.0, 5.0},
+      {"inflation_radius", &C::inflation_radius, 0.0, 10.0},
+      {"cost_scaling", &C::cost_scaling, 0.0, 1000.0},
+      // Optional: points reserved up front (a Jackal scan has 720); more still fit, with an allocation.
+      {"point_capacity", &C::point_capacity, 16, 1 << 20, {}, {}, true, 4096},
+  };
+  return table;
+}
+
 CostmapConfig CostmapConfig::from_config(const ConfigNode& section) {
-  CostmapConfig c;
-  c.resolution = section.get_double("resolution", 0.005, 1.0);
-  c.half_extent = section.get_double("half_extent", 0.5, 50.0);
-  c.inscribed_radius = section.get_double("inscribed_radius", 0.0, 5.0);
-  c.inflation_radius = section.get_double("inflation_radius", 0.0, 10.0);
-  c.cost_scaling = section.get_double("cost_scaling", 0.0, 1000.0);
-  c.point_capacity = section.get_int_or("point_capacity", c.point_capacity, 16, 1 << 20);
+  const CostmapConfig c = read_params(section, costmap_params());
   if (c.inflation_radius < c.inscribed_radius)
     throw ConfigError(section.file() + ": key '" + section.qualified("inflation_radius") +
                       "': must be >= inscribed_radius");

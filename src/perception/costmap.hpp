@@ -7,22 +7,28 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "geometry/geometry.hpp"
 #include "perception/feature_transform.hpp"
 
 namespace ddpnav {
 
+// No defaults (members are zero until read): navigation.yaml's `costmap` values, declared once in
+// costmap_params().
 struct CostmapConfig {
-  double resolution = 0.05;        // m per cell
-  double half_extent = 5.0;        // m, square window around the robot
-  double inscribed_radius = 0.22;  // m: cells closer than this to an obstacle are INSCRIBED
-  double inflation_radius = 0.5;   // m: cost decays to 0 at this distance
-  double cost_scaling = 10.0;      // 1/m, exponential decay rate
-  int point_capacity = 4096;       // points reserved at construction
+  double resolution{};        // m per cell
+  double half_extent{};        // m, square window around the robot
+  double inscribed_radius{};  // m: cells closer than this to an obstacle are INSCRIBED
+  double inflation_radius{};   // m: cost decays to 0 at this distance
+  double cost_scaling{};      // 1/m, exponential decay rate
+  int point_capacity{};       // points reserved at construction
   /// Reads a `costmap` section (resolution, half_extent, inscribed_radius, inflation_radius,
   /// cost_scaling, point_capacity).
   static CostmapConfig from_config(const ConfigNode& section);
 };
+
+/// The `costmap` keys, members and ranges (one declaration; from_config walks it).
+const ParamTable<CostmapConfig>& costmap_params();
 
 class RollingCostmap {
  public:

@@ -22,17 +22,24 @@ constexpr std::size_t kChangedCapacity = 4096;
 
 }  // namespace
 
+const ParamTable<OccupancyGridConfig>& occupancy_grid_params() {
+  using C = OccupancyGridConfig;
+  static const ParamTable<C> table = {
+      {"resolution", &C::resolution, 0.01, 2.0},
+      {"width", &C::width, 1.0, 500.0},
+      {"height", &C::height, 1.0, 500.0},
+      {"max_ray_range", &C::max_ray_range, 0.1, 100.0},
+      {"hit_log_odds", &C::hit_log_odds, 0.01, 10.0},
+      {"miss_log_odds", &C::miss_log_odds, -10.0, 0.0},
+      {"occupied_threshold", &C::occupied_threshold, -10.0, 10.0},
+      {"min_log_odds", &C::min_log_odds, -50.0, 0.0},
+      {"max_log_odds", &C::max_log_odds, 0.0, 50.0},
+  };
+  return table;
+}
+
 OccupancyGridConfig OccupancyGridConfig::from_config(const ConfigNode& section) {
-  OccupancyGridConfig c;
-  c.resolution = section.get_double("resolution", 0.01, 2.0);
-  c.width = section.get_double("width", 1.0, 500.0);
-  c.height = section.get_double("height", 1.0, 500.0);
-  c.max_ray_range = section.get_double("max_ray_range", 0.1, 100.0);
-  c.hit_log_odds = section.get_double("hit_log_odds", 0.01, 10.0);
-  c.miss_log_odds = section.get_double("miss_log_odds", -10.0, 0.0);
-  c.occupied_threshold = section.get_double("occupied_threshold", -10.0, 10.0);
-  c.min_log_odds = section.get_double("min_log_odds", -50.0, 0.0);
-  c.max_log_odds = section.get_double("max_log_odds", 0.0, 50.0);
+  const OccupancyGridConfig c = read_params(section, occupancy_grid_params());
   if (c.occupied_threshold < c.min_log_odds || c.occupied_threshold >= c.max_log_odds)
     throw ConfigError(section.file() + ": key '" + section.qualified("occupied_threshold") +
                       "': must lie in [min_log_odds, max_log_odds)");

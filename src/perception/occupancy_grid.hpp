@@ -8,29 +8,35 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "geometry/geometry.hpp"
 #include "msgs/messages.hpp"
 
 namespace ddpnav {
 
+// No defaults (members are zero until read): navigation.yaml's `occupancy_grid` values, declared
+// once in occupancy_grid_params().
 struct OccupancyGridConfig {
-  double resolution = 0.1;   // m per cell
-  double width = 30.0;       // m, along x
-  double height = 40.0;      // m, along y
-  Vec2 origin{-15.0, -10.0}; // odom-frame position of cell (0,0)'s corner; set relative to the start by the navigator
-  double max_ray_range = 8.0;  // m: rays (and hits) beyond this are ignored
-  double hit_log_odds = 0.85;
-  double miss_log_odds = -0.4;
-  double occupied_threshold = 0.0;  // log-odds above which a cell is an obstacle
-  double min_log_odds = -2.0;       // clamping keeps the map able to change its mind (OctoMap's 0.12)
-  double max_log_odds = 3.5;        // ... and 0.97
+  double resolution{};   // m per cell
+  double width{};       // m, along x
+  double height{};      // m, along y
+  Vec2 origin{};  // odom-frame position of cell (0,0)'s corner; set relative to the start by the navigator
+  double max_ray_range{};  // m: rays (and hits) beyond this are ignored
+  double hit_log_odds{};
+  double miss_log_odds{};
+  double occupied_threshold{};  // log-odds above which a cell is an obstacle
+  double min_log_odds{};       // clamping keeps the map able to change its mind (OctoMap's 0.12)
+  double max_log_odds{};        // ... and 0.97
   /// Reads an `occupancy_grid` section (every field but origin, which the navigator sets).
   static OccupancyGridConfig from_config(const ConfigNode& section);
 };
 
+/// The `occupancy_grid` keys, members and ranges (one declaration; from_config walks it).
+const ParamTable<OccupancyGridConfig>& occupancy_grid_params();
+
 class OccupancyGrid {
  public:
-  explicit OccupancyGrid(const OccupancyGridConfig& config = {});
+  explicit OccupancyGrid(const OccupancyGridConfig& config);
   void clear();
   /// Clears the grid and moves it so that its centre is at `center` (no allocation).
   void recenter(Vec2 center);

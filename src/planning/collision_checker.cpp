@@ -41,13 +41,20 @@ constexpr int kMaxPoints = 256;
 
 }  // namespace
 
+const ParamTable<CollisionCheckConfig>& collision_check_params() {
+  using C = CollisionCheckConfig;
+  static const ParamTable<C> table = {
+      {"margin", &C::margin, 0.0, 1.0},
+      {"exact_check_distance", &C::exact_check_distance, 0.0, 10.0},
+      {"escape_tolerance", &C::escape_tolerance, 0.0, 0.5},
+      {"circle_refinement_points", &C::circle_refinement_points, 0, 256},
+      {"sweep_subdivisions", &C::sweep_subdivisions, 0, 8},
+  };
+  return table;
+}
+
 CollisionCheckConfig CollisionCheckConfig::from_config(const ConfigNode& section) {
-  CollisionCheckConfig c;
-  c.margin = section.get_double("margin", 0.0, 1.0);
-  c.exact_check_distance = section.get_double("exact_check_distance", 0.0, 10.0);
-  c.escape_tolerance = section.get_double("escape_tolerance", 0.0, 0.5);
-  c.circle_refinement_points = section.get_int("circle_refinement_points", 0, 256);
-  c.sweep_subdivisions = section.get_int("sweep_subdivisions", 0, 8);
+  const CollisionCheckConfig c = read_params(section, collision_check_params());
   if (c.circle_refinement_points > 0 && c.circle_refinement_points < kCorners)
     throw ConfigError(section.file() + ": key '" + section.qualified("circle_refinement_points") +
                       "': must be 0 (circle only) or at least 4 (the corners)");

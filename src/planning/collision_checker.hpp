@@ -7,36 +7,42 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "geometry/geometry.hpp"
 #include "perception/distance_field.hpp"
 
 namespace ddpnav {
 
+// No defaults (members are zero until read): a planner file's `collision` section, declared once
+// in collision_check_params().
 struct CollisionCheckConfig {
   /// Required clearance (m) of the body, over every segment between checked states.
-  double margin = 0.02;
+  double margin{};
   /// When the whole-body circle alone already proves at least this clearance (m), the footprint
   /// points are not queried, and when the four corners prove it the other points are not: far
   /// from obstacles they could only raise the bound, never lower it.
-  double exact_check_distance = 0.5;
+  double exact_check_distance{};
   /// If the robot is already closer than `margin` (a disturbance pushed it there), rollouts that
   /// keep at least its current clearance minus this tolerance (m) stay valid, so it can back out.
-  double escape_tolerance = 0.02;
+  double escape_tolerance{};
   /// A step the schedule gives only the whole-body circle (collision_points 0) is checked with
   /// this many footprint points (corners first) when the circle cannot prove exact_check_distance:
   /// the circumscribed circle of a 0.508 x 0.430 m body is 0.67 m across, so alone it would declare
-  /// every rollout that ends in a 0.5 m gap a collision. 0 (the default) = the circle alone. The paper's code does
+  /// every rollout that ends in a 0.5 m gap a collision. 0 = the circle alone. The paper's code does
   /// the same two-tier test (circle for far obstacles, the rectangle for near ones).
-  int circle_refinement_points = 0;
+  int circle_refinement_points{};
   /// Where the sweep bound between two checked states falls below the required clearance although
   /// both states meet it, the motion is bisected (the middle pose checked) up to this many times:
   /// moving past an obstacle at D per step otherwise costs D / 2 of clearance. 0 = never.
-  int sweep_subdivisions = 0;
+  int sweep_subdivisions{};
 
   /// Reads a planner's `collision` section (keys margin, exact_check_distance, escape_tolerance,
   /// circle_refinement_points, sweep_subdivisions).
   static CollisionCheckConfig from_config(const ConfigNode& section);
 };
+
+/// The `collision` keys, members and ranges (one declaration; from_config walks it).
+const ParamTable<CollisionCheckConfig>& collision_check_params();
 
 /// Clearance bounds at one pose.
 struct PoseClearance {
@@ -49,7 +55,7 @@ class FootprintCollisionChecker {
  public:
   /// `footprint_points` >= 4 ordered boundary points (model/footprint_points.hpp) are prepared, with
   /// the coverage gap of every prefix.
-  FootprintCollisionChecker(const RectangleFootprint& footprint, int footprint_points, const CollisionCheckConfig& config = {});
+  FootprintCollisionChecker(const RectangleFootprint& footprint, int footprint_points, const CollisionCheckConfig& config);
 
   /// Lower bound on the body's clearance at (x, y, yaw) from the centre and the first k ordered
   /// points, and never less than the centre clearance minus the circumscribed radius. k = 0 (or

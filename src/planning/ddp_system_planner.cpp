@@ -63,7 +63,7 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
     m.v_max = std::max(p.speed_fraction * v_max_, 0.0);
     m.v_min = std::clamp(p.min_linear_velocity, lim.min_linear_velocity, 0.0);
     m.w_max = std::min(p.max_angular_velocity, lim.max_angular_velocity);
-    CollisionCheckConfig cc;
+    CollisionCheckConfig cc{};  // circle_refinement_points, sweep_subdivisions 0: the modes' schedules decide
     cc.margin = p.margin;
     cc.exact_check_distance = config.exact_check_distance;
     cc.escape_tolerance = config.escape_tolerance;

@@ -67,50 +67,46 @@ void near_callback(void* data, dGeomID a, dGeomID b) {
 
 }  // namespace
 
-OdeJackalConfig OdeJackalConfig::from_config(const ConfigNode& y) {
-  OdeJackalConfig c;
-  c.step = y.get_double("step", 0.0001, 0.01);
-  c.iterations = y.get_int("iterations", 1, 1000);
-  c.sor = y.get_double("sor", 0.1, 2.0);
-  c.erp = y.get_double("erp", 0.0, 1.0);
-  c.max_correcting_velocity = y.get_double("max_correcting_velocity", 0.0, 100.0);
-  c.damping = y.get_double("damping", 0.0, 1.0);
-  c.wheel_friction = y.get_double("wheel_friction", 0.0, 10.0);
-  c.contact_kp = y.get_double("contact_kp", 1e3, 1e13);
-  c.contact_kd = y.get_double("contact_kd", 0.0, 1e6);
-  c.heading_aligned_friction = y.get_string("friction_axes", {"world", "heading"}) == "heading";
-  c.wheel_separation = y.get_double("wheel_separation", 0.1, 2.0);
-  c.wheel_separation_multiplier = y.get_double("wheel_separation_multiplier", 0.5, 3.0);
-  c.wheel_radius = y.get_double("wheel_radius", 0.02, 0.5);
-  c.velocity_rolling_window = y.get_int("velocity_rolling_window", 1, 1000);
-  return c;
+const ParamTable<OdeJackalConfig>& ode_jackal_params() {
+  using C = OdeJackalConfig;
+  static const ParamTable<C> table = {
+      {"step", &C::step, 0.0001, 0.01},
+      {"iterations", &C::iterations, 1, 1000},
+      {"sor", &C::sor, 0.1, 2.0},
+      {"erp", &C::erp, 0.0, 1.0},
+      {"max_correcting_velocity", &C::max_correcting_velocity, 0.0, 100.0},
+      {"damping", &C::damping, 0.0, 1.0},
+      {"wheel_friction", &C::wheel_friction, 0.0, 10.0},
+      {"contact_kp", &C::contact_kp, 1e3, 1e13},
+      {"contact_kd", &C::contact_kd, 0.0, 1e6},
+      {"friction_axes", &C::heading_aligned_friction, 0, 0, {"world", "heading"}, "heading"},
+      {"wheel_separation", &C::wheel_separation, 0.1, 2.0},
+      {"wheel_separation_multiplier", &C::wheel_separation_multiplier, 0.5, 3.0},
+      {"wheel_radius", &C::wheel_radius, 0.02, 0.5},
+      {"velocity_rolling_window", &C::velocity_rolling_window, 1, 1000},
+  };
+  return table;
 }
 
-void OdeJackalConfig::validate() const {
-  const auto check = [](double v, double lo, double hi, const char* name) {
-    if (!std::isfinite(v) || v < lo || v > hi)
-      throw std::invalid_argument(std::string("OdeJackalConfig: ") + name + " = " + std::to_string(v) + " outside [" +
-                                  std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  };
-  check(step, 0.0001, 0.01, "step");
-  check(iterations, 1, 1000, "iterations");
-  check(sor, 0.1, 2.0, "sor");
-  check(erp, 0.0, 1.0, "erp");
-  check(max_correcting_velocity, 0.0, 100.0, "max_correcting_velocity");
-  check(damping, 0.0, 1.0, "damping");
-  check(wheel_friction, 0.0, 10.0, "wheel_friction");
-  check(contact_kp, 1e3, 1e13, "contact_kp");
-  check(contact_kd, 0.0, 1e6, "contact_kd");
-  check(wheel_separation, 0.1, 2.0, "wheel_separation");
-  check(wheel_separation_multiplier, 0.5, 3.0, "wheel_separation_multiplier");
-  check(wheel_radius, 0.02, 0.5, "wheel_radius");
-  check(velocity_rolling_window, 1, 1000, "velocity_rolling_window");
+OdeJackalConfig OdeJackalConfig::from_config(const ConfigNode& y) { return read_params(y, ode_jackal_params()); }
+
+void OdeJackalConfig::validate() const { check_params(ode_jackal_params(), *this, "OdeJackalConfig"); }
+
+RectangleFootprint ode_jackal_envelope(const OdeJackalConfig& config) {
+  // The chassis box is centred on base_link; the wheels' plan-view rectangles reach
+  // kWheelX + radius forward and back and kWheelY + kWheelWidth / 2 to the sides.
+  const double half_length = std::max(0.5 * kChassisBox[0], kWheelX + config.wheel_radius);
+  const double half_width = std::max(0.5 * kChassisBox[1], kWheelY + 0.5 * kWheelWidth);
+  return {2.0 * half_length, 2.0 * half_width};
 }
 
 struct OdeJackalPlant::Impl {
   OdeJackalConfig config;
   DriveLimits limits;
   CylinderIndex index;
+  // The envelope test first skips the exact test when nothing is near: 2 cm margin all round the
+  // geoms' plan-view envelope, for the tilt of a body that rocks on its contacts.
+  RectangleFootprint near_box;
   dWorldID world = nullptr;
   dSpaceID obstacles = nullptr;
   dSpaceID robot_space = nullptr;
@@ -127,6 +123,8 @@ struct OdeJackalPlant::Impl {
 
   Impl(const OdeJackalConfig& c, const DriveLimits& l, const std::vector<Circle>& cylinders)
       : config(c), limits(l), index(cylinders) {
+    const RectangleFootprint envelope = ode_jackal_envelope(c);
+    near_box = {envelope.length + 0.04, envelope.width + 0.04};
     init_ode_once();
     world = dWorldCreate();
     dWorldSetGravity(world, 0, 0, -kGravity);
@@ -299,10 +297,9 @@ struct OdeJackalPlant::Impl {
     return {x, y, std::atan2(r[4], r[0])};
   }
 
-  /// Obstacle contact of any robot geom now. The envelope test first skips the exact test when
-  /// nothing is near (2 cm margin over the plan-view envelope, which holds every robot geom).
+  /// Obstacle contact of any robot geom now (the near_box test first).
   int obstacle_contact(const Pose2& pose) const {
-    if (!index.intersects_rectangle(pose, RectangleFootprint{0.458 + 0.04, 0.416 + 0.04})) return -1;
+    if (!index.intersects_rectangle(pose, near_box)) return -1;
     int hit = -1;
     dSpaceCollide2(reinterpret_cast<dGeomID>(robot_space), reinterpret_cast<dGeomID>(obstacles), &hit, &near_callback);
     return hit;

@@ -12,40 +12,53 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "sim/plant_model.hpp"
 
 namespace ddpnav {
 
 struct OdeJackalConfig {
   // Solver (BARN worlds: SDF 1.6 defaults; Gazebo's ODEPhysics).
-  double step = 0.001;               // s, quick-step size (and the controller period)
-  int iterations = 50;               // quick-step PGS iterations
-  double sor = 1.3;                  // successive over-relaxation
-  double erp = 0.2;                  // world ERP (joints)
-  double max_correcting_velocity = 0.01;  // m/s, contact push-out cap (Gazebo's per-body max_vel)
-  double damping = 0.0001;           // linear and angular world damping
+  double step{};               // s, quick-step size (and the controller period)
+  int iterations{};               // quick-step PGS iterations
+  double sor{};                  // successive over-relaxation
+  double erp{};                  // world ERP (joints)
+  double max_correcting_velocity{};  // m/s, contact push-out cap (Gazebo's per-body max_vel)
+  double damping{};           // linear and angular world damping
   // Wheel-ground contact.
-  double wheel_friction = 0.5;       // mu = mu2
-  double contact_kp = 9.9999e6;      // N/m, wheel 1e7 in series with ground 1e12
-  double contact_kd = 2.0;           // N s/m, wheel 1 + ground 1
-  bool heading_aligned_friction = false;  // pyramid axes: false = world x/y (dPlaneSpace), true = robot heading
+  double wheel_friction{};       // mu = mu2
+  double contact_kp{};      // N/m, wheel 1e7 in series with ground 1e12
+  double contact_kd{};           // N s/m, wheel 1 + ground 1
+  bool heading_aligned_friction{};  // pyramid axes: false = world x/y (dPlaneSpace), true = robot heading
   // diff_drive_controller.
-  double wheel_separation = 0.37559;       // m, URDF
-  double wheel_separation_multiplier = 1.5;
-  double wheel_radius = 0.098;             // m
-  int velocity_rolling_window = 10;        // odometry samples averaged
+  double wheel_separation{};       // m, URDF
+  double wheel_separation_multiplier{};
+  double wheel_radius{};             // m
+  int velocity_rolling_window{};        // odometry samples averaged
 
+  // No defaults (members are zero until read): the values are config/plants/ode.yaml's, declared
+  // once in ode_jackal_params().
   /// Reads the `ode` section of a profile (every key required and range-checked).
   static OdeJackalConfig from_config(const ConfigNode& ode);
+  /// Throws std::invalid_argument naming the key for a value outside ode_jackal_params()' range.
   void validate() const;
 };
 
+/// The `ode` section's keys, members and ranges: the one declaration from_config and validate read.
+const ParamTable<OdeJackalConfig>& ode_jackal_params();
+
+/// The plan-view box round base_link that holds every robot geom at rest (chassis box, four
+/// wheels): the ODE Jackal's collision envelope. plant.yaml's collision_body, which the harness,
+/// the fast plant and the pictures use, is this box to the millimetre (tests/sim/ode_plant_test.cpp).
+RectangleFootprint ode_jackal_envelope(const OdeJackalConfig& config);
+
 /// The command limits the controller applies (diff_drive_controller, plant.yaml `limits`).
+/// No defaults: the values come from plant.yaml (PlantConfig's limits).
 struct DriveLimits {
-  double max_linear_velocity = 2.0;
-  double max_angular_velocity = 4.0;
-  double max_linear_acceleration = 20.0;
-  double max_angular_acceleration = 25.0;
+  double max_linear_velocity{};
+  double max_angular_velocity{};
+  double max_linear_acceleration{};
+  double max_angular_acceleration{};
 };
 
 class OdeJackalPlant final : public PlantModel {

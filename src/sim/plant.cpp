@@ -9,114 +9,75 @@
 
 namespace ddpnav {
 
-namespace {
-
-void read_limits(const ConfigNode& limits, PlantConfig& c) {
-  c.max_linear_velocity = limits.get_double("max_linear_velocity", 0.01, 20.0);
-  c.max_angular_velocity = limits.get_double("max_angular_velocity", 0.01, 50.0);
-  c.max_linear_acceleration = limits.get_double("max_linear_acceleration", 0.01, 1000.0);
-  c.max_angular_acceleration = limits.get_double("max_angular_acceleration", 0.01, 1000.0);
+const ParamTable<PlantConfig>& plant_limit_params() {
+  using C = PlantConfig;
+  static const ParamTable<C> table = {
+      {"max_linear_velocity", &C::max_linear_velocity, 0.01, 20.0},
+      {"max_angular_velocity", &C::max_angular_velocity, 0.01, 50.0},
+      {"max_linear_acceleration", &C::max_linear_acceleration, 0.01, 1000.0},
+      {"max_angular_acceleration", &C::max_angular_acceleration, 0.01, 1000.0},
+  };
+  return table;
 }
 
-void read_odometry_noise(const ConfigNode& odom, PlantConfig& c) {
-  c.odom_position_noise = odom.get_double("position_noise", 0.0, 1.0);
-  c.odom_yaw_noise = odom.get_double("yaw_noise", 0.0, 0.5);
-  c.odom_linear_velocity_noise = odom.get_double("linear_velocity_noise", 0.0, 1.0);
-  c.odom_angular_velocity_noise = odom.get_double("angular_velocity_noise", 0.0, 2.0);
+const ParamTable<PlantConfig>& plant_shared_params() {
+  using C = PlantConfig;
+  static const ParamTable<C> table = {
+      {"tracking.command_latency_cycles", &C::command_latency_cycles, 0, 10},
+      {"odometry.position_noise", &C::odom_position_noise, 0.0, 1.0},
+      {"odometry.yaw_noise", &C::odom_yaw_noise, 0.0, 0.5},
+      {"odometry.linear_velocity_noise", &C::odom_linear_velocity_noise, 0.0, 1.0},
+      {"odometry.angular_velocity_noise", &C::odom_angular_velocity_noise, 0.0, 2.0},
+  };
+  return table;
 }
 
-}  // namespace
+const ParamTable<PlantConfig>& plant_fast_params() {
+  using C = PlantConfig;
+  static const ParamTable<C> table = {
+      {"tracking.velocity_time_constant", &C::velocity_time_constant, 0.0, 2.0},
+      {"slip.yaw_rate_efficiency", &C::yaw_rate_efficiency, 0.5, 1.5},
+      {"slip.yaw_rate_gain_at_speed", &C::yaw_rate_gain_at_speed, 0.3, 3.0},
+      {"slip.yaw_rate_speed_scale", &C::yaw_rate_speed_scale, 0.01, 10.0},
+      {"slip.lateral_slip_coefficient", &C::lateral_slip_coefficient, 0.0, 0.2},
+      {"slip.max_lateral_acceleration", &C::max_lateral_acceleration, 0.0, 100.0},
+      {"slip.lateral_slip_velocity", &C::lateral_slip_velocity, 0.001, 2.0},
+      {"skid.friction", &C::skid_friction, 0.0, 5.0},
+      {"skid.slip_velocity", &C::skid_slip_velocity, 0.005, 1.0},
+      {"skid.yaw_inertia_ratio", &C::skid_yaw_inertia_ratio, 0.005, 0.5},
+      {"skid.contact_track", &C::skid_contact_track, 0.1, 1.0},
+      {"skid.contact_wheelbase", &C::skid_contact_wheelbase, 0.0, 1.0},
+      {"skid.wheel_separation", &C::skid_wheel_separation, 0.1, 2.0},
+      {"skid.friction_axes", &C::skid_world_axes, 0, 0, {"world", "isotropic"}, "world"},
+      {"noise.linear_velocity", &C::linear_velocity_noise, 0.0, 0.5},
+      {"noise.angular_velocity", &C::angular_velocity_noise, 0.0, 0.5},
+      {"noise.correlation_time", &C::noise_correlation_time, 0.001, 10.0},
+      {"odometry.linear_scale_error", &C::odom_linear_scale_error, -0.2, 0.2},
+      {"odometry.yaw_drift_rate", &C::odom_yaw_drift_rate, -0.1, 0.1},
+  };
+  return table;
+}
 
 PlantConfig PlantConfig::shared_from_config(const ConfigNode& limits, const ConfigNode& y) {
-  PlantConfig c = PlantConfig::ideal();
-  read_limits(limits, c);
-  c.command_latency_cycles = y.child("tracking").get_int("command_latency_cycles", 0, 10);
-  read_odometry_noise(y.child("odometry"), c);
+  PlantConfig c = read_params(limits, plant_limit_params());
+  read_params(y, plant_shared_params(), c);
   return c;
 }
 
 PlantConfig PlantConfig::from_config(const ConfigNode& limits, const ConfigNode& y) {
   PlantConfig c = shared_from_config(limits, y);
-  const ConfigNode tracking = y.child("tracking");
-  c.velocity_time_constant = tracking.get_double("velocity_time_constant", 0.0, 2.0);
-  const ConfigNode slip = y.child("slip");
-  c.yaw_rate_efficiency = slip.get_double("yaw_rate_efficiency", 0.5, 1.5);
-  c.yaw_rate_gain_at_speed = slip.get_double("yaw_rate_gain_at_speed", 0.3, 3.0);
-  c.yaw_rate_speed_scale = slip.get_double("yaw_rate_speed_scale", 0.01, 10.0);
-  c.lateral_slip_coefficient = slip.get_double("lateral_slip_coefficient", 0.0, 0.2);
-  c.max_lateral_acceleration = slip.get_double("max_lateral_acceleration", 0.0, 100.0);
-  c.lateral_slip_velocity = slip.get_double("lateral_slip_velocity", 0.001, 2.0);
-  const ConfigNode skid = y.child("skid");
-  c.skid_friction = skid.get_double("friction", 0.0, 5.0);
-  c.skid_slip_velocity = skid.get_double("slip_velocity", 0.005, 1.0);
-  c.skid_yaw_inertia_ratio = skid.get_double("yaw_inertia_ratio", 0.005, 0.5);
-  c.skid_contact_track = skid.get_double("contact_track", 0.1, 1.0);
-  c.skid_contact_wheelbase = skid.get_double("contact_wheelbase", 0.0, 1.0);
-  c.skid_wheel_separation = skid.get_double("wheel_separation", 0.1, 2.0);
-  c.skid_world_axes = skid.get_string("friction_axes", {"world", "isotropic"}) == "world";
-  const ConfigNode noise = y.child("noise");
-  c.linear_velocity_noise = noise.get_double("linear_velocity", 0.0, 0.5);
-  c.angular_velocity_noise = noise.get_double("angular_velocity", 0.0, 0.5);
-  c.noise_correlation_time = noise.get_double("correlation_time", 0.001, 10.0);
-  const ConfigNode odom = y.child("odometry");
-  c.odom_linear_scale_error = odom.get_double("linear_scale_error", -0.2, 0.2);
-  c.odom_yaw_drift_rate = odom.get_double("yaw_drift_rate", -0.1, 0.1);
+  read_params(y, plant_fast_params(), c);
   return c;
 }
 
-PlantConfig PlantConfig::ideal() {
-  PlantConfig c;
-  c.velocity_time_constant = 0.0;
-  c.command_latency_cycles = 0;
-  c.yaw_rate_efficiency = 1.0;
-  c.lateral_slip_coefficient = 0.0;
-  c.yaw_rate_gain_at_speed = 1.0;
-  c.max_lateral_acceleration = 0.0;
-  c.skid_friction = 0.0;
-  c.linear_velocity_noise = 0.0;
-  c.angular_velocity_noise = 0.0;
-  c.odom_position_noise = 0.0;
-  c.odom_yaw_noise = 0.0;
-  c.odom_linear_velocity_noise = 0.0;
-  c.odom_angular_velocity_noise = 0.0;
-  c.odom_linear_scale_error = 0.0;
-  c.odom_yaw_drift_rate = 0.0;
-  return c;
+void PlantConfig::validate_shared() const {
+  check_params(plant_limit_params(), *this, "PlantConfig");
+  check_params(plant_shared_params(), *this, "PlantConfig");
 }
 
 void PlantConfig::validate() const {
-  const auto check = [](double v, double lo, double hi, const char* name) {
-    if (!std::isfinite(v) || v < lo || v > hi)
-      throw std::invalid_argument(std::string("PlantConfig: ") + name + " = " + std::to_string(v) + " outside [" +
-                                  std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  };
-  check(max_linear_velocity, 0.01, 20.0, "max_linear_velocity");
-  check(max_angular_velocity, 0.01, 50.0, "max_angular_velocity");
-  check(max_linear_acceleration, 0.01, 1000.0, "max_linear_acceleration");
-  check(max_angular_acceleration, 0.01, 1000.0, "max_angular_acceleration");
-  check(velocity_time_constant, 0.0, 2.0, "velocity_time_constant");
-  check(command_latency_cycles, 0, 10, "command_latency_cycles");
-  check(yaw_rate_efficiency, 0.5, 1.5, "yaw_rate_efficiency");
-  check(lateral_slip_coefficient, 0.0, 0.2, "lateral_slip_coefficient");
-  check(yaw_rate_gain_at_speed, 0.3, 3.0, "yaw_rate_gain_at_speed");
-  check(yaw_rate_speed_scale, 0.01, 10.0, "yaw_rate_speed_scale");
-  check(max_lateral_acceleration, 0.0, 100.0, "max_lateral_acceleration");
-  check(lateral_slip_velocity, 0.001, 2.0, "lateral_slip_velocity");
-  check(skid_friction, 0.0, 5.0, "skid_friction");
-  check(skid_slip_velocity, 0.005, 1.0, "skid_slip_velocity");
-  check(skid_yaw_inertia_ratio, 0.005, 0.5, "skid_yaw_inertia_ratio");
-  check(skid_contact_track, 0.1, 1.0, "skid_contact_track");
-  check(skid_contact_wheelbase, 0.0, 1.0, "skid_contact_wheelbase");
-  check(skid_wheel_separation, 0.1, 2.0, "skid_wheel_separation");
-  check(odom_linear_scale_error, -0.2, 0.2, "odom_linear_scale_error");
-  check(odom_yaw_drift_rate, -0.1, 0.1, "odom_yaw_drift_rate");
-  check(linear_velocity_noise, 0.0, 0.5, "linear_velocity_noise");
-  check(angular_velocity_noise, 0.0, 0.5, "angular_velocity_noise");
-  check(noise_correlation_time, 0.001, 10.0, "noise_correlation_time");
-  check(odom_position_noise, 0.0, 1.0, "odom_position_noise");
-  check(odom_yaw_noise, 0.0, 0.5, "odom_yaw_noise");
-  check(odom_linear_velocity_noise, 0.0, 1.0, "odom_linear_velocity_noise");
-  check(odom_angular_velocity_noise, 0.0, 2.0, "odom_angular_velocity_noise");
+  validate_shared();
+  check_params(plant_fast_params(), *this, "PlantConfig");
 }
 
 Plant::Plant(const PlantConfig& config, std::uint64_t seed) : config_(config), rng_(seed, 1) {

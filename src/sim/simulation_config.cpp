@@ -8,24 +8,28 @@
 
 namespace ddpnav {
 
+const ParamTable<SimulationConfig>& simulation_params() {
+  using C = SimulationConfig;
+  static const ParamTable<C> table = {
+      {"rates.physics", &C::physics_rate, 100.0, 10000.0},
+      {"rates.control", &C::control_rate, 1.0, 200.0},
+      {"harness.timeout", &C::timeout, 1.0, 3600.0},
+      {"harness.goal_tolerance", &C::goal_tolerance, 0.01, 10.0},
+      {"harness.motion_threshold", &C::motion_threshold, 0.0, 5.0},
+      {"harness.poll_period", &C::poll_period, 0.0, 10.0},
+      {"collision_body.chassis_length", +[](C& c) -> double& { return c.body_geometry.chassis_length; }, 0.05, 5.0},
+      {"collision_body.chassis_width", +[](C& c) -> double& { return c.body_geometry.chassis_width; }, 0.05, 5.0},
+      {"collision_body.wheel_x", +[](C& c) -> double& { return c.body_geometry.wheel_x; }, 0.01, 5.0},
+      {"collision_body.wheel_y", +[](C& c) -> double& { return c.body_geometry.wheel_y; }, 0.01, 5.0},
+      {"collision_body.wheel_radius", +[](C& c) -> double& { return c.body_geometry.wheel_radius; }, 0.01, 1.0},
+      {"collision_body.wheel_width", +[](C& c) -> double& { return c.body_geometry.wheel_width; }, 0.01, 1.0},
+  };
+  return table;
+}
+
 SimulationConfig SimulationConfig::from_config(const ConfigStore& store) {
-  SimulationConfig c;
   const ConfigNode plant = store.get("plant");
-  const ConfigNode rates = plant.child("rates");
-  c.physics_rate = rates.get_double("physics", 100.0, 10000.0);
-  c.control_rate = rates.get_double("control", 1.0, 200.0);
-  const ConfigNode harness = plant.child("harness");
-  c.timeout = harness.get_double("timeout", 1.0, 3600.0);
-  c.goal_tolerance = harness.get_double("goal_tolerance", 0.01, 10.0);
-  c.motion_threshold = harness.get_double("motion_threshold", 0.0, 5.0);
-  c.poll_period = harness.get_double("poll_period", 0.0, 10.0);
-  const ConfigNode body = plant.child("collision_body");
-  c.body_geometry.chassis_length = body.get_double("chassis_length", 0.05, 5.0);
-  c.body_geometry.chassis_width = body.get_double("chassis_width", 0.05, 5.0);
-  c.body_geometry.wheel_x = body.get_double("wheel_x", 0.01, 5.0);
-  c.body_geometry.wheel_y = body.get_double("wheel_y", 0.01, 5.0);
-  c.body_geometry.wheel_radius = body.get_double("wheel_radius", 0.01, 1.0);
-  c.body_geometry.wheel_width = body.get_double("wheel_width", 0.01, 1.0);
+  SimulationConfig c = read_params(plant, simulation_params());
   c.lidar = LidarConfig::from_config(store.get("lidar"));
   c.plant_profile = plant.get_string("profile");
   const ConfigNode profile = load_plant_profile(store, c.plant_profile, plant.file() + ": key 'profile'");
@@ -46,35 +50,21 @@ SimulationConfig SimulationConfig::from_config(const ConfigStore& store) {
   return c;
 }
 
-SimulationConfig SimulationConfig::ideal() {
-  SimulationConfig c;
-  c.plant_profile = "ideal";
-  c.plant = PlantConfig::ideal();
-  c.lidar.range_noise_stddev = 0.0;
-  return c;
-}
-
 void SimulationConfig::validate() const {
-  const auto check = [](double v, double lo, double hi, const char* name) {
-    if (!std::isfinite(v) || v < lo || v > hi)
+  check_params(simulation_params(), *this, "SimulationConfig");
+  const auto at_most_physics = [&](double v, const char* name) {
+    if (!(v <= physics_rate))
       throw std::invalid_argument(std::string("SimulationConfig: ") + name + " = " + std::to_string(v) +
-                                  " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+                                  " exceeds physics_rate " + std::to_string(physics_rate));
   };
-  check(physics_rate, 100.0, 10000.0, "physics_rate");
-  check(control_rate, 1.0, physics_rate, "control_rate (at most physics_rate)");
-  check(lidar.rate, 1.0, physics_rate, "lidar.rate (at most physics_rate)");
-  check(timeout, 1.0, 3600.0, "timeout");
-  check(goal_tolerance, 0.01, 10.0, "goal_tolerance");
-  check(motion_threshold, 0.0, 5.0, "motion_threshold");
-  check(poll_period, 0.0, 10.0, "poll_period");
-  check(body_geometry.chassis_length, 0.05, 5.0, "collision_body.chassis_length");
-  check(body_geometry.chassis_width, 0.05, 5.0, "collision_body.chassis_width");
-  check(body_geometry.wheel_x, 0.01, 5.0, "collision_body.wheel_x");
-  check(body_geometry.wheel_y, 0.01, 5.0, "collision_body.wheel_y");
-  check(body_geometry.wheel_radius, 0.01, 1.0, "collision_body.wheel_radius");
-  check(body_geometry.wheel_width, 0.01, 1.0, "collision_body.wheel_width");
-  plant.validate();
-  if (plant_model == PlantModelKind::ode) ode.validate();
+  at_most_physics(control_rate, "control_rate");
+  at_most_physics(lidar.rate, "lidar.rate");
+  if (plant_model == PlantModelKind::ode) {
+    plant.validate_shared();  // the rest of `plant` is the fast plant's, unused (zero)
+    ode.validate();
+  } else {
+    plant.validate();
+  }
   lidar.validate();
 }
 

@@ -1,5 +1,5 @@
 // Everything one simulated episode runs under: rates, the BARN harness's rules, the collision body,
-// the plant and the laser. Defaults live in config/plant.yaml and config/lidar.yaml.
+// the plant and the laser. The values live in config/plant.yaml and config/lidar.yaml.
 #pragma once
 
 #include "config/config.hpp"
@@ -18,31 +18,34 @@
 namespace ddpnav {
 
 /// The Jackal's collision geoms in plan view (plant.yaml `collision_body`; jackal.urdf.xacro).
+/// No defaults: plant.yaml's values, declared once in simulation_params().
 struct BodyGeometry {
-  double chassis_length = 0.420;  // m, box along body x
-  double chassis_width = 0.310;   // m, box along body y
-  double wheel_x = 0.131;         // m, wheel centres at (+-wheel_x, +-wheel_y)
-  double wheel_y = 0.187795;      // m
-  double wheel_radius = 0.098;    // m
-  double wheel_width = 0.040;     // m
+  double chassis_length{};  // m, box along body x
+  double chassis_width{};   // m, box along body y
+  double wheel_x{};         // m, wheel centres at (+-wheel_x, +-wheel_y)
+  double wheel_y{};         // m
+  double wheel_radius{};    // m
+  double wheel_width{};     // m
   CollisionBody body() const {
     return CollisionBody::chassis_and_wheels({chassis_length, chassis_width}, wheel_x, wheel_y, wheel_radius, wheel_width);
   }
 };
 
+// No defaults (members are zero until read): plant.yaml's values, declared once in
+// simulation_params(); tests take them from the shipped files (e.g. the `ideal` profile).
 struct SimulationConfig {
-  double physics_rate = 200.0;  // Hz: plant integration and collision checks (>= 100)
-  double control_rate = 20.0;   // Hz: controller calls
+  double physics_rate{};  // Hz: plant integration and collision checks (>= 100)
+  double control_rate{};   // Hz: controller calls
   // Harness rules (the-barn-challenge run.py).
-  double timeout = 100.0;          // s, counted from the start of motion
-  double goal_tolerance = 1.0;     // m, robot centre to goal
-  double motion_threshold = 0.1;   // m from the start: the clock starts
-  double poll_period = 0.1;        // s: run.py samples goal and timeout every 0.1 s; 0 = every physics step
+  double timeout{};          // s, counted from the start of motion
+  double goal_tolerance{};     // m, robot centre to goal
+  double motion_threshold{};   // m from the start: the clock starts
+  double poll_period{};        // s: run.py samples goal and timeout every 0.1 s; 0 = every physics step
   // The harness's contact test: the plan view of the Jackal's collision geoms (plant.yaml).
-  BodyGeometry body_geometry;
+  BodyGeometry body_geometry{};
   // The plant profile: which model moves the body and its parameters. For the ODE model `plant`
   // holds only the limits, the command latency and the odometry noise.
-  std::string plant_profile = "default";  // profile name or file it came from
+  std::string plant_profile;  // profile name or file it came from
   enum class PlantModelKind { fast, ode } plant_model = PlantModelKind::fast;
   PlantConfig plant;
   OdeJackalConfig ode;
@@ -51,11 +54,12 @@ struct SimulationConfig {
   /// Reads plant.yaml (rates, harness, collision body, limits, the profile it names) and
   /// lidar.yaml; a profile may set the laser's range noise (its optional `laser` section).
   static SimulationConfig from_config(const ConfigStore& store);
-  /// Exact plant and sensors (no lag, latency, slip or noise; limits kept), harness rules unchanged.
-  static SimulationConfig ideal();
-  /// Throws std::invalid_argument naming the field for an unusable hand-built configuration.
+  /// Throws std::invalid_argument naming the key for an unusable hand-built configuration.
   void validate() const;
 };
+
+/// plant.yaml's rates, harness and collision_body: keys, members and ranges (from_config, validate).
+const ParamTable<SimulationConfig>& simulation_params();
 
 /// Names of the shipped plant profiles (config/plants/NAME.yaml in the store's directory), sorted.
 std::vector<std::string> plant_profile_names(const ConfigStore& store);

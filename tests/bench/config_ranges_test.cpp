@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -39,7 +40,7 @@ bool parse_bound(const std::string& text, double& out) {
 }
 
 /// The documented ranges of one file, with each key's dotted path taken from the indentation.
-std::vector<CommentRange> ranges_in(const std::filesystem::path& file) {
+std::vector<CommentRange> ranges_in(const std::filesystem::path& file, const std::string& stem) {
   static const std::regex line_re(R"(^( *)([A-Za-z_][A-Za-z_0-9]*):\s*([^#\s][^#]*?)?\s*(#.*)?$)");
   static const std::regex range_re(R"(\[\s*(-?[0-9.eE+-]+|-?pi)\s*,\s*(-?[0-9.eE+-]+|-?pi)\s*\])");
   std::vector<CommentRange> out;
@@ -65,7 +66,7 @@ std::vector<CommentRange> ranges_in(const std::filesystem::path& file) {
     for (auto it = std::sregex_iterator(comment.begin(), comment.end(), range_re); it != std::sregex_iterator(); ++it)
       r = *it;
     if (r.empty()) continue;
-    CommentRange c{file.stem().string(), path, r[1].str(), r[2].str()};
+    CommentRange c{stem, path, r[1].str(), r[2].str()};
     c.line = number;
     c.or_zero = comment.find("0 or [") != std::string::npos;
     if (parse_bound(c.lo_text, c.lo) && parse_bound(c.hi_text, c.hi)) out.push_back(c);
@@ -85,6 +86,8 @@ bool close(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, 
 /// The error for `key` set to `value`, or "" when the configuration is accepted.
 std::string error_for(const CommentRange& c, double value) {
   ConfigStore store;
+  // A plant profile is validated when it is the one selected.
+  if (c.stem.starts_with("plants/")) store.add_override("plant.profile=" + c.stem.substr(7));
   store.add_override(c.stem + "." + c.key + "=" + number_text(value));
   try {
     validate_configuration(store);
@@ -95,11 +98,19 @@ std::string error_for(const CommentRange& c, double value) {
 }
 
 TEST(ConfigRanges, CommentsMatchTheCode) {
+  // Every shipped file: the top-level ones and the plant profiles (plants/NAME.yaml).
   std::vector<CommentRange> all;
-  for (const auto& entry : std::filesystem::directory_iterator(ConfigStore::default_directory()))
-    if (entry.path().extension() == ".yaml")
-      for (const auto& c : ranges_in(entry.path())) all.push_back(c);
-  ASSERT_GT(all.size(), 100u) << "the shipped files document ranges in their comments";
+  std::set<std::string> files;
+  for (const std::string sub : {"", "plants/"})
+    for (const auto& entry : std::filesystem::directory_iterator(ConfigStore::default_directory() + "/" + sub))
+      if (entry.path().extension() == ".yaml") {
+        const std::string stem = sub + entry.path().stem().string();
+        for (const auto& c : ranges_in(entry.path(), stem)) all.push_back(c), files.insert(stem);
+      }
+  ASSERT_GT(all.size(), 280u) << "the shipped files document ranges in their comments";
+  for (const char* stem : {"ddp", "dwa", "mppi", "log_mppi", "navigation", "robot", "plant", "lidar", "plants/gazebo",
+                           "plants/field", "plants/ideal", "plants/ode"})
+    EXPECT_TRUE(files.count(stem)) << stem << ".yaml documents no range";
   static const std::regex printed_re(R"(range \[([^,\]]+), ([^\]]+)\])");
   for (const auto& c : all) {
     const bool integral = std::floor(c.lo) == c.lo && std::floor(c.hi) == c.hi;

@@ -10,13 +10,19 @@
 namespace ddpnav {
 namespace {
 
+// navigation.yaml's sensor model and planner costs (the structs have no defaults), on a small map.
 OccupancyGridConfig grid_config() {
-  OccupancyGridConfig c;
+  OccupancyGridConfig c = OccupancyGridConfig::from_config(ConfigStore().get("navigation").child("occupancy_grid"));
   c.resolution = 0.1;
   c.width = 12.0;
   c.height = 12.0;
   c.origin = {-6.0, -6.0};
   return c;
+}
+
+// navigation.yaml's A* costs (the struct has no defaults).
+GlobalPlannerConfig planner_config() {
+  return GlobalPlannerConfig::from_config(ConfigStore().get("navigation").child("global_planner"));
 }
 
 void mark(OccupancyGrid& g, Vec2 p) {
@@ -35,7 +41,7 @@ double clearance_to_occupied(const OccupancyGrid& g, Vec2 p) {
 
 TEST(GlobalPlanner, StraightInFreeSpace) {
   OccupancyGrid grid(grid_config());
-  GlobalPlanner planner;
+  GlobalPlanner planner(planner_config());
   std::vector<Vec2> path;
   const Vec2 start{-3.02, -2.01}, goal{2.03, 1.04};
   const auto r = planner.plan(grid, start, goal, path);
@@ -58,7 +64,7 @@ TEST(GlobalPlanner, GoesThroughTheGapAndKeepsClear) {
     const double y = -5.95 + 0.1 * j;
     if (y < 1.0 || y > 2.0) mark(grid, {0.05, y});  // a wall at x = 0 with a 1 m gap at y in (1, 2)
   }
-  GlobalPlanner planner;
+  GlobalPlanner planner(planner_config());
   std::vector<Vec2> path;
   const auto r = planner.plan(grid, {-3.0, -3.0}, {3.0, -3.0}, path);
   ASSERT_TRUE(r.reached_goal);
@@ -81,7 +87,7 @@ TEST(GlobalPlanner, KeepOutZoneClosesAGapAndCanBeLeftButNotEntered) {
     const double y = -5.95 + 0.1 * j;
     if ((y < 1.0 || y > 2.0) && (y < -3.0 || y > -2.0)) mark(grid, {0.05, y});  // gaps at y = 1.5 and -2.5
   }
-  GlobalPlanner planner;
+  GlobalPlanner planner(planner_config());
   std::vector<Vec2> path;
   auto crossing = [&] {
     for (std::size_t i = 1; i < path.size(); ++i)
@@ -114,7 +120,7 @@ TEST(GlobalPlanner, UnreachableGoalGivesBestPartialPath) {
     const double a = 2.0 * std::numbers::pi * k / 400.0;
     mark(grid, {goal.x + std::cos(a), goal.y + std::sin(a)});
   }
-  GlobalPlanner planner;
+  GlobalPlanner planner(planner_config());
   std::vector<Vec2> path;
   const auto r = planner.plan(grid, {-3.0, -3.0}, goal, path);
   EXPECT_FALSE(r.reached_goal);
@@ -130,7 +136,7 @@ TEST(GlobalPlanner, UnreachableGoalGivesBestPartialPath) {
 
 TEST(GlobalPlanner, GoalOutsideTheGridIsApproachedThroughTheEdge) {
   OccupancyGrid grid(grid_config());
-  GlobalPlanner planner;
+  GlobalPlanner planner(planner_config());
   std::vector<Vec2> path;
   const auto r = planner.plan(grid, {0.0, 0.0}, {0.0, 20.0}, path);
   EXPECT_FALSE(r.reached_goal);
@@ -157,7 +163,7 @@ TEST(GlobalPlanner, GoalOutsideTheGridIsApproachedThroughTheEdge) {
 TEST(GlobalPlanner, StartInsideTheInflationClimbsOut) {
   OccupancyGrid grid(grid_config());
   for (int j = 0; j < 40; ++j) mark(grid, {0.05, -1.95 + 0.1 * j});
-  GlobalPlanner planner;
+  GlobalPlanner planner(planner_config());
   std::vector<Vec2> path;
   const auto r = planner.plan(grid, {-0.1, 0.0}, {-3.0, 0.0}, path);  // 0.15 m from the wall
   EXPECT_TRUE(r.reached_goal);
@@ -166,7 +172,7 @@ TEST(GlobalPlanner, StartInsideTheInflationClimbsOut) {
 
 TEST(GlobalPlanner, ExpansionBoundStopsTheSearch) {
   OccupancyGrid grid(grid_config());
-  GlobalPlannerConfig c;
+  GlobalPlannerConfig c = GlobalPlannerConfig::from_config(ConfigStore().get("navigation").child("global_planner"));
   c.max_expansions = 10;
   GlobalPlanner planner(c);
   std::vector<Vec2> path;
@@ -179,7 +185,7 @@ TEST(GlobalPlanner, ExpansionBoundStopsTheSearch) {
 
 TEST(GlobalPlanner, CachedCostsFollowEveryMapChange) {
   OccupancyGrid grid(grid_config());
-  GlobalPlanner planner;
+  GlobalPlanner planner(planner_config());
   std::vector<Vec2> path;
   const Vec2 start{-3.0, 0.05}, goal{3.0, 0.05};
   planner.plan(grid, start, goal, path);
@@ -198,14 +204,14 @@ TEST(GlobalPlanner, CachedCostsFollowEveryMapChange) {
 
 TEST(GlobalPlanner, ReusedPlannerAgreesWithAFreshOneAndDistancesAreExactWithinReach) {
   OccupancyGrid grid(grid_config());
-  GlobalPlanner reused;
+  GlobalPlanner reused(planner_config());
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-5.5, 5.5);
   std::vector<Vec2> a, b;
   for (int round = 0; round < 6; ++round) {
     for (int k = 0; k < 12; ++k) mark(grid, {u(rng) * 0.6, u(rng)});  // obstacles pile up in the middle
     const Vec2 start{-5.0, u(rng)}, goal{5.0, u(rng)};
-    GlobalPlanner fresh;
+    GlobalPlanner fresh(planner_config());
     const auto ra = reused.plan(grid, start, goal, a);
     const auto rb = fresh.plan(grid, start, goal, b);
     EXPECT_EQ(a, b) << "round " << round;

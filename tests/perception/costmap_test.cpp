@@ -12,7 +12,7 @@ namespace ddpnav {
 namespace {
 
 TEST(RollingCostmap, LethalInscribedAndExponentialInflation) {
-  CostmapConfig c;  // 0.05 m, +-5 m, inscribed 0.22, inflation 0.5, scaling 10
+  const CostmapConfig c{0.05, 5.0, 0.22, 0.5, 10.0, 4096};  // 0.05 m, +-5 m, inscribed 0.22, inflation 0.5, scaling 10
   RollingCostmap map(c);
   const Vec2 obstacle{1.012, 0.013};
   map.update({obstacle}, {0.0, 0.0});
@@ -39,7 +39,7 @@ TEST(RollingCostmap, LethalInscribedAndExponentialInflation) {
 }
 
 TEST(RollingCostmap, CostFallsWithDistanceFromAWall) {
-  RollingCostmap map;
+  RollingCostmap map(CostmapConfig{0.05, 5.0, 0.22, 0.5, 10.0, 4096});
   std::vector<Vec2> wall;
   for (int i = -60; i <= 60; ++i) wall.push_back({2.0, 0.02 * i});
   map.update(wall, {0.0, 0.0});
@@ -53,7 +53,7 @@ TEST(RollingCostmap, CostFallsWithDistanceFromAWall) {
 }
 
 TEST(RollingCostmap, WindowMovesWithTheRobot) {
-  RollingCostmap map;
+  RollingCostmap map(CostmapConfig{0.05, 5.0, 0.22, 0.5, 10.0, 4096});
   map.update({{0.0, 0.0}}, {0.0, 0.0});
   EXPECT_TRUE(map.in_collision({0.0, 0.0}));
   map.update({{20.0, 20.0}}, {18.0, 18.0});
@@ -62,7 +62,7 @@ TEST(RollingCostmap, WindowMovesWithTheRobot) {
 }
 
 TEST(RollingCostmap, BadConfig) {
-  CostmapConfig c;
+  CostmapConfig c{0.05, 5.0, 0.22, 0.5, 10.0, 4096};
   c.inflation_radius = 0.1;  // below inscribed
   EXPECT_THROW(RollingCostmap{c}, std::invalid_argument);
   EXPECT_THROW(CostmapConfig::from_config(ConfigNode::load_string(
@@ -82,7 +82,7 @@ namespace {
 // farther: the collision classes (lethal, inscribed) agree except within a hair of the inscribed
 // radius, and inflation costs by a few units.
 TEST(RollingCostmap, EveryCellFollowsTheInflationRule) {
-  CostmapConfig c{0.05, 3.0, 0.22, 0.55, 10.0};
+  CostmapConfig c{0.05, 3.0, 0.22, 0.55, 10.0, 4096};
   RollingCostmap map(c);
   std::vector<Vec2> pts;
   for (int k = 0; k < 24; ++k) {

@@ -38,8 +38,9 @@ LaserScan scan_of_cylinder(const Pose2& base, Vec2 c, double r) {
   return s;
 }
 
+// navigation.yaml's sensor model (the struct has no defaults) on a small map.
 OccupancyGridConfig small_grid() {
-  OccupancyGridConfig c;
+  OccupancyGridConfig c = OccupancyGridConfig::from_config(ConfigStore().get("navigation").child("occupancy_grid"));
   c.resolution = 0.1;
   c.width = 10.0;
   c.height = 10.0;

@@ -26,7 +26,7 @@ TEST(CollisionChecker, ThinObstacleBetweenSparseStatesIsFlagged) {
   // 0.246 m clear of it, but the body sweeps right through it.
   const std::vector<Vec2> obstacle{{0.5, 0.0}};
   const DistanceField field = field_of(obstacle);
-  const FootprintCollisionChecker checker(kJackal, 16);
+  const FootprintCollisionChecker checker(kJackal, 16, test::test_collision_config());
   const PoseClearance a = checker.pose_clearance(field, 0.0, 0.0, 0.0, 16);
   const PoseClearance b = checker.pose_clearance(field, 1.0, 0.0, 0.0, 16);
   EXPECT_NEAR(a.body, 0.5 - 0.254, 0.01);
@@ -41,7 +41,7 @@ TEST(CollisionChecker, ClearSweepPasses) {
   // The same motion with the point 1 m to the side: true clearance over the sweep is 0.785 m.
   const std::vector<Vec2> obstacle{{0.5, 1.0}};
   const DistanceField field = field_of(obstacle);
-  CollisionCheckConfig cfg;
+  CollisionCheckConfig cfg = test::test_collision_config();
   cfg.exact_check_distance = 10.0;  // query the points even this far out
   const FootprintCollisionChecker checker(kJackal, 16, cfg);
   const PoseClearance a = checker.pose_clearance(field, 0.0, 0.0, 0.0, 16);
@@ -60,7 +60,7 @@ TEST(CollisionChecker, RolloutThroughThinObstacleIsInvalid) {
   // single point, each clear of it on its own. Sample 1 stands still and stays valid.
   const std::vector<Vec2> obstacle{{0.5, 0.05}};
   const DistanceField field = field_of(obstacle);
-  const FootprintCollisionChecker checker(kJackal, 16);
+  const FootprintCollisionChecker checker(kJackal, 16, test::test_collision_config());
   VelocityLimits lim;
   lim.max_linear_velocity = 2.0;
   const DiffDriveModel model(lim);
@@ -86,7 +86,7 @@ TEST(CollisionChecker, RolloutThroughThinObstacleIsInvalid) {
 TEST(CollisionChecker, CircleCheckUsesCircumscribedRadius) {
   const std::vector<Vec2> obstacle{{1.0, 0.0}};
   const DistanceField field = field_of(obstacle);
-  const FootprintCollisionChecker checker(kJackal, 16);
+  const FootprintCollisionChecker checker(kJackal, 16, test::test_collision_config());
   const PoseClearance c = checker.pose_clearance(field, 0.0, 0.0, 0.0, 0);
   EXPECT_NEAR(c.centre, 1.0, 1e-9);
   EXPECT_NEAR(c.body, 1.0 - kJackal.circumscribed_radius(), 1e-9);
@@ -99,7 +99,7 @@ TEST(CollisionChecker, CircleCheckUsesCircumscribedRadius) {
 TEST(CollisionChecker, FarFromObstaclesSkipsFootprintPoints) {
   const std::vector<Vec2> obstacle{{3.0, 0.0}};
   const DistanceField field = field_of(obstacle);
-  CollisionCheckConfig cfg;
+  CollisionCheckConfig cfg = test::test_collision_config();
   cfg.exact_check_distance = 0.5;
   const FootprintCollisionChecker checker(kJackal, 16, cfg);
   EXPECT_EQ(checker.pose_clearance(field, 0.0, 0.0, 0.0, 16).queries, 1);
@@ -111,7 +111,7 @@ TEST(CollisionChecker, PoseBoundIsConservativeAndTight) {
   // the field's own overestimate) and is at most the prefix gap (plus that) below it.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-2.0, 2.0), a(-3.2, 3.2);
-  CollisionCheckConfig cfg;
+  CollisionCheckConfig cfg = test::test_collision_config();
   cfg.exact_check_distance = 10.0;  // always use the points
   const FootprintCollisionChecker checker(kJackal, 16, cfg);
   double worst_over = 0.0;
@@ -137,7 +137,7 @@ TEST(CollisionChecker, SegmentBoundNeverExceedsSweptClearance) {
   // minimum over a fine interpolation of the motion.
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.5, 1.5), a(-3.2, 3.2), d(-0.6, 0.6), r(-1.0, 1.0);
-  const FootprintCollisionChecker checker(kJackal, 16);
+  const FootprintCollisionChecker checker(kJackal, 16, test::test_collision_config());
   int tested = 0;
   for (int trial = 0; trial < 300; ++trial) {
     std::vector<Vec2> pts;
@@ -166,7 +166,7 @@ TEST(CollisionChecker, EdgeBoundIsTightNearACheckedPoint) {
   // "min clearance minus the prefix gap" would say -4.4 cm.
   const std::vector<Vec2> obstacle{{0.274, 0.0}};
   const DistanceField field = field_of(obstacle);
-  const FootprintCollisionChecker checker(kJackal, 16);
+  const FootprintCollisionChecker checker(kJackal, 16, test::test_collision_config());
   const double bound = checker.pose_clearance(field, 0.0, 0.0, 0.0, 16).body;
   EXPECT_NEAR(bound, 0.02, 0.003);
   EXPECT_GT(bound, 0.02 - checker.prefix_gap(16));
@@ -183,7 +183,7 @@ TEST(CollisionChecker, ExactStartClearanceSeesPointsInsideTheBody) {
   // it, the exact start check is not.
   const std::vector<Vec2> obstacle{{0.204, 0.0}};
   const DistanceField field = field_of(obstacle);
-  const FootprintCollisionChecker checker(kJackal, 16);
+  const FootprintCollisionChecker checker(kJackal, 16, test::test_collision_config());
   EXPECT_NEAR(checker.exact_pose_clearance(field, {0.0, 0.0, 0.0}).body, -0.05, 1e-9);
   const std::vector<Vec2> outside{{0.5, 0.3}};
   const DistanceField f2 = field_of(outside);
@@ -197,7 +197,7 @@ TEST(CollisionChecker, SubdivisionRecoversClearanceWhenPassingAnObstacle) {
   // requirement) proves the 2 cm the step needs.
   const std::vector<Vec2> obstacle{{0.3, 0.215 + 0.1}};
   const DistanceField field = field_of(obstacle);
-  CollisionCheckConfig plain;
+  CollisionCheckConfig plain = test::test_collision_config();
   plain.exact_check_distance = 10.0;
   CollisionCheckConfig split = plain;
   split.sweep_subdivisions = 3;
@@ -227,7 +227,7 @@ TEST(CollisionChecker, CircleStepsRefineWithCornersNearObstacles) {
   // A point 0.1 m beside the long side: the circle alone says -0.02 m, the corners say 0.1 m.
   const std::vector<Vec2> obstacle{{0.0, 0.315}};
   const DistanceField field = field_of(obstacle);
-  CollisionCheckConfig circle_only, refined;
+  CollisionCheckConfig circle_only = test::test_collision_config(), refined = circle_only;
   refined.circle_refinement_points = 4;
   const FootprintCollisionChecker a(kJackal, 16, circle_only), b(kJackal, 16, refined);
   // Lookups are in float (rollout states are): micrometre agreement.
@@ -237,7 +237,7 @@ TEST(CollisionChecker, CircleStepsRefineWithCornersNearObstacles) {
 }
 
 TEST(CollisionChecker, EscapeRuleRelaxesOnlyInsideTheMargin) {
-  CollisionCheckConfig cfg;
+  CollisionCheckConfig cfg = test::test_collision_config();
   cfg.margin = 0.05;
   cfg.escape_tolerance = 0.02;
   const FootprintCollisionChecker checker(kJackal, 16, cfg);
@@ -247,8 +247,8 @@ TEST(CollisionChecker, EscapeRuleRelaxesOnlyInsideTheMargin) {
 }
 
 TEST(CollisionChecker, RejectsBadArguments) {
-  EXPECT_THROW(FootprintCollisionChecker(kJackal, 3), std::invalid_argument);
-  CollisionCheckConfig bad;
+  EXPECT_THROW(FootprintCollisionChecker(kJackal, 3, test::test_collision_config()), std::invalid_argument);
+  CollisionCheckConfig bad = test::test_collision_config();
   bad.margin = -0.1;
   EXPECT_THROW(FootprintCollisionChecker(kJackal, 8, bad), std::invalid_argument);
   const auto node = ConfigNode::load_string("collision:\n  margin: 2.0\n  exact_check_distance: 0.5\n  escape_tolerance: 0.0\n",

@@ -12,6 +12,7 @@
 #include "model/robot_spec.hpp"
 #include "perception/costmap.hpp"
 #include "perception/distance_field.hpp"
+#include "planning/collision_checker.hpp"
 #include "planning/planner.hpp"
 
 namespace ddpnav::test {
@@ -34,6 +35,11 @@ inline VelocityLimits jackal_limits() {
   return l;
 }
 
+/// The collision settings the engine-level tests were written against (CollisionCheckConfig has no
+/// defaults): 2 cm margin and escape tolerance, the footprint points queried within 0.5 m, the
+/// circle alone where a step gives no points, no sweep bisection.
+inline CollisionCheckConfig test_collision_config() { return {0.02, 0.5, 0.02, 0, 0}; }
+
 inline ConfigStore shipped_config() { return ConfigStore(std::string(DDPNAV_SOURCE_DIR) + "/config"); }
 inline RobotSpec shipped_robot() { return RobotSpec::from_config(shipped_config().get("robot")); }
 
@@ -49,7 +55,9 @@ inline PlannerOptions options(double max_speed = 1.0, std::uint64_t seed = 1) {
 struct Scene {
   std::vector<Vec2> points;
   DistanceField field;
-  RollingCostmap costmap;
+  // The costmap the planning tests were written against (CostmapConfig has no defaults): 0.05 m
+  // cells, +-5 m, inscribed 0.22 m, inflation 0.5 m, scaling 10.
+  RollingCostmap costmap{CostmapConfig{0.05, 5.0, 0.22, 0.5, 10.0, 4096}};
   Odometry odometry;
   std::vector<Vec2> path;
   Vec2 goal{5.0, 0.0};

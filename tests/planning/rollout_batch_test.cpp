@@ -98,7 +98,7 @@ TEST(BatchedCollisionCheck, MatchesOneSampleAtATimeOnRandomBatches) {
     const test::Scene scene = random_scene(rng);
     for (const auto& sched : {FidelitySchedule::uniform(0.05, 40, 16), FidelitySchedule::decremental(2.0, 20, 1.7, 16)}) {
       for (int variant = 0; variant < 3; ++variant) {
-        CollisionCheckConfig cfg;
+        CollisionCheckConfig cfg = test::test_collision_config();
         cfg.exact_check_distance = variant == 0 ? 0.15 : variant == 1 ? 10.0 : 0.5;
         cfg.circle_refinement_points = variant == 2 ? 0 : 4;
         cfg.sweep_subdivisions = variant == 1 ? 0 : 3;

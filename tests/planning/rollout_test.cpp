@@ -139,7 +139,7 @@ TEST(RolloutEngine, DecrementalScheduleChecksFewerPoints) {
   for (int i = 0; i < 6; ++i) scene.add_circle({1.0 + 0.5 * i, (i % 2 ? 0.6 : -0.6)}, 0.075);
   scene.build();
   const DiffDriveModel model(jackal_limits());
-  CollisionCheckConfig cfg;
+  CollisionCheckConfig cfg = test::test_collision_config();
   cfg.exact_check_distance = 10.0;
   const FootprintCollisionChecker checker({0.508, 0.430}, 16, cfg);
   std::int64_t queries[2];
@@ -165,7 +165,7 @@ TEST(RolloutEngine, CostmapCheckFlagsCentreInInscribedZone) {
   scene.build();
   const DiffDriveModel model(jackal_limits());
   const RolloutEngine engine(model, FidelitySchedule::uniform(0.05, 20, 0));
-  const FootprintCollisionChecker checker({0.508, 0.430}, 8);
+  const FootprintCollisionChecker checker({0.508, 0.430}, 8, test::test_collision_config());
   RolloutBatch b;
   b.allocate(2, 20);
   b.set_samples(2);
@@ -190,7 +190,7 @@ TEST(RolloutEngine, CostmapCheckLetsARobotInACollidingCellDriveOut) {
   scene.build();
   const DiffDriveModel model(jackal_limits());
   const RolloutEngine engine(model, FidelitySchedule::uniform(0.05, 20, 0));
-  const FootprintCollisionChecker checker({0.508, 0.430}, 8);
+  const FootprintCollisionChecker checker({0.508, 0.430}, 8, test::test_collision_config());
   RolloutBatch b;
   b.allocate(3, 20);
   b.set_samples(3);
@@ -222,7 +222,7 @@ TEST(RolloutEngine, CostmapCheckSkipsFootprintPointsOnlyWhereNoneCanHit) {
   scene.build();
   const DiffDriveModel model(jackal_limits());
   const RolloutEngine engine(model, FidelitySchedule::decremental(2.0, 20, 1.7, 16));
-  const FootprintCollisionChecker checker({0.508, 0.430}, 16);
+  const FootprintCollisionChecker checker({0.508, 0.430}, 16, test::test_collision_config());
   constexpr int kSamples = 400;
   RolloutBatch b;
   b.allocate(kSamples, engine.steps());

@@ -6,12 +6,13 @@
 #include <set>
 
 #include "sim/calibration.hpp"
+#include "../shipped_config.hpp"
 
 namespace ddpnav {
 namespace {
 
 PlantConfig known_plant() {
-  PlantConfig c = PlantConfig::ideal();
+  PlantConfig c = test::ideal_plant();
   c.velocity_time_constant = 0.08;
   c.yaw_rate_efficiency = 0.9;
   c.yaw_rate_gain_at_speed = 1.3;
@@ -59,7 +60,7 @@ TEST(Calibration, FitRecoversTheParametersOfAKnownFastPlant) {
   // The truth itself fits exactly.
   for (double r : calibration_residuals(truth, sequences, runs, options)) ASSERT_NEAR(r, 0.0, 1e-9);
 
-  PlantConfig start = PlantConfig::ideal();
+  PlantConfig start = test::ideal_plant();
   start.velocity_time_constant = 0.02;
   start.yaw_rate_efficiency = 1.0;
   start.yaw_rate_gain_at_speed = 1.0;

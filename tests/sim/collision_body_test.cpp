@@ -10,11 +10,12 @@
 #include "sim/collision_body.hpp"
 #include "sim/cylinder_index.hpp"
 #include "sim/simulation_config.hpp"
+#include "../shipped_config.hpp"
 
 namespace ddpnav {
 namespace {
 
-const CollisionBody kJackal = BodyGeometry{}.body();
+const CollisionBody kJackal = test::shipped_simulation("gazebo").body_geometry.body();
 
 bool touches(const CollisionBody& body, const Pose2& pose, Circle c) {
   const CylinderIndex index({c});

@@ -3,14 +3,14 @@
 
 #include "sim/simulation_config.hpp"
 #include "test_util.hpp"
+#include "../shipped_config.hpp"
 
 namespace ddpnav {
 namespace {
 
-TEST(SimulationConfigFiles, ShippedDefaultsLoadAndMatchTheStructDefaults) {
+TEST(SimulationConfigFiles, ShippedFilesLoad) {
   const ConfigStore store;
   const SimulationConfig c = SimulationConfig::from_config(store);
-  const SimulationConfig d;
   EXPECT_EQ(c.physics_rate, 200.0);
   EXPECT_EQ(c.control_rate, 20.0);
   EXPECT_EQ(c.lidar.rate, 50.0);
@@ -21,13 +21,13 @@ TEST(SimulationConfigFiles, ShippedDefaultsLoadAndMatchTheStructDefaults) {
   EXPECT_EQ(c.body_geometry.wheel_y, 0.187795);
   EXPECT_NEAR(c.body_geometry.body().envelope().length, 0.458, 1e-12);
   EXPECT_NEAR(c.body_geometry.body().envelope().width, 0.41559, 1e-12);
-  EXPECT_EQ(c.plant.max_linear_velocity, d.plant.max_linear_velocity);
-  EXPECT_EQ(c.plant.max_angular_acceleration, d.plant.max_angular_acceleration);
+  EXPECT_EQ(c.plant.max_linear_velocity, 2.0);
+  EXPECT_EQ(c.plant.max_angular_acceleration, 25.0);
   EXPECT_EQ(c.plant_profile, "gazebo");
   EXPECT_EQ(c.plant_model, SimulationConfig::PlantModelKind::fast);
   EXPECT_EQ(c.plant.command_latency_cycles, 1);
   EXPECT_EQ(c.lidar.beams, 720);
-  EXPECT_EQ(c.lidar.range_noise_stddev, d.lidar.range_noise_stddev);
+  EXPECT_EQ(c.lidar.range_noise_stddev, 0.001);
   EXPECT_EQ(c.lidar.mount.x, 0.055);
   EXPECT_NO_THROW(c.validate());
   // Every key in both files is read (no typos, nothing dead).
@@ -138,7 +138,7 @@ TEST(SimulationConfigFiles, OutOfRangeValuesNameFileAndKey) {
 }
 
 TEST(SimulationConfigFiles, IdealIsExactButKeepsLimits) {
-  const SimulationConfig c = SimulationConfig::ideal();
+  const SimulationConfig c = test::shipped_simulation("ideal");
   EXPECT_EQ(c.plant.yaw_rate_efficiency, 1.0);
   EXPECT_EQ(c.plant.lateral_slip_coefficient, 0.0);
   EXPECT_EQ(c.lidar.range_noise_stddev, 0.0);

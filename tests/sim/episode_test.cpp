@@ -11,6 +11,7 @@
 #include "sim/world.hpp"
 #include "test_util.hpp"
 #include "../barn_data.hpp"
+#include "../shipped_config.hpp"
 
 namespace ddpnav {
 namespace {
@@ -42,7 +43,7 @@ class ScriptedController : public Controller {
 };
 
 SimulationConfig exact_polling(double poll) {
-  SimulationConfig c = SimulationConfig::ideal();
+  SimulationConfig c = test::shipped_simulation("ideal");
   c.poll_period = poll;
   return c;
 }
@@ -124,7 +125,7 @@ TEST(Episode, MinClearanceIsTheNearestGap) {
 TEST(Episode, StandingStillTimesOutAt100s) {
   const World world = make_containment_only_world();
   ScriptedController stay({0.0, 0.0});
-  const EpisodeResult r = run_episode(world, stay, SimulationConfig::ideal(), 1);
+  const EpisodeResult r = run_episode(world, stay, test::shipped_simulation("ideal"), 1);
   EXPECT_EQ(r.status, EpisodeStatus::timeout);
   EXPECT_NEAR(r.sim_time, 100.0, 1e-9);
   EXPECT_NEAR(r.time, 100.0, 1e-9);
@@ -138,7 +139,7 @@ TEST(Episode, TimeoutCountsFromTheStartOfMotion) {
   // Turning in place never moves the centre; a slow creep does, then runs out the clock.
   const World world = make_containment_only_world();
   ScriptedController creep({0.01, 0.0});
-  SimulationConfig c = SimulationConfig::ideal();
+  SimulationConfig c = test::shipped_simulation("ideal");
   c.timeout = 20.0;
   const EpisodeResult r = run_episode(world, creep, c, 1);
   EXPECT_EQ(r.status, EpisodeStatus::timeout);
@@ -150,7 +151,7 @@ TEST(Episode, TimeoutCountsFromTheStartOfMotion) {
 TEST(Episode, SameSeedSameEpisodeBitForBit) {
   DDPNAV_REQUIRE_BARN();
   const World world = load_world("barn:0", test::barn_dir());
-  const SimulationConfig noisy;  // default plant: lag, latency, slip, noise
+  const SimulationConfig noisy = test::shipped_simulation("field");  // latency, skid slip, noise
   ScriptedController a({0.8, 0.3}), b({0.8, 0.3}), c({0.8, 0.3});
   const EpisodeResult ra = run_episode(world, a, noisy, 5);
   const EpisodeResult rb = run_episode(world, b, noisy, 5);
@@ -171,8 +172,8 @@ TEST(Episode, ControllerComputeTimeDoesNotChangeSimulatedTime) {
   const World world = make_containment_only_world();
   ScriptedController fast({2.0, 0.0}), slow({2.0, 0.0});
   slow.sleep_ms = 2;
-  const EpisodeResult a = run_episode(world, fast, SimulationConfig{}, 3);
-  const EpisodeResult b = run_episode(world, slow, SimulationConfig{}, 3);
+  const EpisodeResult a = run_episode(world, fast, test::shipped_simulation("gazebo"), 3);
+  const EpisodeResult b = run_episode(world, slow, test::shipped_simulation("gazebo"), 3);
   EXPECT_EQ(a.sim_time, b.sim_time);
   EXPECT_EQ(a.final_pose.x, b.final_pose.x);
   EXPECT_GE(b.plan_ms_median, 1.0);  // measured, informational
@@ -183,7 +184,7 @@ TEST(Episode, NonFiniteCommandsAreReplacedByAStop) {
   const World world = make_containment_only_world();
   ScriptedController nan_always({NAN, 0.0});
   nan_always.nan_every = 1;
-  SimulationConfig c = SimulationConfig::ideal();
+  SimulationConfig c = test::shipped_simulation("ideal");
   c.timeout = 5.0;
   const EpisodeResult r = run_episode(world, nan_always, c, 1);
   EXPECT_EQ(r.status, EpisodeStatus::timeout);
@@ -212,7 +213,7 @@ TEST(Episode, CommandLatencyDelaysMotionByOneControlPeriod) {
 TEST(Episode, DefaultPlantStillDrivesOutStraight) {
   const World world = make_containment_only_world();
   ScriptedController drive({1.5, 0.0});
-  const EpisodeResult r = run_episode(world, drive, SimulationConfig{}, 9);
+  const EpisodeResult r = run_episode(world, drive, test::shipped_simulation("gazebo"), 9);
   EXPECT_EQ(r.status, EpisodeStatus::success);
   EXPECT_GT(r.time, 5.9);
   EXPECT_LT(r.time, 6.5);
@@ -223,7 +224,7 @@ TEST(Episode, ObserverSeesEveryCycle) {
   ScriptedController drive({2.0, 0.0});
   int seen = 0;
   double last_time = -1;
-  const EpisodeResult r = run_episode(world, drive, SimulationConfig::ideal(), 1,
+  const EpisodeResult r = run_episode(world, drive, test::shipped_simulation("ideal"), 1,
                                       [&](int cycle, double t, const Odometry& odom, const VelocityCommand& cmd) {
                                         EXPECT_EQ(cycle, seen);
                                         EXPECT_NEAR(t, 0.05 * cycle, 1e-9);
@@ -240,7 +241,7 @@ TEST(Episode, TruthObserverSeesTheTruePoseWhileTheControllerSeesOdometry) {
   // With an odometry yaw drift the estimate leaves the true pose; the truth observer must report
   // the true pose (the trajectory), not the estimate, at every cycle, before the controller call.
   const World world = make_containment_only_world();
-  SimulationConfig c = SimulationConfig::ideal();
+  SimulationConfig c = test::shipped_simulation("ideal");
   c.plant.odom_yaw_drift_rate = 0.05;
   ScriptedController drive({1.0, 0.0});
   std::vector<Pose2> truth, estimate;
@@ -266,7 +267,7 @@ TEST(Episode, TruthObserverSeesTheTruePoseWhileTheControllerSeesOdometry) {
 
 TEST(Episode, OdometryNoiseIsApplied) {
   const World world = make_containment_only_world();
-  SimulationConfig c = SimulationConfig::ideal();
+  SimulationConfig c = test::shipped_simulation("ideal");
   c.plant.odom_position_noise = 0.02;
   c.plant.odom_linear_velocity_noise = 0.05;
   double err2 = 0, verr2 = 0;
@@ -288,7 +289,7 @@ TEST(Episode, StartInCollisionIsAWorldError) {
   const World world = make_world_from_cylinders({{{-2.25 + 0.3, 3.0}, 0.1}}, "tight");
   ScriptedController stay({0.0, 0.0});
   try {
-    run_episode(world, stay, SimulationConfig::ideal(), 1);
+    run_episode(world, stay, test::shipped_simulation("ideal"), 1);
     FAIL() << "expected WorldError";
   } catch (const WorldError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("touches cylinder 0"));
@@ -299,10 +300,10 @@ TEST(Episode, StartInCollisionIsAWorldError) {
 TEST(Episode, BadConfigIsRejected) {
   const World world = make_containment_only_world();
   ScriptedController stay({0.0, 0.0});
-  SimulationConfig c = SimulationConfig::ideal();
+  SimulationConfig c = test::shipped_simulation("ideal");
   c.physics_rate = 50.0;
   EXPECT_THROW(run_episode(world, stay, c, 1), std::invalid_argument);
-  c = SimulationConfig::ideal();
+  c = test::shipped_simulation("ideal");
   c.lidar.beams = 1;
   EXPECT_THROW(run_episode(world, stay, c, 1), std::invalid_argument);
 }

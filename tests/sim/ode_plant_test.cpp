@@ -11,6 +11,7 @@
 #include "sim/plant.hpp"
 #include "sim/simulation_config.hpp"
 #include "sim/world.hpp"
+#include "../shipped_config.hpp"
 
 namespace ddpnav {
 namespace {
@@ -18,7 +19,7 @@ namespace {
 constexpr double dt = 0.005;  // the episode's physics step (the plant sub-steps at 1 ms)
 
 OdeJackalPlant make_plant(const std::vector<Circle>& cylinders = {}) {
-  return OdeJackalPlant(OdeJackalConfig{}, DriveLimits{}, cylinders);
+  return OdeJackalPlant(test::shipped_simulation("ode").ode, test::shipped_drive_limits(), cylinders);
 }
 
 void run(OdeJackalPlant& p, double seconds) {
@@ -149,7 +150,7 @@ TEST(OdeJackal, ContactWithACylinderIsACollision) {
   p.set_target({0.5, 0.0});
   int which = -1;
   int steps = 0;
-  while (!p.collided(index, BodyGeometry{}.body(), &which) && steps < 1000) {
+  while (!p.collided(index, test::shipped_simulation("ode").body_geometry.body(), &which) && steps < 1000) {
     p.step(dt);
     ++steps;
   }
@@ -176,12 +177,23 @@ TEST(OdeJackal, SameCommandsSameResult) {
   EXPECT_EQ(a.pose.yaw, b.pose.yaw);
 }
 
+// One footprint: the body the harness checks and the pictures draw (plant.yaml collision_body) is
+// the ODE Jackal's geom envelope, to the millimetre.
+TEST(OdeJackal, ItsGeomEnvelopeIsTheHarnessCollisionBody) {
+  const SimulationConfig ode = test::shipped_simulation("ode");
+  const RectangleFootprint envelope = ode_jackal_envelope(ode.ode);
+  const RectangleFootprint harness = ode.body_geometry.body().envelope();
+  EXPECT_NEAR(envelope.length, harness.length, 1e-3);
+  EXPECT_NEAR(envelope.width, harness.width, 1e-3);
+  EXPECT_EQ(harness.length, test::shipped_simulation("gazebo").body_geometry.body().envelope().length);
+}
+
 TEST(OdeJackal, RejectsWorldsAndConfigsItCannotTake) {
   EXPECT_THROW(make_plant({{{1.0, 1.0}, 0.0}}), WorldError);
   EXPECT_THROW(make_plant({{{NAN, 1.0}, 0.1}}), WorldError);
-  OdeJackalConfig c;
+  OdeJackalConfig c = test::shipped_simulation("ode").ode;
   c.step = 0.5;
-  EXPECT_THROW(OdeJackalPlant(c, DriveLimits{}, {}), std::invalid_argument);
+  EXPECT_THROW(OdeJackalPlant(c, test::shipped_drive_limits(), {}), std::invalid_argument);
 }
 
 }  // namespace

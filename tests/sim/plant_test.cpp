@@ -6,6 +6,7 @@
 
 #include "sim/plant.hpp"
 #include "sim/simulation_config.hpp"
+#include "../shipped_config.hpp"
 
 namespace ddpnav {
 namespace {
@@ -18,7 +19,7 @@ void run(Plant& p, double seconds) {
 }
 
 TEST(Plant, IdealReachesTargetsUnderAccelerationLimits) {
-  Plant p(PlantConfig::ideal(), 1);
+  Plant p(test::ideal_plant(), 1);
   p.reset({0, 0, 0});
   p.set_target({2.0, 0.0});
   run(p, 0.05);
@@ -30,7 +31,7 @@ TEST(Plant, IdealReachesTargetsUnderAccelerationLimits) {
   EXPECT_NEAR(p.state().pose.x, 2.1, 1e-9);
   EXPECT_NEAR(p.state().pose.y, 0.0, 1e-12);
   // Angular: 25 rad/s^2 up to 4 rad/s in 0.16 s.
-  Plant q(PlantConfig::ideal(), 1);
+  Plant q(test::ideal_plant(), 1);
   q.reset({0, 0, 0});
   q.set_target({0.0, 9.0});  // clamped to 4
   run(q, 0.08);
@@ -41,7 +42,7 @@ TEST(Plant, IdealReachesTargetsUnderAccelerationLimits) {
 }
 
 TEST(Plant, LimitsClampCommandsAndNonFiniteCommandsStop) {
-  Plant p(PlantConfig::ideal(), 1);
+  Plant p(test::ideal_plant(), 1);
   p.reset({0, 0, 0});
   EXPECT_TRUE(p.set_target({-7.0, 0.0}));
   run(p, 1.0);
@@ -56,7 +57,7 @@ TEST(Plant, LimitsClampCommandsAndNonFiniteCommandsStop) {
 }
 
 TEST(Plant, FirstOrderLag) {
-  PlantConfig c = PlantConfig::ideal();
+  PlantConfig c = test::ideal_plant();
   c.velocity_time_constant = 0.1;
   c.max_linear_acceleration = 1000.0;
   Plant p(c, 1);
@@ -69,7 +70,7 @@ TEST(Plant, FirstOrderLag) {
 }
 
 TEST(Plant, LagIsStillAccelerationLimited) {
-  PlantConfig c = PlantConfig::ideal();
+  PlantConfig c = test::ideal_plant();
   c.velocity_time_constant = 0.01;  // would want 100 m/s^2 at the first step
   Plant p(c, 1);
   p.reset({0, 0, 0});
@@ -79,7 +80,7 @@ TEST(Plant, LagIsStillAccelerationLimited) {
 }
 
 TEST(Plant, TurningSlip) {
-  PlantConfig c = PlantConfig::ideal();
+  PlantConfig c = test::ideal_plant();
   c.yaw_rate_efficiency = 0.9;
   Plant p(c, 1);
   p.reset({0, 0, 0});
@@ -91,7 +92,7 @@ TEST(Plant, TurningSlip) {
   // Sideways slide: body velocity (v, -k v w) turns at w, so the steady circle has radius
   // sqrt(1 + k^2 w^2) v / w instead of v / w.
   for (double k : {0.0, 0.2}) {
-    PlantConfig s = PlantConfig::ideal();
+    PlantConfig s = test::ideal_plant();
     s.lateral_slip_coefficient = k;
     Plant q(s, 1);
     q.reset({0, 0, 0});
@@ -114,7 +115,7 @@ TEST(Plant, TurningSlip) {
 }
 
 TEST(Plant, VelocityNoiseStatisticsAndNoDriftAtRest) {
-  PlantConfig c = PlantConfig::ideal();
+  PlantConfig c = test::ideal_plant();
   c.linear_velocity_noise = 0.05;
   c.noise_correlation_time = 0.05;
   Plant p(c, 123);
@@ -141,7 +142,7 @@ TEST(Plant, VelocityNoiseStatisticsAndNoDriftAtRest) {
 }
 
 TEST(Plant, SameSeedSameMotionDifferentSeedDifferentMotion) {
-  const PlantConfig c;  // defaults: noise on
+  const PlantConfig c = test::shipped_simulation("field").plant;  // noise on
   Plant a(c, 77), b(c, 77), other(c, 78);
   for (Plant* p : {&a, &b, &other}) {
     p->reset({0, 0, 0});
@@ -154,10 +155,10 @@ TEST(Plant, SameSeedSameMotionDifferentSeedDifferentMotion) {
 }
 
 TEST(Plant, InvalidConfigIsRejected) {
-  PlantConfig c;
+  PlantConfig c = test::ideal_plant();
   c.max_linear_velocity = NAN;
   EXPECT_THROW(Plant(c, 1), std::invalid_argument);
-  c = PlantConfig{};
+  c = test::ideal_plant();
   c.velocity_time_constant = -1;
   EXPECT_THROW(Plant(c, 1), std::invalid_argument);
 }
