@@ -20,8 +20,8 @@ ConfigStore make_config_store(const GlobalOptions& global) {
 }
 
 int command_world(const GlobalOptions& global, const WorldOptions& options) {
-  // The world command reads no parameters, but a malformed --set must still fail, not be ignored.
-  make_config_store(global);
+  // A malformed --set must fail, not be ignored; a picture draws the harness's body and goal circle.
+  const ConfigStore store = make_config_store(global);
   if (!options.render_path.empty()) check_render_path(options.render_path);
   const World world = load_world(options.world, global.barn_dir);
   nlohmann::json out = {
@@ -39,7 +39,7 @@ int command_world(const GlobalOptions& global, const WorldOptions& options) {
     out["cylinder_list"] = list;
   }
   if (!options.render_path.empty()) {
-    RenderOptions render;
+    RenderOptions render = harness_render_options(SimulationConfig::from_config(store));
     render.title = world.name;
     render_world(world, render, options.render_path);
   }

@@ -95,7 +95,7 @@ nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config,
     trace.open(artifacts->trace_path);
     if (!trace) throw std::invalid_argument(artifacts->trace_path + ": cannot open trace file for writing");
   }
-  RenderOptions render_options;
+  RenderOptions render_options = harness_render_options(simulation);
   const bool want_rollouts = artifacts && !artifacts->render_path.empty() && !artifacts->render_rollout_cycles.empty();
   navigator.capture_rollouts(want_rollouts);
 

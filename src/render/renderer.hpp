@@ -8,6 +8,7 @@
 #include "geometry/geometry.hpp"
 #include "planning/planner.hpp"
 #include "sim/episode.hpp"
+#include "sim/simulation_config.hpp"
 #include "sim/world.hpp"
 
 namespace ddpnav {
@@ -29,7 +30,11 @@ struct RenderOptions {
   std::string title;                  // first legend line (planner, speed, world...); empty: world name
   double pixels_per_metre = 60;       // [1, 1000]
   bool draw_reference_path = true;
-  RectangleFootprint body{0.458, 0.416};  // drawn robot body: the Jackal's collision envelope (BARN README)
+  /// The drawn robot body and the goal's success circle: the harness's (SimulationConfig's
+  /// collision_body and goal_tolerance, from plant.yaml), set by harness_render_options; no
+  /// defaults, so a picture cannot show another robot or rule than the episode ran with.
+  RectangleFootprint body{};
+  double goal_radius = 0.0;           // m, (0, 100]
   std::vector<RolloutSnapshot> rollouts;
   std::vector<Vec2> global_path;      // the planner's global path (odometry frame), dashed orange
   /// Pose of the odometry frame in the world. The BARN harness's odom starts at the spawn pose with
@@ -43,10 +48,13 @@ struct RenderOptions {
   bool long_axis_horizontal = true;
   double margin = 0.3;                // m of world drawn around the content [0, 100]
   bool draw_grid = true;              // 1 m grid with labelled axes
-  /// Draw BARN containment and border cylinders (before the first grid column, or on grid rows 0 and
-  /// 29) grey, so the obstacles stand out. Turn off for worlds not in the BARN frame.
-  bool grey_barn_walls = true;
+  /// Draw the cylinders the world marks containment or border (World::cylinder_kinds: BARN and
+  /// generated worlds) grey, so the obstacles stand out; worlds without kinds have no walls.
+  bool grey_walls = true;
 };
+
+/// Options that draw the body and success circle an episode under `simulation` has.
+RenderOptions harness_render_options(const SimulationConfig& simulation);
 
 /// Colours, 0..1 per channel, exposed so that tests and callers can tell what a pixel shows.
 struct Rgb {

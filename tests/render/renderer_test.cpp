@@ -1,5 +1,6 @@
 #include "render/renderer.hpp"
 #include "../barn_data.hpp"
+#include "../shipped_config.hpp"
 
 #include <cairo.h>
 #include <gtest/gtest.h>
@@ -93,6 +94,9 @@ class RenderTest : public ::testing::Test {
   fs::path dir_;
 };
 
+// What the episodes of the shipped configuration draw: plant.yaml's collision body and goal circle.
+RenderOptions harness_options() { return harness_render_options(test::shipped_simulation("gazebo")); }
+
 // A small BARN-frame world: two obstacles, two wall cylinders (containment and border row).
 World small_world() {
   World w;
@@ -100,6 +104,7 @@ World small_world() {
   w.start = {-2.25, 3.0, 1.57};
   w.goal = {-2.25, 13.0};
   w.cylinders = {{{-1.0, 8.0}, 0.15}, {{-3.5, 10.0}, 0.075}, {{-0.075, 0.075}, 0.075}, {{-4.425, 6.0}, 0.075}};
+  w.cylinder_kinds = {CylinderKind::obstacle, CylinderKind::obstacle, CylinderKind::containment, CylinderKind::border};
   w.reference_path = {{-2.0, 5.0}, {-2.0, 12.0}};
   w.path_length = 10.0;
   w.optimal_time = 5.0;
@@ -127,7 +132,7 @@ EpisodeResult straight_run(double speed, double command, double end_y) {
 TEST_F(RenderTest, EpisodePngHasLayoutSizeAndShowsWhatHappened) {
   const World world = small_world();
   const EpisodeResult result = straight_run(1.0, 1.0, 12.0);
-  RenderOptions options;
+  RenderOptions options = harness_options();
   options.title = "DDP 1.0 m/s";
   options.speed_scale_max = 2.0;
   const std::string png = file("episode.png");
@@ -172,7 +177,7 @@ TEST_F(RenderTest, SpeedColourComesFromPositionsOrCommands) {
   const World world = small_world();
   // Poses advance 1 m/s while the commands ask for 2 m/s (a lagging plant).
   const EpisodeResult result = straight_run(1.0, 2.0, 12.0);
-  RenderOptions options;
+  RenderOptions options = harness_options();
   options.speed_scale_max = 2.0;
   render_episode(world, result, options, file("pos.png"));
   options.speed_source = SpeedSource::commands;
@@ -184,7 +189,7 @@ TEST_F(RenderTest, SpeedColourComesFromPositionsOrCommands) {
 
 TEST_F(RenderTest, AutomaticSpeedScaleRoundsTopSpeedUpToHalfMetre) {
   const World world = small_world();
-  RenderOptions options;
+  RenderOptions options = harness_options();
   EXPECT_DOUBLE_EQ(compute_render_layout(world, nullptr, options).speed_scale_max, 0.0);
   const EpisodeResult slow = straight_run(0.2, 0.2, 6.0);
   EXPECT_DOUBLE_EQ(compute_render_layout(world, &slow, options).speed_scale_max, 0.5);
@@ -215,7 +220,7 @@ TEST_F(RenderTest, CollisionDrawsRedBodyAndRingsTheCylinderHit) {
     result.trajectory.push_back({-2.25 + 1.25 * t, 3.0 + 4.7 * t, 1.5708});
   }
   result.final_pose = {-1.0, 7.7, 1.5708};
-  RenderOptions options;
+  RenderOptions options = harness_options();
   const std::string png = file("collision.png");
   render_episode(world, result, options, png);
   const RenderLayout layout = compute_render_layout(world, &result, options);
@@ -234,7 +239,7 @@ TEST_F(RenderTest, CollisionDrawsRedBodyAndRingsTheCylinderHit) {
 TEST_F(RenderTest, RolloutsAreDrawnInTheOdometryFramePlacedInTheWorld) {
   const World world = small_world();
   const EpisodeResult result = straight_run(1.0, 1.0, 12.0);
-  RenderOptions options;
+  RenderOptions options = harness_options();
   options.odom_in_world = {world.start.x, world.start.y, 0.0};  // odom starts at the spawn pose
   RolloutSnapshot snap;
   snap.cycle = 50;
@@ -270,7 +275,7 @@ TEST_F(RenderTest, RolloutsAreDrawnInTheOdometryFramePlacedInTheWorld) {
 
 TEST_F(RenderTest, WorldPictureShowsObstaclesAndGoal) {
   const World world = small_world();
-  RenderOptions options;
+  RenderOptions options = harness_options();
   const std::string png = file("world.png");
   render_world(world, options, png);
   const RenderLayout layout = compute_render_layout(world, nullptr, options);
@@ -285,7 +290,7 @@ TEST_F(RenderTest, WorldPictureShowsObstaclesAndGoal) {
 
 TEST_F(RenderTest, UnrotatedLayoutKeepsYUp) {
   const World world = small_world();
-  RenderOptions options;
+  RenderOptions options = harness_options();
   options.long_axis_horizontal = false;
   options.pixels_per_metre = 20;
   const RenderLayout layout = compute_render_layout(world, nullptr, options);
@@ -304,7 +309,7 @@ TEST_F(RenderTest, UnrotatedLayoutKeepsYUp) {
 TEST_F(RenderTest, SvgIsWrittenForEpisodeAndWorld) {
   const World world = small_world();
   const EpisodeResult result = straight_run(1.0, 1.0, 12.0);
-  RenderOptions options;
+  RenderOptions options = harness_options();
   options.title = "svg test";
   for (const std::string name : {"episode.svg", "world.SVG"}) {
     const std::string svg = file(name);
@@ -321,7 +326,7 @@ TEST_F(RenderTest, SvgIsWrittenForEpisodeAndWorld) {
 TEST_F(RenderTest, SameInputGivesTheSamePng) {
   const World world = small_world();
   const EpisodeResult result = straight_run(1.0, 1.0, 12.0);
-  RenderOptions options;
+  RenderOptions options = harness_options();
   render_episode(world, result, options, file("a.png"));
   render_episode(world, result, options, file("b.png"));
   std::ifstream a(file("a.png"), std::ios::binary), b(file("b.png"), std::ios::binary);
@@ -345,7 +350,7 @@ std::string message_of(F&& f) {
 TEST_F(RenderTest, BadExtensionThrowsNamingIt) {
   const World world = small_world();
   const EpisodeResult result = straight_run(1.0, 1.0, 12.0);
-  RenderOptions options;
+  RenderOptions options = harness_options();
   std::string what = message_of<std::invalid_argument>([&] { render_episode(world, result, options, file("x.jpg")); });
   EXPECT_NE(what.find(".jpg"), std::string::npos) << what;
   what = message_of<std::invalid_argument>([&] { render_world(world, options, file("noext")); });
@@ -356,7 +361,7 @@ TEST_F(RenderTest, BadExtensionThrowsNamingIt) {
 TEST_F(RenderTest, UnwritablePathThrowsNamingIt) {
   const World world = small_world();
   const EpisodeResult result = straight_run(1.0, 1.0, 12.0);
-  RenderOptions options;
+  RenderOptions options = harness_options();
   for (const std::string path : {"/nonexistent-ddpnav-dir/out.png", "/nonexistent-ddpnav-dir/out.svg"}) {
     std::string what = message_of<std::runtime_error>([&] { render_episode(world, result, options, path); });
     EXPECT_NE(what.find(path), std::string::npos) << what;
@@ -367,22 +372,51 @@ TEST_F(RenderTest, UnwritablePathThrowsNamingIt) {
 
 TEST_F(RenderTest, BadOptionsThrowNamingTheField) {
   const World world = small_world();
-  RenderOptions options;
+  RenderOptions options = harness_options();
   options.pixels_per_metre = 0.0;
   std::string what = message_of<std::invalid_argument>([&] { render_world(world, options, file("w.png")); });
   EXPECT_NE(what.find("pixels_per_metre"), std::string::npos) << what;
   options.pixels_per_metre = std::nan("");
   what = message_of<std::invalid_argument>([&] { compute_render_layout(world, nullptr, options); });
   EXPECT_NE(what.find("pixels_per_metre"), std::string::npos) << what;
-  options = {};
+  options = harness_options();
   options.control_period = 0.0;
   what = message_of<std::invalid_argument>([&] { compute_render_layout(world, nullptr, options); });
   EXPECT_NE(what.find("control_period"), std::string::npos) << what;
   // A global path point 300 m away would make a picture tens of thousands of pixels wide.
-  options = {};
+  options = harness_options();
   options.global_path = {{0.0, 0.0}, {0.0, 300.0}};
   what = message_of<std::invalid_argument>([&] { render_world(world, options, file("huge.png")); });
   EXPECT_NE(what.find("pixels_per_metre"), std::string::npos) << what;
+}
+
+// Issue 14: the body and the success circle are the harness's (passed in, no defaults), and walls
+// are what the world marks as walls (no BARN frame in the renderer).
+TEST_F(RenderTest, BodyGoalCircleAndWallsArePassedIn) {
+  World world = small_world();
+  RenderOptions options = harness_options();
+  EXPECT_EQ(options.body.length, test::shipped_simulation("gazebo").collision_body.length);
+  EXPECT_EQ(options.goal_radius, test::shipped_simulation("gazebo").goal_tolerance);
+  options.goal_radius = 2.0;
+  const std::string png = file("goal2.png");
+  render_world(world, options, png);
+  const RenderLayout layout = compute_render_layout(world, nullptr, options);
+  const Image img = read_png(png);
+  // 1.6 m from the goal: inside a 2 m circle (tinted), outside the 1 m one.
+  const Pixel tint = img.at(layout.to_pixel({-2.25, 13.0 - 1.6}));
+  EXPECT_FALSE(is_background(tint));
+  EXPECT_GT(tint.g, tint.r);
+  // The world's kinds decide the walls: marked obstacles, the same cylinders draw as obstacles.
+  world.cylinder_kinds.assign(world.cylinders.size(), CylinderKind::obstacle);
+  render_world(world, options, png);
+  EXPECT_TRUE(close_to(read_png(png).at(layout.to_pixel({-4.425, 6.0})), render_colours::obstacle));
+  // Options that never got a body or a goal radius are an error, not the Jackal by default.
+  RenderOptions bare;
+  std::string what = message_of<std::invalid_argument>([&] { compute_render_layout(world, nullptr, bare); });
+  EXPECT_NE(what.find("body.length"), std::string::npos) << what;
+  bare.body = options.body;
+  what = message_of<std::invalid_argument>([&] { compute_render_layout(world, nullptr, bare); });
+  EXPECT_NE(what.find("goal_radius"), std::string::npos) << what;
 }
 
 // Issue 14: a cylinder at 1e300 m printed a 300-digit pixel count; an unwritable path was found only
@@ -390,7 +424,7 @@ TEST_F(RenderTest, BadOptionsThrowNamingTheField) {
 TEST_F(RenderTest, HugeExtentMessageIsShortAndPathsAreCheckedFirst) {
   World world = small_world();
   world.cylinders.push_back({{1e300, 1.0}, 0.075});
-  const std::string what = message_of<std::invalid_argument>([&] { render_world(world, {}, file("far.png")); });
+  const std::string what = message_of<std::invalid_argument>([&] { render_world(world, harness_options(), file("far.png")); });
   EXPECT_LT(what.size(), 200u) << what;
   EXPECT_NE(what.find("px"), std::string::npos) << what;
   EXPECT_THROW(check_render_path("/nonexistent-dir/x.png"), std::invalid_argument);
@@ -404,7 +438,7 @@ TEST_F(RenderTest, NonFinitePointsAreSkipped) {
   world.cylinders.push_back({{std::nan(""), 1.0}, 0.075});
   EpisodeResult result = straight_run(1.0, 1.0, 12.0);
   result.trajectory[10].x = std::numeric_limits<double>::infinity();
-  RenderOptions options;
+  RenderOptions options = harness_options();
   const RenderLayout layout = compute_render_layout(world, &result, options);
   EXPECT_NEAR(layout.map_width, 14.6 * 60.0, 1e-6);
   render_episode(world, result, options, file("nan.png"));
@@ -431,6 +465,7 @@ TEST_F(RenderTest, BarnWorldEpisode) {
     std::string kind;
     in >> c.center.x >> c.center.y >> c.radius >> kind;
     world.cylinders.push_back(c);
+    world.cylinder_kinds.push_back(static_cast<CylinderKind>(kind.at(0)));
     if (kind == "O" && !have_obstacle) first_obstacle = c.center, have_obstacle = true;
     if (kind == "C" && !have_wall) first_wall = c.center, have_wall = true;
   }
@@ -467,7 +502,7 @@ TEST_F(RenderTest, BarnWorldEpisode) {
   result.plan_ms_median = 1.2;
   result.plan_ms_max = 3.4;
   result.distance_travelled = 0.075 * result.cycles;
-  RenderOptions options;
+  RenderOptions options = harness_options();
   options.title = "synthetic run along the reference path, 1.5 m/s";
   // Rollouts as a DWA would make them: constant (v, w) arcs over 2 s, from two cycles of the run, in
   // the odometry frame (origin at the start, world-aligned axes).
