@@ -127,7 +127,7 @@ void render_episode(const World& world, const EpisodeResult& result, const Rende
 
 RenderOptions harness_render_options(const SimulationConfig& simulation) {
   RenderOptions o;
-  o.body = simulation.collision_body;
+  o.body = simulation.body_geometry.body().envelope();  // drawn as its envelope; the harness tests the parts
   o.goal_radius = simulation.goal_tolerance;
   return o;
 }

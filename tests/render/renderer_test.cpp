@@ -395,7 +395,7 @@ TEST_F(RenderTest, BadOptionsThrowNamingTheField) {
 TEST_F(RenderTest, BodyGoalCircleAndWallsArePassedIn) {
   World world = small_world();
   RenderOptions options = harness_options();
-  EXPECT_EQ(options.body.length, test::shipped_simulation("gazebo").collision_body.length);
+  EXPECT_EQ(options.body.length, test::shipped_simulation("gazebo").body_geometry.body().envelope().length);
   EXPECT_EQ(options.goal_radius, test::shipped_simulation("gazebo").goal_tolerance);
   options.goal_radius = 2.0;
   const std::string png = file("goal2.png");
