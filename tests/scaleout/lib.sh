@@ -11,9 +11,9 @@ secs() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.1f", b - a}'; }
 
 # Fails unless the two files hold the same episodes, compared without the fields that depend on
 # the machine and the moment (volatile_episode_fields in src/bench/sweep_file.cpp: timing,
-# plan_ms_median, plan_ms_max), in any order, and with the same config_hash.
+# plan_ms_median, plan_ms_max, plan_cpu_ms_median), in any order, and with the same config_hash.
 same_episodes() {
-  local strip='select(.type=="episode") | del(.timing, .plan_ms_median, .plan_ms_max)' d
+  local strip='select(.type=="episode") | del(.timing, .plan_ms_median, .plan_ms_max, .plan_cpu_ms_median)' d
   if ! d="$(diff <(jq -cS "$strip" "$1" | sort) <(jq -cS "$strip" "$2" | sort))"; then
     fail "$2 differs from $1 episode for episode: ${d:0:2000}"
   fi
