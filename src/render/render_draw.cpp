@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <span>
 #include <string>
@@ -14,6 +15,16 @@ namespace ddpnav::render_detail {
 namespace {
 
 void colour(cairo_t* cr, Rgb c, double alpha = 1.0) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
+
+/// Strokes the current path with `dash` (on, off, ... in pixels; empty = solid), then turns dashing
+/// off again so that the next stroke is solid unless it asks otherwise. The colour stays set.
+void stroke_dashed(cairo_t* cr, std::initializer_list<double> dash, double width, Rgb c, double alpha = 1.0) {
+  cairo_set_dash(cr, dash.begin(), static_cast<int>(dash.size()), 0.0);
+  cairo_set_line_width(cr, width);
+  colour(cr, c, alpha);
+  cairo_stroke(cr);
+  cairo_set_dash(cr, nullptr, 0, 0.0);
+}
 
 // A polyline through the world points `to_world(item)` of `items`, lifting the pen over the
 // non-finite ones (a NaN pose breaks the line instead of drawing to the origin).
@@ -144,12 +155,7 @@ void draw_goal(cairo_t* cr, const RenderLayout& L, const World& world, double go
     cairo_arc(cr, g.x, g.y, goal_radius * L.pixels_per_metre, 0.0, 2.0 * std::numbers::pi);
     colour(cr, render_colours::goal, 0.08);
     cairo_fill_preserve(cr);
-    const double dash[] = {6.0, 4.0};
-    cairo_set_dash(cr, dash, 2, 0.0);
-    cairo_set_line_width(cr, 1.5);
-    colour(cr, render_colours::goal, 0.85);
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0.0);
+    stroke_dashed(cr, {6.0, 4.0}, 1.5, render_colours::goal, 0.85);
     return;
   }
   cairo_arc(cr, g.x, g.y, 6.0, 0.0, 2.0 * std::numbers::pi);
@@ -163,12 +169,7 @@ void draw_goal(cairo_t* cr, const RenderLayout& L, const World& world, double go
 void draw_start(cairo_t* cr, const RenderLayout& L, const World& world, const RenderOptions& o) {
   if (!finite_pose(world.start)) return;
   footprint_path(cr, L, world.start, o.body);
-  const double dash[] = {4.0, 3.0};
-  cairo_set_dash(cr, dash, 2, 0.0);
-  cairo_set_line_width(cr, 1.5);
-  colour(cr, render_colours::start);
-  cairo_stroke(cr);
-  cairo_set_dash(cr, nullptr, 0, 0.0);
+  stroke_dashed(cr, {4.0, 3.0}, 1.5, render_colours::start);  // the arrow below keeps its colour
   // An arrow along the start heading, twice the body length.
   const Vec2 a = L.to_pixel(world.start.position());
   const Vec2 tip = L.to_pixel(world.start.transform({o.body.length, 0.0}));
@@ -192,21 +193,12 @@ void draw_paths(cairo_t* cr, const RenderLayout& L, const World& world, const Re
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   if (o.draw_reference_path && world.reference_path.size() >= 2) {
     move_line(cr, L, world.reference_path);
-    const double dash[] = {7.0, 4.0};
-    cairo_set_dash(cr, dash, 2, 0.0);
-    cairo_set_line_width(cr, 1.6);
-    colour(cr, render_colours::reference_path, 0.9);
-    cairo_stroke(cr);
+    stroke_dashed(cr, {7.0, 4.0}, 1.6, render_colours::reference_path, 0.9);
   }
   if (o.global_path.size() >= 2) {
     move_line(cr, L, global_path_in_world(o));
-    const double dash[] = {3.0, 3.0};
-    cairo_set_dash(cr, dash, 2, 0.0);
-    cairo_set_line_width(cr, 1.8);
-    colour(cr, render_colours::global_path, 0.9);
-    cairo_stroke(cr);
+    stroke_dashed(cr, {3.0, 3.0}, 1.8, render_colours::global_path, 0.9);
   }
-  cairo_set_dash(cr, nullptr, 0, 0.0);
 }
 
 void draw_trajectory(cairo_t* cr, const RenderLayout& L, const EpisodeResult& r, const RenderOptions& o) {
@@ -325,14 +317,10 @@ void draw_end_body(cairo_t* cr, const RenderLayout& L, const World& world, const
 
 void draw_swatch(cairo_t* cr, Swatch s, double x, double y_mid) {
   const double x1 = x + kSwatchWidth;
-  const auto line = [&](Rgb c, double width, double alpha, const double* dash, int ndash) {
+  const auto line = [&](Rgb c, double width, double alpha, std::initializer_list<double> dash = {}) {
     cairo_move_to(cr, x + 2.0, y_mid);
     cairo_line_to(cr, x1 - 2.0, y_mid);
-    cairo_set_dash(cr, dash, ndash, 0.0);
-    cairo_set_line_width(cr, width);
-    colour(cr, c, alpha);
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0.0);
+    stroke_dashed(cr, dash, width, c, alpha);
   };
   const double xm = x + kSwatchWidth / 2.0;
   cairo_new_path(cr);  // show_text leaves a current point; an arc would join it with a line
@@ -343,26 +331,12 @@ void draw_swatch(cairo_t* cr, Swatch s, double x, double y_mid) {
       colour(cr, s == Swatch::wall ? render_colours::wall : render_colours::obstacle);
       cairo_fill(cr);
       break;
-    case Swatch::reference_path: {
-      const double dash[] = {7.0, 4.0};
-      line(render_colours::reference_path, 1.6, 0.9, dash, 2);
-      break;
-    }
-    case Swatch::global_path: {
-      const double dash[] = {3.0, 3.0};
-      line(render_colours::global_path, 1.8, 0.9, dash, 2);
-      break;
-    }
-    case Swatch::start: {
-      const double dash[] = {4.0, 3.0};
-      cairo_set_dash(cr, dash, 2, 0.0);
+    case Swatch::reference_path: line(render_colours::reference_path, 1.6, 0.9, {7.0, 4.0}); break;
+    case Swatch::global_path: line(render_colours::global_path, 1.8, 0.9, {3.0, 3.0}); break;
+    case Swatch::start:
       cairo_rectangle(cr, xm - 7.0, y_mid - 6.0, 14.0, 12.0);
-      cairo_set_line_width(cr, 1.5);
-      colour(cr, render_colours::start);
-      cairo_stroke(cr);
-      cairo_set_dash(cr, nullptr, 0, 0.0);
+      stroke_dashed(cr, {4.0, 3.0}, 1.5, render_colours::start);
       break;
-    }
     case Swatch::goal:
       cairo_arc(cr, xm, y_mid, 7.5, 0.0, 2.0 * std::numbers::pi);
       colour(cr, render_colours::goal, 0.85);
@@ -382,9 +356,9 @@ void draw_swatch(cairo_t* cr, Swatch s, double x, double y_mid) {
       colour(cr, s == Swatch::collision_body ? Rgb{0.45, 0.0, 0.0} : render_colours::body);
       cairo_stroke(cr);
       break;
-    case Swatch::valid_sample: line(render_colours::valid_sample, 1.2, 0.8, nullptr, 0); break;
-    case Swatch::invalid_sample: line(render_colours::invalid_sample, 1.2, 0.9, nullptr, 0); break;
-    case Swatch::chosen: line(render_colours::chosen, 2.6, 1.0, nullptr, 0); break;
+    case Swatch::valid_sample: line(render_colours::valid_sample, 1.2, 0.8); break;
+    case Swatch::invalid_sample: line(render_colours::invalid_sample, 1.2, 0.9); break;
+    case Swatch::chosen: line(render_colours::chosen, 2.6, 1.0); break;
     case Swatch::local_goal:
       cairo_new_sub_path(cr);
       cairo_arc(cr, xm, y_mid, 6.0, 0.0, 2.0 * std::numbers::pi);
