@@ -63,35 +63,19 @@ void GlobalPlanner::clear_keep_outs() {
   keep_out_count_ = 0;
 }
 
+namespace {
+// Row-major index of cell (ix, iy) in a grid `row` cells wide.
+inline std::size_t cell_at(int ix, int iy, std::size_t row) {
+  return static_cast<std::size_t>(iy) * row + static_cast<std::size_t>(ix);
+}
+}  // namespace
+
 void GlobalPlanner::compute_costs(const OccupancyGrid& grid) {
   // The same obstacles as last time (the stamp names them): the costs still hold.
   if (grid.occupancy_stamp() == costs_stamp_) return;
   costs_stamp_ = grid.occupancy_stamp();
-  const int nx = grid.width_cells(), ny = grid.height_cells();
-  const double h = grid.resolution();
-  const double far = config_.inflation_radius + config_.cost_range;
-  // Features are cell centres, so a squared distance is an integer number of squared cells: the
-  // step factor comes from a table instead of an exp() per cell.
-  const std::size_t table_size = static_cast<std::size_t>(std::ceil(far * far / (h * h))) + 2;
-  if (factor_table_.size() != table_size || table_resolution_ != h) {
-    factor_table_.resize(table_size);
-    table_resolution_ = h;
-    for (std::size_t k = 0; k < table_size; ++k) {
-      const double d = std::sqrt(static_cast<double>(k)) * h;
-      factor_table_[k] = d < config_.inflation_radius - 1e-9 ? -1.0f
-                         : d < far ? static_cast<float>(1.0 + config_.cost_weight *
-                                                                    std::exp(-config_.cost_decay * (d - config_.inflation_radius)))
-                                   : 1.0f;
-    }
-  }
-  // Only cells within reach of an occupied cell can cost more than free space; the window is the
-  // box of every cell occupied so far, grown by that reach, and the rest of the grid stays free.
-  Window w;
-  int bx0, by0, bx1, by1;
-  if (grid.occupied_bounds(bx0, by0, bx1, by1)) {
-    const int reach = static_cast<int>(std::ceil(far / h)) + 1;
-    w = {std::max(bx0 - reach, 0), std::max(by0 - reach, 0), std::min(bx1 + reach, nx - 1), std::min(by1 + reach, ny - 1)};
-  }
+  refresh_factor_table(grid.resolution());
+  const Window w = obstacle_window(grid);
   const bool covers = window_.empty() || (!w.empty() && w.x0 <= window_.x0 && w.y0 <= window_.y0 && w.x1 >= window_.x1 &&
                                           w.y1 >= window_.y1);
   if (!covers) {  // the obstacles shrank (a cleared map): reset what the old window wrote
@@ -100,34 +84,78 @@ void GlobalPlanner::compute_costs(const OccupancyGrid& grid) {
   }
   window_ = w;
   if (w.empty()) return;
-
   // Exact squared Euclidean distance (in cells) to the nearest occupied cell by the separable
   // transform of Felzenszwalb and Huttenlocher: a column sweep, then per row the lower envelope of
   // parabolas. Every occupied cell lies inside the window, so inside it the distances are exact.
-  const std::size_t row = static_cast<std::size_t>(nx);
-  auto at = [&](int ix, int iy) { return static_cast<std::size_t>(iy) * row + static_cast<std::size_t>(ix); };
+  column_distances(grid, w);
+  row_distances(grid.width_cells(), w);
+  step_factors_from_distances(grid.width_cells(), w);
+}
+
+void GlobalPlanner::refresh_factor_table(double h) {
+  // Features are cell centres, so a squared distance is an integer number of squared cells: the
+  // step factor comes from a table instead of an exp() per cell. The table changes only with the
+  // resolution (the config is fixed), so it is built on the first call and kept.
+  const double far = config_.inflation_radius + config_.cost_range;
+  const std::size_t table_size = static_cast<std::size_t>(std::ceil(far * far / (h * h))) + 2;
+  if (factor_table_.size() == table_size && table_resolution_ == h) return;
+  factor_table_.resize(table_size);
+  table_resolution_ = h;
+  for (std::size_t k = 0; k < table_size; ++k) {
+    const double d = std::sqrt(static_cast<double>(k)) * h;
+    factor_table_[k] = d < config_.inflation_radius - 1e-9 ? -1.0f
+                       : d < far ? static_cast<float>(1.0 + config_.cost_weight *
+                                                                  std::exp(-config_.cost_decay * (d - config_.inflation_radius)))
+                                 : 1.0f;
+  }
+}
+
+GlobalPlanner::Window GlobalPlanner::obstacle_window(const OccupancyGrid& grid) const {
+  // Only cells within reach of an occupied cell can cost more than free space; the window is the
+  // box of every cell occupied so far, grown by that reach, and the rest of the grid stays free.
+  Window w;
+  int bx0, by0, bx1, by1;
+  if (grid.occupied_bounds(bx0, by0, bx1, by1)) {
+    const double far = config_.inflation_radius + config_.cost_range;
+    const int reach = static_cast<int>(std::ceil(far / grid.resolution())) + 1;
+    const int nx = grid.width_cells(), ny = grid.height_cells();
+    w = {std::max(bx0 - reach, 0), std::max(by0 - reach, 0), std::min(bx1 + reach, nx - 1), std::min(by1 + reach, ny - 1)};
+  }
+  return w;
+}
+
+void GlobalPlanner::column_distances(const OccupancyGrid& grid, const Window& w) {
+  // Per column, the distance to the nearest occupied cell above or below (a sweep each way),
+  // squared: the row pass then needs only the squared values.
+  const std::size_t row = static_cast<std::size_t>(grid.width_cells());
   for (int ix = w.x0; ix <= w.x1; ++ix) {
     int last = -1;
     for (int iy = w.y0; iy <= w.y1; ++iy) {
-      const std::size_t c = at(ix, iy);
+      const std::size_t c = cell_at(ix, iy, row);
       if (grid.occupied_cell(c)) last = iy;
       dist2_[c] = last < 0 ? kFarCells2 : static_cast<float>(iy - last);
     }
     last = -1;
     for (int iy = w.y1; iy >= w.y0; --iy) {
-      const std::size_t c = at(ix, iy);
+      const std::size_t c = cell_at(ix, iy, row);
       if (dist2_[c] == 0.0f) last = iy;
       float d = dist2_[c];
       if (last >= 0) d = std::min(d, static_cast<float>(last - iy));
       dist2_[c] = d >= kFarCells2 ? kFarCells2 : d * d;
     }
   }
+}
+
+void GlobalPlanner::row_distances(int nx, const Window& w) {
+  // Per row, the lower envelope of the parabolas (x - q)^2 + column distance^2 of q gives each
+  // cell's exact squared distance; the row is copied first because it is overwritten in place.
+  const std::size_t row = static_cast<std::size_t>(nx);
   const int wn = w.x1 - w.x0 + 1;
   envelope_vertex_.resize(static_cast<std::size_t>(nx));
   envelope_bound_.resize(static_cast<std::size_t>(nx) + 1);
   row_.resize(static_cast<std::size_t>(nx));
   for (int iy = w.y0; iy <= w.y1; ++iy) {
-    float* out = dist2_.data() + at(w.x0, iy);  // window-local column q is grid column w.x0 + q
+    float* out = dist2_.data() + cell_at(w.x0, iy, row);  // window-local column q is grid column w.x0 + q
     std::copy(out, out + wn, row_.begin());
     int k = -1;
     for (int q = 0; q < wn; ++q) {
@@ -155,9 +183,15 @@ void GlobalPlanner::compute_costs(const OccupancyGrid& grid) {
       out[x] = dx * dx + row_[static_cast<std::size_t>(v)];
     }
   }
-  const float last = static_cast<float>(table_size - 1);
+}
+
+void GlobalPlanner::step_factors_from_distances(int nx, const Window& w) {
+  // Squared distances are whole squared cells (up to float rounding, hence the + 0.5): a table
+  // look-up; beyond the table's last entry the cell is free space.
+  const std::size_t row = static_cast<std::size_t>(nx);
+  const float last = static_cast<float>(factor_table_.size() - 1);
   for (int iy = w.y0; iy <= w.y1; ++iy) {
-    for (std::size_t c = at(w.x0, iy), end = at(w.x1, iy) + 1; c < end; ++c) {
+    for (std::size_t c = cell_at(w.x0, iy, row), end = cell_at(w.x1, iy, row) + 1; c < end; ++c) {
       const float k = dist2_[c];
       step_factor_[c] = k >= last ? 1.0f : factor_table_[static_cast<std::size_t>(k + 0.5f)];
     }

@@ -77,6 +77,13 @@ class GlobalPlanner {
   /// Recomputes obstacle distances and step factors, unless the grid's obstacles are those of the
   /// last call (same occupancy stamp).
   void compute_costs(const OccupancyGrid& grid);
+  // compute_costs' steps, in order: the distance-to-factor table, the box of cells obstacles can
+  // reach, the column and row passes of the distance transform, then the factors.
+  void refresh_factor_table(double resolution);
+  Window obstacle_window(const OccupancyGrid& grid) const;
+  void column_distances(const OccupancyGrid& grid, const Window& w);
+  void row_distances(int nx, const Window& w);
+  void step_factors_from_distances(int nx, const Window& w);
 
   GlobalPlannerConfig config_;
   std::vector<float> dist2_;             // per cell: squared distance (cells^2) to the nearest occupied cell
