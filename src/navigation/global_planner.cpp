@@ -198,6 +198,32 @@ void GlobalPlanner::step_factors_from_distances(int nx, const Window& w) {
   }
 }
 
+namespace {
+// Orders the A* heap as a min-heap on f, ties broken on h (the entry nearer the goal first).
+struct HeapLess {
+  template <class Entry>
+  bool operator()(const Entry& a, const Entry& b) const {
+    return a.f > b.f || (a.f == b.f && a.h > b.h);
+  }
+};
+}  // namespace
+
+/// What one A* search holds fixed: the grid's shape, the goal cell and the step lengths.
+struct GlobalPlanner::SearchFrame {
+  int nx, ny;
+  int gx, gy;  // goal cell
+  std::int32_t goal_cell;
+  float h, diag;        // straight and diagonal step, m
+  float climb_factor;   // step factor from one blocked cell to a farther-from-obstacle blocked one
+  std::uint32_t id;     // search id marking the nodes this search touched
+
+  /// Octile distance to the goal: admissible, since every step costs at least its length.
+  float heuristic(int x, int y) const {
+    const float dx = static_cast<float>(std::abs(x - gx)), dy = static_cast<float>(std::abs(y - gy));
+    return h * (std::max(dx, dy) - std::min(dx, dy)) + diag * std::min(dx, dy);
+  }
+};
+
 GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2 goal, std::vector<Vec2>& path) {
   GlobalPlanResult result;
   result.partial = true;
@@ -208,113 +234,18 @@ GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2
   int sx, sy;
   if (!grid.to_cell(start, sx, sy)) return result;  // start outside the map: nothing to plan on
   compute_costs(grid);
-
-  // A goal outside the grid is aimed at through the grid cell nearest to it.
   int gx, gy;
-  bool goal_inside = grid.to_cell(goal, gx, gy);
-  if (!goal_inside) {
-    // Clamped while still a double: converting a NaN or a value beyond int's range (a goal at
-    // 1e300 m) to int is undefined behaviour (UBSan found the NaN case).
-    const double h = grid.resolution();
-    const auto cell = [h](double v, double origin, int n) {
-      return static_cast<int>(std::clamp(std::floor((v - origin) / h), 0.0, static_cast<double>(n - 1)));
-    };
-    if (std::isfinite(goal.x) && std::isfinite(goal.y)) {
-      gx = cell(goal.x, grid.origin().x, nx);
-      gy = cell(goal.y, grid.origin().y, ny);
-    } else {
-      gx = sx, gy = sy;
-    }
-  }
-  if (++search_id_ == 0) {
+  const bool goal_inside = goal_cell(grid, goal, sx, sy, gx, gy);
+  if (++search_id_ == 0) {  // the ids wrapped: old marks could pass for this search's
     std::fill(nodes_.begin(), nodes_.end(), Node{});
     search_id_ = 1;
   }
-  const std::uint32_t id = search_id_;
   const float h = static_cast<float>(grid.resolution());
-  const float diag = static_cast<float>(std::numbers::sqrt2) * h;
-  // Octile distance: admissible, since every step costs at least its length.
-  auto heuristic = [&](int x, int y) {
-    const float dx = static_cast<float>(std::abs(x - gx)), dy = static_cast<float>(std::abs(y - gy));
-    return h * (std::max(dx, dy) - std::min(dx, dy)) + diag * std::min(dx, dy);
-  };
-  auto heap_less = [](const HeapEntry& a, const HeapEntry& b) {  // min-heap on f, then h
-    return a.f > b.f || (a.f == b.f && a.h > b.h);
-  };
-  heap_.clear();
-  const std::int32_t start_cell = sy * nx + sx;
-  const std::int32_t goal_cell = gy * nx + gx;
-  nodes_[static_cast<std::size_t>(start_cell)] = {0.0f, -1, id, 0};
-  const float h0 = heuristic(sx, sy);
-  heap_.push_back({h0, h0, start_cell});
-  std::int32_t best_cell = start_cell;
-  float best_h = h0, best_g = 0.0f;
-  const int max_exp = config_.max_expansions > 0 ? config_.max_expansions : static_cast<int>(cells);
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const SearchFrame frame{nx, ny, gx, gy, gy * nx + gx, h, static_cast<float>(std::numbers::sqrt2) * h,
+                          static_cast<float>(1.0 + 10.0 * (config_.cost_weight + 1.0)), search_id_};
   bool reached = false;
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), heap_less);
-    const HeapEntry top = heap_.back();
-    heap_.pop_back();
-    const std::size_t c = static_cast<std::size_t>(top.cell);
-    Node& here = nodes_[c];
-    if (here.closed == id) continue;  // a stale duplicate
-    here.closed = id;
-    ++result.expansions;
-    if (top.h < best_h || (top.h == best_h && here.g < best_g)) {
-      best_h = top.h;
-      best_g = here.g;
-      best_cell = top.cell;
-    }
-    if (top.cell == goal_cell) {
-      reached = true;
-      break;
-    }
-    if (result.expansions >= max_exp) break;
-    const int x = top.cell % nx, y = top.cell / nx;
-    const float factor_here = step_factor_[c];
-    const float d2_here = dist2_[c];
-    for (int k = 0; k < 8; ++k) {
-      const int x2 = x + kDx[k], y2 = y + kDy[k];
-      if (x2 < 0 || y2 < 0 || x2 >= nx || y2 >= ny) continue;
-      const std::size_t n = static_cast<std::size_t>(y2) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x2);
-      Node& next = nodes_[n];
-      if (next.closed == id) continue;
-      if (keep_out_[n] < kFarCells2 && !(keep_out_[c] < kFarCells2 && keep_out_[n] > keep_out_[c])) continue;
-      float factor = step_factor_[n];
-      if (factor < 0.0f) {
-        // Blocked, unless both cells are blocked and the move leads away from the obstacle: the
-        // robot (or a start estimate) inside the inflation must still be able to climb out.
-        if (!(factor_here < 0.0f && dist2_[n] >= d2_here)) continue;
-        factor = static_cast<float>(1.0 + 10.0 * (config_.cost_weight + 1.0));
-      }
-      if (k >= 4) {  // no corner cutting past blocked cells
-        const std::size_t side_a = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x2);
-        const std::size_t side_b = static_cast<std::size_t>(y2) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x);
-        if ((step_factor_[side_a] < 0.0f || step_factor_[side_b] < 0.0f) && factor_here >= 0.0f) continue;
-      }
-      const float step = (k >= 4 ? diag : h) * 0.5f * (factor + std::max(factor_here, 1.0f));
-      const float g2 = here.g + step;
-      if (next.visit == id && g2 >= next.g) continue;
-      next.visit = id;
-      next.g = g2;
-      next.parent = top.cell;
-      const float h2 = heuristic(x2, y2);
-      heap_.push_back({g2 + h2, h2, static_cast<std::int32_t>(n)});
-      std::push_heap(heap_.begin(), heap_.end(), heap_less);
-    }
-  }
-
-  const std::int32_t end_cell = reached ? goal_cell : best_cell;
-  reverse_.clear();
-  for (std::int32_t c = end_cell; c >= 0; c = nodes_[static_cast<std::size_t>(c)].parent) reverse_.push_back(c);
-  path.push_back(start);
-  // Skip the start cell's centre (the robot's own position replaces it).
-  for (std::size_t i = reverse_.size() - 1; i-- > 0;) {
-    const std::int32_t c = reverse_[i];
-    path.push_back(grid.cell_center(c % nx, c / nx));
-  }
+  const std::int32_t end_cell = search(frame, sy * nx + sx, static_cast<int>(cells), result.expansions, reached);
+  trace_path(grid, start, end_cell, path);
   result.reached_goal = reached && goal_inside;
   result.partial = !result.reached_goal;
   if (result.reached_goal) {
@@ -323,6 +254,114 @@ GlobalPlanResult GlobalPlanner::plan(const OccupancyGrid& grid, Vec2 start, Vec2
   }
   result.length = path_length(path);
   return result;
+}
+
+bool GlobalPlanner::goal_cell(const OccupancyGrid& grid, Vec2 goal, int sx, int sy, int& gx, int& gy) {
+  if (grid.to_cell(goal, gx, gy)) return true;
+  // A goal outside the grid is aimed at through the grid cell nearest to it. Clamped while still
+  // a double: converting a NaN or a value beyond int's range (a goal at 1e300 m) to int is
+  // undefined behaviour (UBSan found the NaN case). A non-finite goal has no nearest cell: its
+  // cell is the start's, so the search ends at once and the path is the start alone.
+  const double h = grid.resolution();
+  const auto cell = [h](double v, double origin, int n) {
+    return static_cast<int>(std::clamp(std::floor((v - origin) / h), 0.0, static_cast<double>(n - 1)));
+  };
+  if (std::isfinite(goal.x) && std::isfinite(goal.y)) {
+    gx = cell(goal.x, grid.origin().x, grid.width_cells());
+    gy = cell(goal.y, grid.origin().y, grid.height_cells());
+  } else {
+    gx = sx, gy = sy;
+  }
+  return false;
+}
+
+std::int32_t GlobalPlanner::search(const SearchFrame& s, std::int32_t start_cell, int cells, int& expansions,
+                                   bool& reached) {
+  // A* from start_cell; when the goal is not reached (unreachable, or max_expansions spent) the
+  // search ends at the expanded cell nearest the goal by the heuristic (cheapest among equals),
+  // which is where the best partial path leads.
+  heap_.clear();
+  nodes_[static_cast<std::size_t>(start_cell)] = {0.0f, -1, s.id, 0};
+  const float h0 = s.heuristic(start_cell % s.nx, start_cell / s.nx);
+  heap_.push_back({h0, h0, start_cell});
+  std::int32_t best_cell = start_cell;
+  float best_h = h0, best_g = 0.0f;
+  const int max_exp = config_.max_expansions > 0 ? config_.max_expansions : cells;
+  reached = false;
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), HeapLess{});
+    const HeapEntry top = heap_.back();
+    heap_.pop_back();
+    Node& here = nodes_[static_cast<std::size_t>(top.cell)];
+    if (here.closed == s.id) continue;  // a stale duplicate
+    here.closed = s.id;
+    ++expansions;
+    if (top.h < best_h || (top.h == best_h && here.g < best_g)) {
+      best_h = top.h;
+      best_g = here.g;
+      best_cell = top.cell;
+    }
+    if (top.cell == s.goal_cell) {
+      reached = true;
+      return s.goal_cell;
+    }
+    if (expansions >= max_exp) break;
+    relax_neighbours(s, top.cell, here.g);
+  }
+  return best_cell;
+}
+
+void GlobalPlanner::relax_neighbours(const SearchFrame& s, std::int32_t cell, float g_here) {
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const std::size_t c = static_cast<std::size_t>(cell);
+  const std::size_t row = static_cast<std::size_t>(s.nx);
+  const int x = cell % s.nx, y = cell / s.nx;
+  const float factor_here = step_factor_[c];
+  const float d2_here = dist2_[c];
+  for (int k = 0; k < 8; ++k) {  // k >= 4: the diagonals
+    const int x2 = x + kDx[k], y2 = y + kDy[k];
+    if (x2 < 0 || y2 < 0 || x2 >= s.nx || y2 >= s.ny) continue;
+    const std::size_t n = static_cast<std::size_t>(y2) * row + static_cast<std::size_t>(x2);
+    Node& next = nodes_[n];
+    if (next.closed == s.id) continue;
+    if (keep_out_[n] < kFarCells2 && !(keep_out_[c] < kFarCells2 && keep_out_[n] > keep_out_[c])) continue;
+    float factor = step_factor_[n];
+    if (factor < 0.0f) {
+      // Blocked, unless both cells are blocked and the move leads away from the obstacle: the
+      // robot (or a start estimate) inside the inflation must still be able to climb out.
+      if (!(factor_here < 0.0f && dist2_[n] >= d2_here)) continue;
+      factor = s.climb_factor;
+    }
+    if (k >= 4) {  // no corner cutting past blocked cells
+      const std::size_t side_a = static_cast<std::size_t>(y) * row + static_cast<std::size_t>(x2);
+      const std::size_t side_b = static_cast<std::size_t>(y2) * row + static_cast<std::size_t>(x);
+      if ((step_factor_[side_a] < 0.0f || step_factor_[side_b] < 0.0f) && factor_here >= 0.0f) continue;
+    }
+    const float step = (k >= 4 ? s.diag : s.h) * 0.5f * (factor + std::max(factor_here, 1.0f));
+    const float g2 = g_here + step;
+    if (next.visit == s.id && g2 >= next.g) continue;
+    next.visit = s.id;
+    next.g = g2;
+    next.parent = cell;
+    const float h2 = s.heuristic(x2, y2);
+    heap_.push_back({g2 + h2, h2, static_cast<std::int32_t>(n)});
+    std::push_heap(heap_.begin(), heap_.end(), HeapLess{});
+  }
+}
+
+void GlobalPlanner::trace_path(const OccupancyGrid& grid, Vec2 start, std::int32_t end_cell, std::vector<Vec2>& path) {
+  // The parents lead back from end_cell to the start; reverse_ keeps them so that path is
+  // written start first without a second pass over it.
+  const int nx = grid.width_cells();
+  reverse_.clear();
+  for (std::int32_t c = end_cell; c >= 0; c = nodes_[static_cast<std::size_t>(c)].parent) reverse_.push_back(c);
+  path.push_back(start);
+  // Skip the start cell's centre (the robot's own position replaces it).
+  for (std::size_t i = reverse_.size() - 1; i-- > 0;) {
+    const std::int32_t c = reverse_[i];
+    path.push_back(grid.cell_center(c % nx, c / nx));
+  }
 }
 
 double path_length(const std::vector<Vec2>& path) {

@@ -110,6 +110,13 @@ class GlobalPlanner {
   std::uint32_t search_id_ = 0;
   std::uint64_t costs_stamp_ = 0;        // occupancy stamp the costs were computed for (0: none)
   Window window_;                        // cells the last cost computation wrote
+
+  // plan's steps: the goal's cell, the A* search and its neighbour relaxation, the path back.
+  struct SearchFrame;
+  static bool goal_cell(const OccupancyGrid& grid, Vec2 goal, int sx, int sy, int& gx, int& gy);
+  std::int32_t search(const SearchFrame& s, std::int32_t start_cell, int cells, int& expansions, bool& reached);
+  void relax_neighbours(const SearchFrame& s, std::int32_t cell, float g_here);
+  void trace_path(const OccupancyGrid& grid, Vec2 start, std::int32_t end_cell, std::vector<Vec2>& path);
 };
 
 /// The point at arc length `lookahead` along `path`, measured from the point of the path nearest
