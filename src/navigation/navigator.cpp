@@ -167,6 +167,97 @@ struct Navigator::Impl {
     global.clear_keep_outs();
   }
 
+  /// Lays the map around start and goal on the first cycle; if the robot ever leaves it, it is
+  /// laid again around where the robot is now (losing the old map beats planning on no map). A
+  /// goal farther than the map reaches pulls the centre only so far that the robot keeps a metre
+  /// inside.
+  void place_grid(Vec2 position) {
+    int ix, iy;
+    if (grid_placed && grid.to_cell(position, ix, iy)) return;
+    Vec2 centre = (position + goal) * 0.5;
+    const double hx = std::max(0.5 * grid.width_cells() * grid.resolution() - 1.0, 0.0);
+    const double hy = std::max(0.5 * grid.height_cells() * grid.resolution() - 1.0, 0.0);
+    centre.x = std::clamp(centre.x, position.x - hx, position.x + hx);
+    centre.y = std::clamp(centre.y, position.y - hy, position.y + hy);
+    grid.recenter(centre);
+    grid_placed = true;
+    path.clear();
+    clear_keep_outs();  // zones are grid cells: they do not survive the move
+  }
+
+  /// This cycle's scan into every map a consumer needs: the points, the distance field and the
+  /// costmap when the planner reads them, and the occupancy grid the global planner searches.
+  ScanStatistics perceive(const LaserScan& scan, const Pose2& pose) {
+    const Vec2 position = pose.position();
+    const ScanStatistics stats = scan_to_points(scan, pose, config.obstacle_range, points);
+    if (use_field) field.build(points, position);
+    if (use_costmap) costmap.update(points, position);
+    grid.integrate_scan(scan, pose);
+    return stats;
+  }
+
+  /// Plans the global path again when it is due (replan_reason) or the robot is stuck; returns why
+  /// it did, or ReplanReason::none when the old path stands.
+  ReplanReason update_global_path(Vec2 position, double stamp) {
+    ReplanReason reason = replan_reason(position);
+    if (check_stuck(position, stamp)) reason = ReplanReason::stuck;  // always asked: it keeps the anchor
+    if (reason != ReplanReason::none) {
+      last_plan = global.plan(grid, position, goal, path);
+      if (!last_plan.reached_goal && !keep_outs.empty()) {
+        // The zones cut every way to the goal (or it was never reachable): forget them.
+        clear_keep_outs();
+        last_plan = global.plan(grid, position, goal, path);
+      }
+      plan_stamp = grid.occupancy_stamp();
+      cycles_since_plan = 0;
+      mark_corridor();
+    }
+    ++cycles_since_plan;
+    return reason;
+  }
+
+  /// The point the local planner drives to: a lookahead (growing with the speed) along the global
+  /// path, or the goal itself when there is no path worth following.
+  Vec2 local_goal(Vec2 position) const {
+    const double lookahead = config.local_goal_speed_gain * max_speed + config.local_goal_base;
+    Vec2 local = goal;
+    if (path.size() >= 2 && (last_plan.reached_goal || last_plan.length >= config.min_partial_path)) {
+      local = point_ahead_on_path(path, position, lookahead);
+      // A partial path that ends next to the robot gives no direction: aim at the goal itself.
+      if (!last_plan.reached_goal && distance(local, position) < config.min_partial_path) local = goal;
+    }
+    return local;
+  }
+
+  /// What the local planner sees: odometry, this cycle's maps (those it uses) and the goals.
+  PlanningRequest request(const Odometry& odom, Vec2 target) const {
+    PlanningRequest r;
+    r.odometry = &odom;
+    r.distance_field = use_field ? &field : nullptr;
+    r.costmap = use_costmap ? &costmap : nullptr;
+    r.obstacle_points = &points;
+    r.local_goal = target;
+    r.global_goal = goal;
+    r.global_path = &path;
+    r.time_step = config.control_period;
+    return r;
+  }
+
+  /// The navigator's promise, whatever the planner did: a finite command within the robot's and
+  /// the planner's limits. A non-finite command becomes a stop; `sanitized` says either happened.
+  VelocityCommand limit_command(VelocityCommand cmd, double planner_speed_limit, bool& sanitized) const {
+    if (!std::isfinite(cmd.linear) || !std::isfinite(cmd.angular)) {
+      cmd = {};
+      sanitized = true;
+    }
+    const double v_max = std::min({max_speed, robot.limits.max_linear_velocity, planner_speed_limit});
+    const double v_min = std::max(robot.limits.min_linear_velocity, -planner_speed_limit);
+    const double w_max = robot.limits.max_angular_velocity;
+    const VelocityCommand clamped{std::clamp(cmd.linear, v_min, v_max), std::clamp(cmd.angular, -w_max, w_max)};
+    if (!(clamped == cmd)) sanitized = true;
+    return clamped;
+  }
+
   RobotSpec robot;
   NavigatorConfig config;
   double max_speed;
@@ -260,80 +351,24 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
     return trace_.command;
   }
   const Vec2 position = pose.position();
-  int ix, iy;
-  if (!m.grid_placed || !m.grid.to_cell(position, ix, iy)) {
-    // The map is laid around start and goal; if the robot ever leaves it, it is laid again around
-    // where the robot is now (losing the old map beats planning on no map). A goal farther than
-    // the map reaches pulls the centre only so far that the robot keeps a metre inside.
-    Vec2 centre = (position + m.goal) * 0.5;
-    const double hx = std::max(0.5 * m.grid.width_cells() * m.grid.resolution() - 1.0, 0.0);
-    const double hy = std::max(0.5 * m.grid.height_cells() * m.grid.resolution() - 1.0, 0.0);
-    centre.x = std::clamp(centre.x, position.x - hx, position.x + hx);
-    centre.y = std::clamp(centre.y, position.y - hy, position.y + hy);
-    m.grid.recenter(centre);
-    m.grid_placed = true;
-    m.path.clear();
-    m.clear_keep_outs();  // zones are grid cells: they do not survive the move
-  }
-
-  trace_.scan = scan_to_points(scan, pose, m.config.obstacle_range, m.points);
-  if (m.use_field) m.field.build(m.points, position);
-  if (m.use_costmap) m.costmap.update(m.points, position);
-  m.grid.integrate_scan(scan, pose);
-
-  ReplanReason reason = m.replan_reason(position);
-  if (m.check_stuck(position, odom.stamp)) reason = ReplanReason::stuck;
+  m.place_grid(position);
+  trace_.scan = m.perceive(scan, pose);
+  const ReplanReason reason = m.update_global_path(position, odom.stamp);
   if (reason != ReplanReason::none) {
-    m.last_plan = m.global.plan(m.grid, position, m.goal, m.path);
-    if (!m.last_plan.reached_goal && !m.keep_outs.empty()) {
-      // The zones cut every way to the goal (or it was never reachable): forget them.
-      m.clear_keep_outs();
-      m.last_plan = m.global.plan(m.grid, position, m.goal, m.path);
-    }
-    m.plan_stamp = m.grid.occupancy_stamp();
-    m.cycles_since_plan = 0;
-    m.mark_corridor();
     trace_.replanned = true;
     trace_.replan_reason = reason;
   }
-  ++m.cycles_since_plan;
   trace_.global_path_found = m.last_plan.reached_goal;
   trace_.global_path_partial = m.last_plan.partial;
   trace_.global_expansions = m.last_plan.expansions;
   trace_.keep_outs = static_cast<int>(m.keep_outs.size());
 
-  const double lookahead = m.config.local_goal_speed_gain * m.max_speed + m.config.local_goal_base;
-  Vec2 local_goal = m.goal;
-  if (m.path.size() >= 2 && (m.last_plan.reached_goal || m.last_plan.length >= m.config.min_partial_path)) {
-    local_goal = point_ahead_on_path(m.path, position, lookahead);
-    // A partial path that ends next to the robot gives no direction: aim at the goal itself.
-    if (!m.last_plan.reached_goal && distance(local_goal, position) < m.config.min_partial_path) local_goal = m.goal;
-  }
+  const Vec2 local_goal = m.local_goal(position);
   trace_.local_goal = local_goal;
-
-  PlanningRequest request;
-  request.odometry = &odom;
-  request.distance_field = m.use_field ? &m.field : nullptr;
-  request.costmap = m.use_costmap ? &m.costmap : nullptr;
-  request.obstacle_points = &m.points;
-  request.local_goal = local_goal;
-  request.global_goal = m.goal;
-  request.global_path = &m.path;
-  request.time_step = m.config.control_period;
-  VelocityCommand cmd = planner_->plan(request, diag);
-
-  if (!std::isfinite(cmd.linear) || !std::isfinite(cmd.angular)) {
-    cmd = {};
-    trace_.command_sanitized = true;
-  }
-  const double v_max = std::min({m.max_speed, m.robot.limits.max_linear_velocity, planner_->speed_limit()});
-  const double v_min = std::max(m.robot.limits.min_linear_velocity, -planner_->speed_limit());
-  const double w_max = m.robot.limits.max_angular_velocity;
-  const VelocityCommand clamped{std::clamp(cmd.linear, v_min, v_max), std::clamp(cmd.angular, -w_max, w_max)};
-  if (!(clamped == cmd)) trace_.command_sanitized = true;
-  trace_.command = clamped;
+  const VelocityCommand cmd = planner_->plan(m.request(odom, local_goal), diag);
+  trace_.command = m.limit_command(cmd, planner_->speed_limit(), trace_.command_sanitized);
   ++m.cycle;
-  return clamped;
+  return trace_.command;
 }
 
 }  // namespace ddpnav
