@@ -186,6 +186,12 @@ void OccupancyGrid::trace_ray(int x0, int y0, int x1, int y1, bool skip_last) {
   }
 }
 
+namespace {
+// The cell index along one axis of the point at coordinate v, for a grid whose origin is at
+// `origin` and whose cells are 1 / inv wide; unbounded, since a beam may end outside the grid.
+int scan_cell(double v, double origin, double inv) { return static_cast<int>(std::floor((v - origin) * inv)); }
+}  // namespace
+
 void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose) {
   validate_scan_fields(scan);
   if (++scan_id_ >= (1u << 31)) {  // the marks would wrap and collide with stale ones
@@ -202,12 +208,13 @@ void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose
   changed_.clear();
   changed_overflow_ = false;
   const double inv = 1.0 / config_.resolution;
-  auto cell_of = [&](double x, double y, int& ix, int& iy) {
-    ix = static_cast<int>(std::floor((x - config_.origin.x) * inv));
-    iy = static_cast<int>(std::floor((y - config_.origin.y) * inv));
-  };
-  int lx, ly;
-  cell_of(laser.x, laser.y, lx, ly);
+  find_beam_ends(scan, laser, inv);
+  trace_free_space(scan_cell(laser.x, config_.origin.x, inv), scan_cell(laser.y, config_.origin.y, inv));
+  apply_hits();
+  if (!changed_.empty() || changed_overflow_) new_stamp();
+}
+
+void OccupancyGrid::find_beam_ends(const LaserScan& scan, const Pose2& laser, double inv) {
   const double clear_range = std::min(scan.range_max, config_.max_ray_range);
   const std::size_t n = scan.ranges.size();
   // The end of beam i and whether it is a hit; false return: the beam carries no information.
@@ -228,17 +235,22 @@ void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose
       hit = true;
     }
     const double a = laser.yaw + scan.angle(i);
-    cell_of(laser.x + length * std::cos(a), laser.y + length * std::sin(a), ex, ey);
+    ex = scan_cell(laser.x + length * std::cos(a), config_.origin.x, inv);
+    ey = scan_cell(laser.y + length * std::sin(a), config_.origin.y, inv);
     return true;
   };
-  // Beam ends once per scan (the three passes below reuse them); kind 0 = ignored, 1 = clear only,
-  // 2 = hit. The scratch keeps its capacity, so this allocates only for a longer scan than before.
+  // Beam ends once per scan (the passes of trace_free_space and apply_hits reuse them); kind 0 =
+  // ignored, 1 = clear only, 2 = hit. The scratch keeps its capacity, so this allocates only for a
+  // longer scan than before.
   beam_cells_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     BeamCell& b = beam_cells_[i];
     bool hit = false;
     b.kind = beam_end(i, b.x, b.y, hit) ? (hit ? 2 : 1) : 0;
   }
+}
+
+void OccupancyGrid::trace_free_space(int lx, int ly) {
   // Hits first, so that this scan's own rays cannot clear a cell it also saw as an obstacle.
   for (const BeamCell& b : beam_cells_)
     if (b.kind == 2 && in_bounds(b.x, b.y)) visit_[index(b.x, b.y)] = hit_mark();
@@ -251,6 +263,11 @@ void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose
       trace_ray(lx, ly, b.x, b.y, b.kind == 2);
     previous = &b;
   }
+}
+
+void OccupancyGrid::apply_hits() {
+  // Once per cell however many beams end there (the mark says whether it is still pending): a
+  // cell's evidence grows by one hit per scan, not by one per beam.
   const float hit_lo = static_cast<float>(config_.hit_log_odds);
   const float hi = static_cast<float>(config_.max_log_odds);
   for (const BeamCell& b : beam_cells_) {
@@ -265,7 +282,6 @@ void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose
       grow_bounds(c);
     }
   }
-  if (!changed_.empty() || changed_overflow_) new_stamp();
 }
 
 }  // namespace ddpnav

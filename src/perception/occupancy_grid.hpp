@@ -95,6 +95,11 @@ class OccupancyGrid {
   void note_flip(std::size_t cell);
   void grow_bounds(std::size_t cell);
   void new_stamp();
+  // integrate_scan's steps, in order: where each beam ends, the free space along the beams (hit
+  // cells marked first so that no ray clears them), then the hits.
+  void find_beam_ends(const LaserScan& scan, const Pose2& laser, double inv_resolution);
+  void trace_free_space(int laser_x, int laser_y);
+  void apply_hits();
 
   OccupancyGridConfig config_;
   int nx_ = 0, ny_ = 0;
