@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "config/config.hpp"
+#include "model/robot_spec.hpp"
 #include "msgs/messages.hpp"
 #include "perception/costmap.hpp"
 #include "perception/distance_field.hpp"
@@ -18,6 +20,10 @@
 #include "sim/world.hpp"
 
 namespace ddpnav::benchmarks {
+
+// The shipped configuration (config/): the structs carry no defaults.
+inline RobotSpec shipped_robot() { return RobotSpec::from_config(ConfigStore().get("robot")); }
+inline LidarConfig shipped_lidar() { return LidarConfig::from_config(ConfigStore().get("lidar")); }
 
 /// Perception products at poses along world 0's reference path inside the obstacle field.
 struct Scene {
@@ -34,7 +40,7 @@ struct Scene {
   explicit Scene(double speed) {
     const World world = load_world("barn:0", DDPNAV_BARN_DIR);
     const CylinderIndex index(world.cylinders);
-    const Lidar lidar{LidarConfig{}};
+    const Lidar lidar{shipped_lidar()};
     LaserScan scan;
     lidar.prepare(scan);
     path.push_back(world.start.position());

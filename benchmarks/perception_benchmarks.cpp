@@ -250,7 +250,7 @@ class NullPlanner final : public Planner {
 void BM_NavigatorCycleWithoutPlanner(benchmark::State& state) {
   const Fixture& f = fixture();
   const ConfigNode yaml = ConfigNode::load_file(ConfigStore::default_directory() + "/navigation.yaml");
-  Navigator nav(std::make_unique<NullPlanner>(), RobotSpec{}, NavigatorConfig::from_config(yaml), yaml,
+  Navigator nav(std::make_unique<NullPlanner>(), RobotSpec::from_config(ConfigStore().get("robot")), NavigatorConfig::from_config(yaml), yaml,
                 static_cast<double>(state.range(0)) / 10.0);
   nav.reset({-2.25, 13.0});
   Odometry odom;
@@ -301,7 +301,7 @@ void BM_NavigatorDriveWithoutPlanner(benchmark::State& state) {
   if (it == drives.end()) it = drives.emplace(static_cast<int>(state.range(0)), drive_along_reference(speed)).first;
   const Drive& d = it->second;
   const ConfigNode yaml = ConfigNode::load_file(ConfigStore::default_directory() + "/navigation.yaml");
-  Navigator nav(std::make_unique<NullPlanner>(), RobotSpec{}, NavigatorConfig::from_config(yaml), yaml, speed);
+  Navigator nav(std::make_unique<NullPlanner>(), RobotSpec::from_config(ConfigStore().get("robot")), NavigatorConfig::from_config(yaml), yaml, speed);
   nav.reset({-2.25, 13.0});
   Odometry odom;
   std::size_t i = 0;

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "barn_scene.hpp"
 #include "sim/cylinder_index.hpp"
 #include "sim/episode.hpp"
 #include "sim/lidar.hpp"
@@ -40,7 +41,7 @@ void scan_benchmark(benchmark::State& state, int world_index, bool noise) {
   const World w = barn_or_skip(state, world_index);
   if (w.cylinders.empty()) return;
   const CylinderIndex index(w.cylinders);
-  LidarConfig config;
+  LidarConfig config = benchmarks::shipped_lidar();
   if (!noise) config.range_noise_stddev = 0.0;
   const Lidar lidar(config);
   LaserScan scan;
@@ -70,12 +71,13 @@ void march_benchmark(benchmark::State& state, int world_index) {
   const World w = barn_or_skip(state, world_index);
   if (w.cylinders.empty()) return;
   const CylinderIndex index(w.cylinders);
-  const Lidar lidar(LidarConfig{});
+  const LidarConfig config = benchmarks::shipped_lidar();
+  const Lidar lidar(config);
   const std::vector<Pose2> poses = poses_along(w);
   std::vector<double> ranges(720);
   std::size_t k = 0;
   for (auto _ : state) {
-    const Pose2 sensor = poses[k].compose(LidarConfig{}.mount);
+    const Pose2 sensor = poses[k].compose(config.mount);
     for (int i = 0; i < 720; ++i) {
       const double a = sensor.yaw - 2.35619 + lidar.angle_increment() * i;
       ranges[static_cast<std::size_t>(i)] = index.raycast(sensor.position(), {std::cos(a), std::sin(a)}, 30.0);
@@ -93,7 +95,7 @@ void BM_Scan720_StartPose_World0(benchmark::State& state) {
   const World w = barn_or_skip(state, 0);
   if (w.cylinders.empty()) return;
   const CylinderIndex index(w.cylinders);
-  const Lidar lidar(LidarConfig{});
+  const Lidar lidar(benchmarks::shipped_lidar());
   LaserScan scan;
   lidar.prepare(scan);
   for (auto _ : state) {

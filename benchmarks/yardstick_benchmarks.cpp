@@ -96,7 +96,7 @@ void BM_RolloutYardstick(benchmark::State& state) {
   const benchmarks::Scene scene(2.0);
   std::vector<PlainGrid> grids;
   for (const auto& c : scene.cycles) grids.emplace_back(*c.field);
-  const VelocityLimits limits;
+  const VelocityLimits limits = benchmarks::shipped_robot().limits;
   YardstickBatch batch(samples, steps, 2.0);
   std::size_t i = 0;
   for (auto _ : state) {

@@ -6,7 +6,9 @@
 #include <string>
 
 #include "config/config.hpp"
+#include "sim/lidar.hpp"
 #include "sim/simulation_config.hpp"
+#include "shipped_planner_config.hpp"
 
 namespace ddpnav::test {
 
@@ -26,9 +28,7 @@ inline DriveLimits shipped_drive_limits() {
   return {p.max_linear_velocity, p.max_angular_velocity, p.max_linear_acceleration, p.max_angular_acceleration};
 }
 
-/// A navigation.yaml section of the shipped file (costmap, occupancy_grid, global_planner, ...).
-inline ConfigNode shipped_navigation_section(const std::string& section) {
-  return ConfigStore().get("navigation").child(section);
-}
+/// lidar.yaml as shipped (its Gaussian noise included: no plant profile applied).
+inline LidarConfig shipped_lidar() { return LidarConfig::from_config(ConfigStore().get("lidar")); }
 
 }  // namespace ddpnav::test

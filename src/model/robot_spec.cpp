@@ -2,25 +2,27 @@
 
 namespace ddpnav {
 
-RobotSpec RobotSpec::from_config(const ConfigNode& robot_yaml) {
-  RobotSpec spec;
-  const ConfigNode footprint = robot_yaml.child("footprint");
-  spec.footprint.length = footprint.get_double("length", 0.05, 5.0);
-  spec.footprint.width = footprint.get_double("width", 0.05, 5.0);
-  spec.footprint_points = footprint.get_int_or("points", spec.footprint_points, 4, 256);
-
-  const ConfigNode limits = robot_yaml.child("limits");
-  spec.limits.max_linear_velocity = limits.get_double("max_linear_velocity", 0.01, 10.0);
-  spec.limits.min_linear_velocity = limits.get_double("min_linear_velocity", -10.0, 0.0);
-  spec.limits.max_angular_velocity = limits.get_double("max_angular_velocity", 0.01, 20.0);
-  spec.limits.max_linear_acceleration = limits.get_double("max_linear_acceleration", 0.01, 100.0);
-  spec.limits.max_angular_acceleration = limits.get_double("max_angular_acceleration", 0.01, 200.0);
-
-  const ConfigNode mount = robot_yaml.child("laser_mount");
-  spec.laser_mount.x = mount.get_double("x", -2.0, 2.0);
-  spec.laser_mount.y = mount.get_double("y", -2.0, 2.0);
-  spec.laser_mount.yaw = mount.get_double("yaw", -3.141593, 3.141593);
-  return spec;
+const ParamTable<RobotSpec>& robot_spec_params() {
+  using R = RobotSpec;
+  static const ParamTable<R> table = {
+      {"footprint.length", +[](R& r) -> double& { return r.footprint.length; }, 0.05, 5.0},
+      {"footprint.width", +[](R& r) -> double& { return r.footprint.width; }, 0.05, 5.0},
+      // Optional: 16 = 4 corners + 12 edge points when the file does not say.
+      {"footprint.points", &R::footprint_points, 4, 256, {}, {}, true, 16},
+      {"limits.max_linear_velocity", +[](R& r) -> double& { return r.limits.max_linear_velocity; }, 0.01, 10.0},
+      {"limits.min_linear_velocity", +[](R& r) -> double& { return r.limits.min_linear_velocity; }, -10.0, 0.0},
+      {"limits.max_angular_velocity", +[](R& r) -> double& { return r.limits.max_angular_velocity; }, 0.01, 20.0},
+      {"limits.max_linear_acceleration", +[](R& r) -> double& { return r.limits.max_linear_acceleration; }, 0.01, 100.0},
+      {"limits.max_angular_acceleration", +[](R& r) -> double& { return r.limits.max_angular_acceleration; }, 0.01, 200.0},
+      {"laser_mount.x", +[](R& r) -> double& { return r.laser_mount.x; }, -2.0, 2.0},
+      {"laser_mount.y", +[](R& r) -> double& { return r.laser_mount.y; }, -2.0, 2.0},
+      {"laser_mount.yaw", +[](R& r) -> double& { return r.laser_mount.yaw; }, -3.141593, 3.141593},
+  };
+  return table;
 }
+
+RobotSpec RobotSpec::from_config(const ConfigNode& robot_yaml) { return read_params(robot_yaml, robot_spec_params()); }
+
+void RobotSpec::validate() const { check_params(robot_spec_params(), *this, "RobotSpec"); }
 
 }  // namespace ddpnav

@@ -3,29 +3,39 @@
 #pragma once
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "geometry/geometry.hpp"
 
 namespace ddpnav {
 
+// No defaults (members are zero until read): robot.yaml's `limits` values, declared once in
+// robot_spec_params(). Code that narrows them (PlannerLimits) sets every member.
 struct VelocityLimits {
-  double max_linear_velocity = 2.0;       // m/s (forward)
-  double min_linear_velocity = -0.5;      // m/s (reverse, negative)
-  double max_angular_velocity = 3.0;      // rad/s (symmetric)
-  double max_linear_acceleration = 20.0;  // m/s^2
-  double max_angular_acceleration = 25.0; // rad/s^2
+  double max_linear_velocity{};       // m/s (forward)
+  double min_linear_velocity{};       // m/s (reverse, negative)
+  double max_angular_velocity{};      // rad/s (symmetric)
+  double max_linear_acceleration{};   // m/s^2
+  double max_angular_acceleration{};  // rad/s^2
 };
 
+// No defaults either: robot.yaml, declared once in robot_spec_params().
 struct RobotSpec {
-  RectangleFootprint footprint{0.508, 0.430};  // planner footprint (m)
+  RectangleFootprint footprint;  // planner footprint (m)
   VelocityLimits limits;
-  Pose2 laser_mount{0.055, 0.0, 0.0};          // base_link -> laser
-  /// Boundary points the planners may check (ordered_footprint_points); 16 = 4 corners + 12 edge
-  /// points, which leaves a coverage gap of 0.064 m on the 0.508 x 0.430 m footprint.
-  int footprint_points = 16;
+  Pose2 laser_mount;             // base_link -> laser
+  /// Boundary points the planners may check (ordered_footprint_points); robot.yaml ships 16 = 4
+  /// corners + 12 edge points (a coverage gap of 0.064 m on the 0.508 x 0.430 m footprint).
+  int footprint_points{};
 
   /// Reads robot.yaml (keys footprint.length, footprint.width, footprint.points (optional),
-  /// limits.*, laser_mount.x/y/yaw). Throws ConfigError naming the key and its range..
+  /// limits.*, laser_mount.x/y/yaw). Throws ConfigError naming the key and its range.
   static RobotSpec from_config(const ConfigNode& robot_yaml);
+  /// Throws std::invalid_argument naming the first value of a hand-built spec outside the range
+  /// robot.yaml is held to (the same declarations).
+  void validate() const;
 };
+
+/// robot.yaml's keys, members and ranges (one declaration; from_config and validate walk it).
+const ParamTable<RobotSpec>& robot_spec_params();
 
 }  // namespace ddpnav

@@ -2,21 +2,31 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace ddpnav {
 
+const ParamTable<LidarConfig>& lidar_params() {
+  using C = LidarConfig;
+  constexpr double pi = std::numbers::pi;
+  static const ParamTable<C> table = {
+      {"rate", &C::rate, 1.0, 1000.0},
+      {"beams", &C::beams, 2, 100000},
+      {"angle_min", &C::angle_min, -pi, pi},
+      {"angle_max", &C::angle_max, -pi, pi},
+      {"range_min", &C::range_min, 0.0, 10.0},
+      {"range_max", &C::range_max, 0.1, 1000.0},
+      {"range_noise_stddev", &C::range_noise_stddev, 0.0, 1.0},
+      {"mount.x", +[](C& c) -> double& { return c.mount.x; }, -2.0, 2.0},
+      {"mount.y", +[](C& c) -> double& { return c.mount.y; }, -2.0, 2.0},
+      {"mount.yaw", +[](C& c) -> double& { return c.mount.yaw; }, -pi, pi},
+  };
+  return table;
+}
+
 LidarConfig LidarConfig::from_config(const ConfigNode& y) {
-  LidarConfig c;
-  c.rate = y.get_double("rate", 1.0, 1000.0);
-  c.beams = y.get_int("beams", 2, 100000);
-  c.angle_min = y.get_double("angle_min", -std::numbers::pi, std::numbers::pi);
-  c.angle_max = y.get_double("angle_max", -std::numbers::pi, std::numbers::pi);
-  c.range_min = y.get_double("range_min", 0.0, 10.0);
-  c.range_max = y.get_double("range_max", 0.1, 1000.0);
-  c.range_noise_stddev = y.get_double("range_noise_stddev", 0.0, 1.0);
-  const ConfigNode m = y.child("mount");
-  c.mount = {m.get_double("x", -2.0, 2.0), m.get_double("y", -2.0, 2.0), m.get_double("yaw", -std::numbers::pi, std::numbers::pi)};
+  const LidarConfig c = read_params(y, lidar_params());
   if (c.angle_max <= c.angle_min)
     throw ConfigError(y.file() + ": key 'angle_max' must be greater than 'angle_min'");
   if (c.range_max <= c.range_min)
@@ -25,14 +35,9 @@ LidarConfig LidarConfig::from_config(const ConfigNode& y) {
 }
 
 void LidarConfig::validate() const {
-  const auto bad = [](const char* what) { throw std::invalid_argument(std::string("LidarConfig: ") + what); };
-  if (beams < 2) bad("beams must be >= 2");
-  if (!std::isfinite(angle_min) || !std::isfinite(angle_max) || angle_max <= angle_min) bad("need angle_min < angle_max");
-  if (!std::isfinite(range_min) || !std::isfinite(range_max) || range_min < 0.0 || range_max <= range_min)
-    bad("need 0 <= range_min < range_max");
-  if (!std::isfinite(range_noise_stddev) || range_noise_stddev < 0.0) bad("range_noise_stddev must be >= 0");
-  if (!std::isfinite(rate) || rate <= 0.0) bad("rate must be > 0");
-  if (!std::isfinite(mount.x) || !std::isfinite(mount.y) || !std::isfinite(mount.yaw)) bad("mount must be finite");
+  check_params(lidar_params(), *this, "LidarConfig");
+  if (!(angle_max > angle_min)) throw std::invalid_argument("LidarConfig: need angle_min < angle_max");
+  if (!(range_max > range_min)) throw std::invalid_argument("LidarConfig: need range_min < range_max");
 }
 
 Lidar::Lidar(const LidarConfig& config) : config_(config) {

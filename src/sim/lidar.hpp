@@ -5,27 +5,34 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "msgs/messages.hpp"
 #include "sim/cylinder_index.hpp"
 #include "sim/random.hpp"
 
 namespace ddpnav {
 
+// No defaults (members are zero until read): lidar.yaml's values, declared once in lidar_params().
 struct LidarConfig {
-  int beams = 720;
-  double angle_min = -2.35619;  // rad
-  double angle_max = 2.35619;   // rad
-  double range_min = 0.1;       // m
-  double range_max = 30.0;      // m
-  double range_noise_stddev = 0.001;  // m, Gaussian, per beam
-  double rate = 50.0;           // Hz
-  Pose2 mount{0.055, 0.0, 0.0}; // base_link -> laser
+  int beams{};
+  double angle_min{};           // rad
+  double angle_max{};           // rad
+  double range_min{};           // m
+  double range_max{};           // m
+  double range_noise_stddev{};  // m, Gaussian, per beam
+  double rate{};                // Hz
+  Pose2 mount;                  // base_link -> laser
 
   /// Reads lidar.yaml; every value range-checked (ConfigError names the file and key).
   static LidarConfig from_config(const ConfigNode& lidar_yaml);
-  /// Throws std::invalid_argument naming the field for values a hand-built config got wrong.
+  /// Throws std::invalid_argument naming the field for values a hand-built config got wrong: the
+  /// ranges lidar.yaml is held to (the same declarations), angle_min < angle_max and
+  /// range_min < range_max.
   void validate() const;
 };
+
+/// lidar.yaml's keys, members and ranges (one declaration; from_config and validate walk it).
+const ParamTable<LidarConfig>& lidar_params();
 
 class Lidar {
  public:

@@ -4,13 +4,15 @@
 
 #include <cmath>
 
+#include "../shipped_planner_config.hpp"
+
 namespace ddpnav {
 namespace {
 
 TEST(ActuationLatency, NoDelayLeavesTheStateAlone) {
   const ActuationLatency latency{0.0, 0.05};
   MotionState s{1.0, 2.0, 0.3, 0.7, -0.2, 0.0};
-  latency.predict(s, {2.0, 1.0}, VelocityLimits{});
+  latency.predict(s, {2.0, 1.0}, test::shipped_velocity_limits());
   EXPECT_EQ(s.x, 1.0);
   EXPECT_EQ(s.y, 2.0);
   EXPECT_EQ(s.yaw, 0.3);
@@ -21,7 +23,7 @@ TEST(ActuationLatency, NoDelayLeavesTheStateAlone) {
 TEST(ActuationLatency, WithoutLagAndLimitsTheCommandActsAtOnce) {
   // Time constant 0 and unbounded acceleration: v and w jump to the command, then 0.05 s of arc.
   const ActuationLatency latency{0.05, 0.0};
-  VelocityLimits lim;
+  VelocityLimits lim = test::shipped_velocity_limits();
   lim.max_linear_acceleration = 1e9;
   lim.max_angular_acceleration = 1e9;
   MotionState s;
@@ -35,7 +37,7 @@ TEST(ActuationLatency, FirstOrderLagWhenTheLimitsDoNotBind) {
   // Five 10 ms steps of gain 1 - exp(-0.01 / 0.05): v = 1 - exp(-1) of a small command.
   const ActuationLatency latency{0.05, 0.05};
   MotionState s;
-  latency.predict(s, {0.1, 0.0}, VelocityLimits{});
+  latency.predict(s, {0.1, 0.0}, test::shipped_velocity_limits());
   EXPECT_NEAR(s.v, 0.1 * (1.0 - std::exp(-1.0)), 1e-12);
 }
 
@@ -43,7 +45,7 @@ TEST(ActuationLatency, AccelerationLimitsCapTheChange) {
   // A 2 m/s step: the lag alone would take v to 1.26 m/s in 50 ms, but 20 m/s^2 allows 1.0 m/s
   // (the plant's speed limiter does the same); the turn rate likewise at 25 rad/s^2.
   const ActuationLatency latency{0.05, 0.05};
-  const VelocityLimits lim;  // 20 m/s^2, 25 rad/s^2
+  const VelocityLimits lim = test::shipped_velocity_limits();  // 20 m/s^2, 25 rad/s^2
   MotionState s;
   latency.predict(s, {2.0, 4.0}, lim);
   EXPECT_LE(s.v, lim.max_linear_acceleration * 0.05 + 1e-12);

@@ -9,6 +9,8 @@
 #include "model/actuation_latency.hpp"
 #include "model/motion_model.hpp"
 
+#include "../shipped_planner_config.hpp"
+
 namespace ddpnav {
 namespace {
 
@@ -147,7 +149,7 @@ MotionBatch one_sample_batch(int steps, float v, float w) {
 }
 
 TEST(ModelSchedule, RichStepsTurnAtTheGainAndUnderTheFrictionCapThenTheUnicycle) {
-  VelocityLimits lim;
+  VelocityLimits lim = test::shipped_velocity_limits();
   lim.max_angular_velocity = 3.0;
   DiffDriveModel model(lim);
   const FidelitySchedule sched = FidelitySchedule::uniform(0.05, 20, 16);

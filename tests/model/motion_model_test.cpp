@@ -7,10 +7,12 @@
 
 #include "model/fidelity_schedule.hpp"
 
+#include "../shipped_planner_config.hpp"
+
 namespace ddpnav {
 namespace {
 
-VelocityLimits jackal() { return VelocityLimits{}; }
+VelocityLimits jackal() { return test::shipped_velocity_limits(); }
 
 TEST(DiffDriveModel, StraightLineAtConstantSpeed) {
   const DiffDriveModel model(jackal());

@@ -9,6 +9,7 @@
 #include "navigation/navigator.hpp"
 #include "synthetic_world.hpp"
 #include "../barn_data.hpp"
+#include "../shipped_planner_config.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -64,7 +65,7 @@ TEST(NavigatorAllocation, NoHeapAllocationAfterWarmUp) {
   const ConfigNode yaml = ConfigNode::load_file(std::string(DDPNAV_SOURCE_DIR) + "/config/navigation.yaml");
   NavigatorConfig config = NavigatorConfig::from_config(yaml);
   config.costmap = CostmapPolicy::always;  // the seek planner reads it, so every product is built
-  Navigator nav(std::make_unique<SeekPlanner>(), RobotSpec{}, config, yaml, 1.5);
+  Navigator nav(std::make_unique<SeekPlanner>(), test::shipped_robot(), config, yaml, 1.5);
   const auto cylinders = testing::load_barn_cylinders(0);
   ASSERT_FALSE(cylinders.empty());
   LaserScan scan = testing::make_jackal_scan();

@@ -9,6 +9,7 @@
 #include "planning/planner_registry.hpp"
 #include "synthetic_world.hpp"
 #include "../barn_data.hpp"
+#include "../shipped_planner_config.hpp"
 
 namespace ddpnav {
 namespace {
@@ -56,7 +57,7 @@ Navigator make_navigator(std::unique_ptr<Planner> planner, double max_speed, int
   const ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);
   NavigatorConfig config = NavigatorConfig::from_config(yaml);
   config.replan_every_cycles = replan;
-  return Navigator(std::move(planner), RobotSpec{}, config, yaml, max_speed);
+  return Navigator(std::move(planner), test::shipped_robot(), config, yaml, max_speed);
 }
 
 /// Exact unicycle motion over one control period.
@@ -82,7 +83,7 @@ TEST(NavigatorConfig, ShippedFileIsReadCompletely) {
   EXPECT_DOUBLE_EQ(c.local_goal_base, 1.0);
   EXPECT_DOUBLE_EQ(c.local_goal_speed_gain, 2.0);
   EXPECT_DOUBLE_EQ(c.global_inflation_radius, 0.22);
-  Navigator nav(std::make_unique<SeekPlanner>(1.0), RobotSpec{}, c, yaml, 1.5);
+  Navigator nav(std::make_unique<SeekPlanner>(1.0), test::shipped_robot(), c, yaml, 1.5);
   EXPECT_TRUE(yaml.unused_keys().empty()) << yaml.unused_keys().front();
   EXPECT_EQ(nav.occupancy_grid().width_cells(), 240);
   // The field covers the rollout reach, 2.1 s x 1.5 m/s + 0.5 m = 3.65 m: 146 cells of 0.05 m a
@@ -387,7 +388,7 @@ TEST(Navigator, BuildsTheCostmapOnlyForPlannersThatReadIt) {
     config.costmap = c.policy;
     auto planner = std::make_unique<NamedPlanner>(c.name, c.reads_costmap);
     NamedPlanner* named = planner.get();
-    Navigator nav(std::move(planner), RobotSpec{}, config, yaml, 1.0);
+    Navigator nav(std::move(planner), test::shipped_robot(), config, yaml, 1.0);
     nav.reset({5.0, 0.0});
     nav.compute_command(scan, odom);
     EXPECT_EQ(nav.builds_costmap(), c.built) << c.name;
@@ -527,7 +528,7 @@ TEST(Navigator, KeepOutZonesThatCutOffTheGoalAreDropped) {
   // 1 m behind it, while the robot 4 m before it stays outside: no way is left.
   config.keep_out_radius = 3.0;
   config.keep_out_search = 10.0;
-  Navigator nav(std::make_unique<FixedPlanner>(), RobotSpec{}, config, yaml, 1.0);
+  Navigator nav(std::make_unique<FixedPlanner>(), test::shipped_robot(), config, yaml, 1.0);
   const std::vector<Circle> world = wall_with_gaps(false);
   LaserScan scan = testing::make_jackal_scan();
   Odometry odom;
@@ -550,7 +551,7 @@ TEST(NavigatorConfig, StuckHandlingIsOffAtZeroTime) {
   NavigatorConfig config = NavigatorConfig::from_config(yaml);
   EXPECT_DOUBLE_EQ(config.stuck_time, 6.0);
   config.stuck_time = 0.0;
-  Navigator nav(std::make_unique<FixedPlanner>(), RobotSpec{}, config, yaml, 1.0);
+  Navigator nav(std::make_unique<FixedPlanner>(), test::shipped_robot(), config, yaml, 1.0);
   LaserScan scan = testing::make_jackal_scan();
   testing::render_scan(wall_with_gaps(true), Pose2{}, scan);
   Odometry odom;

@@ -61,7 +61,7 @@ TEST(CollisionChecker, RolloutThroughThinObstacleIsInvalid) {
   const std::vector<Vec2> obstacle{{0.5, 0.05}};
   const DistanceField field = field_of(obstacle);
   const FootprintCollisionChecker checker(kJackal, 16, test::test_collision_config());
-  VelocityLimits lim;
+  VelocityLimits lim = test::jackal_limits();
   lim.max_linear_velocity = 2.0;
   const DiffDriveModel model(lim);
   const RolloutEngine engine(model, FidelitySchedule::uniform(0.5, 1, 16));

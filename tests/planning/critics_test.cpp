@@ -12,7 +12,7 @@ namespace {
 
 // A batch of three straight constant-speed samples under a uniform 10 x 0.1 s schedule.
 struct Fixture {
-  VelocityLimits lim;
+  VelocityLimits lim = test::jackal_limits();
   DiffDriveModel model{lim};
   FidelitySchedule schedule = FidelitySchedule::uniform(0.1, 10, 16);
   RolloutEngine engine{model, schedule};

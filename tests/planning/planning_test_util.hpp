@@ -14,6 +14,7 @@
 #include "perception/distance_field.hpp"
 #include "planning/collision_checker.hpp"
 #include "planning/planner.hpp"
+#include "../shipped_planner_config.hpp"
 
 namespace ddpnav::test {
 
@@ -41,7 +42,6 @@ inline VelocityLimits jackal_limits() {
 inline CollisionCheckConfig test_collision_config() { return {0.02, 0.5, 0.02, 0, 0}; }
 
 inline ConfigStore shipped_config() { return ConfigStore(std::string(DDPNAV_SOURCE_DIR) + "/config"); }
-inline RobotSpec shipped_robot() { return RobotSpec::from_config(shipped_config().get("robot")); }
 
 inline PlannerOptions options(double max_speed = 1.0, std::uint64_t seed = 1) {
   PlannerOptions o;

@@ -13,6 +13,7 @@
 #include "sim/world.hpp"
 #include "test_util.hpp"
 #include "../barn_data.hpp"
+#include "../shipped_config.hpp"
 
 namespace ddpnav {
 namespace {
@@ -162,7 +163,7 @@ TEST(Raycast, AxisAlignedRaysAlongLatticeEdges) {
 }
 
 LidarConfig three_beam_config() {
-  LidarConfig c;
+  LidarConfig c = test::shipped_lidar();
   c.beams = 3;
   c.angle_min = -1.0;
   c.angle_max = 1.0;
@@ -189,8 +190,8 @@ TEST(Lidar, StraightAheadIsDMinusRMinusMount) {
   EXPECT_NEAR(scan.ranges[1], d - r - 0.055, 1e-6);
 }
 
-TEST(Lidar, DefaultGeometryEveryBeamMatchesTheClosedForm) {
-  LidarConfig c;
+TEST(Lidar, ShippedGeometryEveryBeamMatchesTheClosedForm) {
+  LidarConfig c = test::shipped_lidar();
   c.range_noise_stddev = 0.0;
   const Lidar lidar(c);
   EXPECT_NEAR(lidar.angle_increment(), 4.71238 / 719, 1e-9);
@@ -227,7 +228,7 @@ TEST(Lidar, TooCloseReadsMinusInfinity) {
 }
 
 TEST(Lidar, NoiseStatisticsWithASeed) {
-  LidarConfig c;
+  LidarConfig c = test::shipped_lidar();
   c.range_noise_stddev = 0.01;
   const Lidar lidar(c);
   LidarConfig exact_c = c;
