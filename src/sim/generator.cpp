@@ -101,75 +101,74 @@ std::vector<GridCell> cspace_astar(const std::vector<std::uint8_t>& cs, GridCell
   return path;
 }
 
-World generate_world(std::uint64_t seed, GeneratorInfo* info) {
-  static constexpr std::array<double, 4> kFills{0.15, 0.20, 0.25, 0.30};
-  static constexpr std::array<int, 3> kIterations{2, 3, 4};
-  RandomStream rng(seed, kGeneratorStream);
-  const double fill = kFills[rng.below(kFills.size())];
-  const int iterations = kIterations[rng.below(kIterations.size())];
+namespace {
 
-  std::vector<std::uint8_t> grid(static_cast<std::size_t>(R * C)), next;
-  std::vector<std::uint8_t> cs;
-  std::vector<GridCell> path;
-  std::vector<int> label(static_cast<std::size_t>(R * C));
-  int attempts = 0;
-  while (path.empty()) {
-    if (++attempts > kMaxAttempts)
-      throw WorldError("gen:" + std::to_string(seed) + ": no map with a C-space path from column 0 to column 29 in " +
-                       std::to_string(kMaxAttempts) + " attempts");
-    for (int r = 0; r < R; ++r)
-      for (int c = 0; c < C; ++c) grid[at(r, c)] = (r == 0 || r == R - 1) ? 1 : (rng.uniform() < fill ? 1 : 0);
-    for (int k = 0; k < iterations; ++k) {
-      smooth_barn_grid(grid, next);
-      grid.swap(next);
-    }
-    for (int c = 0; c < C; ++c) grid[at(0, c)] = grid[at(R - 1, c)] = 1;
-    cs = barn_cspace(grid);
-
-    // Label the free C-space regions, then draw the path's ends from a region touching both edges.
-    std::fill(label.begin(), label.end(), -1);
-    int regions = 0;
-    std::vector<int> stack;
-    for (int s = 0; s < R * C; ++s) {
-      if (cs[s] || label[s] >= 0) continue;
-      label[s] = regions;
-      stack.assign(1, s);
-      while (!stack.empty()) {
-        const int cur = stack.back();
-        stack.pop_back();
-        for (const auto& m : kMoves) {
-          const int r = cur / C, c = cur % C;
-          if (!can_move(cs, r, c, m[0], m[1])) continue;
-          const int n = at(r + m[0], c + m[1]);
-          if (label[n] < 0) label[n] = regions, stack.push_back(n);
-        }
-      }
-      ++regions;
-    }
-    std::vector<int> entries;
-    for (int r = 0; r < R; ++r) {
-      const int s = at(r, 0);
-      if (cs[s]) continue;
-      for (int r2 = 0; r2 < R; ++r2)
-        if (!cs[at(r2, C - 1)] && label[at(r2, C - 1)] == label[s]) {
-          entries.push_back(r);
-          break;
-        }
-    }
-    if (entries.empty()) continue;
-    const int start_row = entries[rng.below(entries.size())];
-    std::vector<int> exits;
-    for (int r2 = 0; r2 < R; ++r2)
-      if (!cs[at(r2, C - 1)] && label[at(r2, C - 1)] == label[at(start_row, 0)]) exits.push_back(r2);
-    const int end_row = exits[rng.below(exits.size())];
-    path = cspace_astar(cs, {start_row, 0}, {end_row, C - 1});
+/// One random map as BARN draws it: each inner cell filled with probability `fill` and the side
+/// walls solid, then `iterations` passes of the smoothing automaton; the walls are set once more
+/// after them, so that the map is closed whatever the automaton did.
+void draw_barn_grid(RandomStream& rng, double fill, int iterations, std::vector<std::uint8_t>& grid,
+                    std::vector<std::uint8_t>& scratch) {
+  for (int r = 0; r < R; ++r)
+    for (int c = 0; c < C; ++c) grid[at(r, c)] = (r == 0 || r == R - 1) ? 1 : (rng.uniform() < fill ? 1 : 0);
+  for (int k = 0; k < iterations; ++k) {
+    smooth_barn_grid(grid, scratch);
+    grid.swap(scratch);
   }
+  for (int c = 0; c < C; ++c) grid[at(0, c)] = grid[at(R - 1, c)] = 1;
+}
 
-  World w;
-  w.name = "gen:" + std::to_string(seed);
-  w.cylinders = barn::containment_cylinders();
-  w.cylinder_kinds.assign(w.cylinders.size(), CylinderKind::containment);
-  int obstacles = 0, inner_filled = 0;
+/// Labels the connected free C-space regions (the moves A* may take), so that a start and an
+/// end drawn from one region are sure to be joined by a path.
+void label_regions(const std::vector<std::uint8_t>& cs, std::vector<int>& label) {
+  std::fill(label.begin(), label.end(), -1);
+  int regions = 0;
+  std::vector<int> stack;
+  for (int s = 0; s < R * C; ++s) {
+    if (cs[s] || label[s] >= 0) continue;
+    label[s] = regions;
+    stack.assign(1, s);
+    while (!stack.empty()) {
+      const int cur = stack.back();
+      stack.pop_back();
+      for (const auto& m : kMoves) {
+        const int r = cur / C, c = cur % C;
+        if (!can_move(cs, r, c, m[0], m[1])) continue;
+        const int n = at(r + m[0], c + m[1]);
+        if (label[n] < 0) label[n] = regions, stack.push_back(n);
+      }
+    }
+    ++regions;
+  }
+}
+
+/// The reference path of a map: a start row on column 0 drawn among those whose region reaches
+/// the last column, an end row drawn from that region's cells there, and A* between them. Empty
+/// when no region joins the two edges (the map is drawn again).
+std::vector<GridCell> draw_reference_path(RandomStream& rng, const std::vector<std::uint8_t>& cs,
+                                          const std::vector<int>& label) {
+  std::vector<int> entries;
+  for (int r = 0; r < R; ++r) {
+    const int s = at(r, 0);
+    if (cs[s]) continue;
+    for (int r2 = 0; r2 < R; ++r2)
+      if (!cs[at(r2, C - 1)] && label[at(r2, C - 1)] == label[s]) {
+        entries.push_back(r);
+        break;
+      }
+  }
+  if (entries.empty()) return {};
+  const int start_row = entries[rng.below(entries.size())];
+  std::vector<int> exits;
+  for (int r2 = 0; r2 < R; ++r2)
+    if (!cs[at(r2, C - 1)] && label[at(r2, C - 1)] == label[at(start_row, 0)]) exits.push_back(r2);
+  const int end_row = exits[rng.below(exits.size())];
+  return cspace_astar(cs, {start_row, 0}, {end_row, C - 1});
+}
+
+/// The world's cylinders for a filled grid, as the BARN world writer places them (containment
+/// first, then one cylinder per filled cell it keeps); counts the obstacle cylinders and the
+/// filled inner cells for GeneratorInfo.
+void add_grid_cylinders(const std::vector<std::uint8_t>& grid, World& w, int& obstacles, int& inner_filled) {
   for (int r = 0; r < R; ++r) {
     for (int c = 0; c < C; ++c) {
       if (!grid[at(r, c)]) continue;
@@ -186,6 +185,40 @@ World generate_world(std::uint64_t seed, GeneratorInfo* info) {
       if (!border) ++obstacles;
     }
   }
+}
+
+}  // namespace
+
+World generate_world(std::uint64_t seed, GeneratorInfo* info) {
+  static constexpr std::array<double, 4> kFills{0.15, 0.20, 0.25, 0.30};
+  static constexpr std::array<int, 3> kIterations{2, 3, 4};
+  RandomStream rng(seed, kGeneratorStream);
+  const double fill = kFills[rng.below(kFills.size())];
+  const int iterations = kIterations[rng.below(kIterations.size())];
+
+  // Maps are drawn until one has a C-space path between the edges (one stream: the draws of the
+  // rejected maps fix the next one, so a seed names one world).
+  std::vector<std::uint8_t> grid(static_cast<std::size_t>(R * C)), next;
+  std::vector<std::uint8_t> cs;
+  std::vector<GridCell> path;
+  std::vector<int> label(static_cast<std::size_t>(R * C));
+  int attempts = 0;
+  while (path.empty()) {
+    if (++attempts > kMaxAttempts)
+      throw WorldError("gen:" + std::to_string(seed) + ": no map with a C-space path from column 0 to column 29 in " +
+                       std::to_string(kMaxAttempts) + " attempts");
+    draw_barn_grid(rng, fill, iterations, grid, next);
+    cs = barn_cspace(grid);
+    label_regions(cs, label);
+    path = draw_reference_path(rng, cs, label);
+  }
+
+  World w;
+  w.name = "gen:" + std::to_string(seed);
+  w.cylinders = barn::containment_cylinders();
+  w.cylinder_kinds.assign(w.cylinders.size(), CylinderKind::containment);
+  int obstacles = 0, inner_filled = 0;
+  add_grid_cylinders(grid, w, obstacles, inner_filled);
   set_reference_path(w, path);
   check_world(w);
   if (info) {
