@@ -50,6 +50,12 @@ CylinderIndex::CylinderIndex(const std::vector<Circle>& cylinders, double cell_s
     start_.assign(1, 0);
     return;
   }
+  fit_grid(cylinders);
+  list_cylinders(cylinders);
+  compute_clearance();
+}
+
+void CylinderIndex::fit_grid(const std::vector<Circle>& cylinders) {
   double xmin = kInf, ymin = kInf, xmax = -kInf, ymax = -kInf;
   for (const Circle& c : cylinders) {
     if (!std::isfinite(c.center.x) || !std::isfinite(c.center.y) || !std::isfinite(c.radius) || c.radius <= 0.0)
@@ -79,28 +85,34 @@ CylinderIndex::CylinderIndex(const std::vector<Circle>& cylinders, double cell_s
     h_ *= 2.0;
   }
   inv_h_ = 1.0 / h_;
+}
 
+template <typename F>
+void CylinderIndex::for_each_cell_touching(const Circle& c, F&& emit) const {
   // A cylinder is listed in each cell its disc overlaps or touches. Touching matters on the BARN
   // lattice: a ray running exactly along a cell edge (x = -2.25 at the start, say) never enters
   // the cell of a cylinder tangent to that edge, so the tangent cylinder must be listed on the
-  // ray's side too.
-  const auto cells_of = [&](const Circle& c, auto&& emit) {
-    // One cell of slack each way: the exact test below decides, rounding in floor() must not.
-    const int i0 = cell_of(std::floor((c.center.x - c.radius - x0_) * inv_h_) - 1.0, nx_);
-    const int i1 = cell_of(std::floor((c.center.x + c.radius - x0_) * inv_h_) + 1.0, nx_);
-    const int j0 = cell_of(std::floor((c.center.y - c.radius - y0_) * inv_h_) - 1.0, ny_);
-    const int j1 = cell_of(std::floor((c.center.y + c.radius - y0_) * inv_h_) + 1.0, ny_);
-    const double reach = c.radius * (1.0 + 1e-9);
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) {
-        const double cx0 = x0_ + i * h_, cy0 = y0_ + j * h_;
-        const double dx = std::max({cx0 - c.center.x, 0.0, c.center.x - (cx0 + h_)});
-        const double dy = std::max({cy0 - c.center.y, 0.0, c.center.y - (cy0 + h_)});
-        if (dx * dx + dy * dy <= reach * reach) emit(j * nx_ + i);
-      }
-  };
+  // ray's side too. One cell of slack each way: the exact test below decides, rounding in
+  // floor() must not.
+  const int i0 = cell_of(std::floor((c.center.x - c.radius - x0_) * inv_h_) - 1.0, nx_);
+  const int i1 = cell_of(std::floor((c.center.x + c.radius - x0_) * inv_h_) + 1.0, nx_);
+  const int j0 = cell_of(std::floor((c.center.y - c.radius - y0_) * inv_h_) - 1.0, ny_);
+  const int j1 = cell_of(std::floor((c.center.y + c.radius - y0_) * inv_h_) + 1.0, ny_);
+  const double reach = c.radius * (1.0 + 1e-9);
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const double cx0 = x0_ + i * h_, cy0 = y0_ + j * h_;
+      const double dx = std::max({cx0 - c.center.x, 0.0, c.center.x - (cx0 + h_)});
+      const double dy = std::max({cy0 - c.center.y, 0.0, c.center.y - (cy0 + h_)});
+      if (dx * dx + dy * dy <= reach * reach) emit(j * nx_ + i);
+    }
+}
+
+void CylinderIndex::list_cylinders(const std::vector<Circle>& cylinders) {
+  // Compressed rows (CSR): count each cell's entries, prefix-sum the counts into row starts, then
+  // place the entries; every cell's list then lies in one contiguous run of items_.
   std::vector<std::uint32_t> counts(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
-  for (const Circle& c : cylinders) cells_of(c, [&](int k) { ++counts[static_cast<std::size_t>(k) + 1]; });
+  for (const Circle& c : cylinders) for_each_cell_touching(c, [&](int k) { ++counts[static_cast<std::size_t>(k) + 1]; });
   for (std::size_t k = 1; k < counts.size(); ++k) counts[k] += counts[k - 1];
   start_ = counts;
   items_.resize(start_.back());
@@ -110,7 +122,7 @@ CylinderIndex::CylinderIndex(const std::vector<Circle>& cylinders, double cell_s
     const int home = cell_of((c.center.y - y0_) * inv_h_, ny_) * nx_ + cell_of((c.center.x - x0_) * inv_h_, nx_);
     const Item item{c.center.x, c.center.y, c.radius, c.radius * c.radius, static_cast<int>(n), false};
     bool placed_home = false;
-    cells_of(c, [&](int k) {
+    for_each_cell_touching(c, [&](int k) {
       Item& slot = items_[fill[static_cast<std::size_t>(k)]++];
       slot = item;
       slot.home = k == home;
@@ -120,7 +132,9 @@ CylinderIndex::CylinderIndex(const std::vector<Circle>& cylinders, double cell_s
     unique_.push_back(item);
     max_radius_ = std::max(max_radius_, c.radius);
   }
+}
 
+void CylinderIndex::compute_clearance() {
   // Clearance in whole cells: every cylinder lies inside the cells that list it, so a cell at
   // Chebyshev distance m from the nearest listing cell is at least (m - 1) cells from any
   // surface. Two chamfer passes give the exact Chebyshev distance transform.

@@ -53,6 +53,13 @@ class CylinderIndex {
   };
   template <typename F>
   bool for_each_in_box(double xmin, double ymin, double xmax, double ymax, F&& f) const;
+  // The constructor's steps: the grid's box and cell size, each cylinder listed in every cell
+  // it touches, then each cell's clearance (for the ray's empty-space leaps).
+  void fit_grid(const std::vector<Circle>& cylinders);
+  template <typename F>
+  void for_each_cell_touching(const Circle& c, F&& emit) const;
+  void list_cylinders(const std::vector<Circle>& cylinders);
+  void compute_clearance();
 
   double x0_ = 0.0, y0_ = 0.0, h_ = 0.15, inv_h_ = 1.0 / 0.15;
   int nx_ = 0, ny_ = 0;
