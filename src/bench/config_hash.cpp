@@ -100,14 +100,9 @@ nlohmann::json yaml_to_json(const YAML::Node& node) {
 }
 
 nlohmann::json configuration_json(const ConfigStore& store) {
-  std::vector<std::string> stems;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(store.directory(), ec))
-    if (entry.is_regular_file() && entry.path().extension() == ".yaml") stems.push_back(entry.path().stem().string());
-  if (ec) throw ConfigError(store.directory() + ": cannot list the configuration directory: " + ec.message());
-  std::sort(stems.begin(), stems.end());
   nlohmann::json config = nlohmann::json::object();
-  for (const auto& stem : stems) config[stem] = yaml_to_json(store.get(stem).yaml());
+  for (const auto& stem : store.stems())  // the top-level files; plants/ enters as plant_profile below
+    if (stem.find('/') == std::string::npos) config[stem] = yaml_to_json(store.get(stem).yaml());
   // The plant profile plant.yaml names lives in plants/ (or anywhere, as a file): record its
   // content too, so that two sweeps on different plants never share a hash.
   if (config.contains("plant") && config["plant"].contains("profile")) {

@@ -85,25 +85,19 @@ bool in_shard(const EpisodeJob& job, const Shard& shard) {
 
 EpisodeFn with_config_per_thread(const ConfigStore& prototype, ConfiguredEpisodeFn fn) {
   struct Shared {
-    std::string directory;
-    std::vector<std::string> overrides;
+    Shared(ConfigStore p, ConfiguredEpisodeFn f) : prototype(std::move(p)), fn(std::move(f)) {}
+    ConfigStore prototype;  // a clone: shares the file text read once, parses nothing itself
     ConfiguredEpisodeFn fn;
     std::mutex mutex;
     std::map<std::thread::id, std::unique_ptr<ConfigStore>> stores;
   };
-  auto shared = std::make_shared<Shared>();
-  shared->directory = prototype.directory();
-  shared->overrides = prototype.overrides();
-  shared->fn = std::move(fn);
+  auto shared = std::make_shared<Shared>(prototype.clone(), std::move(fn));
   return [shared](const EpisodeJob& job) {
     ConfigStore* store = nullptr;
     {
       std::lock_guard<std::mutex> lock(shared->mutex);
       auto& slot = shared->stores[std::this_thread::get_id()];
-      if (!slot) {
-        slot = std::make_unique<ConfigStore>(shared->directory);
-        for (const auto& o : shared->overrides) slot->add_override(o);
-      }
+      if (!slot) slot = std::make_unique<ConfigStore>(shared->prototype.clone());
       store = slot.get();
     }
     return shared->fn(job, *store);

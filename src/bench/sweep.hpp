@@ -25,8 +25,9 @@ namespace ddpnav {
 using EpisodeFn = std::function<nlohmann::json(const EpisodeJob&)>;
 using ConfiguredEpisodeFn = std::function<nlohmann::json(const EpisodeJob&, const ConfigStore&)>;
 
-/// Gives every worker thread its own ConfigStore (same directory, same overrides as `prototype`):
-/// ConfigStore caches and ConfigNode's read-key bookkeeping are not safe to share across threads.
+/// Gives every worker thread its own ConfigStore, a clone of `prototype` (the same file text, read
+/// once when `prototype` was built, and the same overrides): ConfigStore caches and ConfigNode's
+/// read-key bookkeeping are not safe to share across threads. No thread reads the directory again.
 /// Typical use: with_config_per_thread(store, [&](auto& job, auto& cfg) { return run_episode_job(job, cfg, barn); }).
 EpisodeFn with_config_per_thread(const ConfigStore& prototype, ConfiguredEpisodeFn fn);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 #include <fstream>
 #include <sstream>
 
@@ -90,7 +91,9 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
-ConfigNode ConfigNode::load_file(const std::string& path) {
+namespace {
+
+std::string read_whole_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw ConfigError(path + ": configuration file not found");
   if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError(path + ": not a regular file");
@@ -98,7 +101,13 @@ ConfigNode ConfigNode::load_file(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (!in) throw ConfigError(path + ": cannot read the configuration file");
-  return ConfigNode(parse_root(text.str(), path), path);
+  return text.str();
+}
+
+}  // namespace
+
+ConfigNode ConfigNode::load_file(const std::string& path) {
+  return ConfigNode(parse_root(read_whole_file(path), path), path);
 }
 
 ConfigNode ConfigNode::load_string(const std::string& yaml, const std::string& origin) {
@@ -275,9 +284,40 @@ std::string ConfigNode::dump() const {
   return e.c_str();
 }
 
-ConfigStore::ConfigStore(std::string directory) : directory_(std::move(directory)) {
-  if (!std::filesystem::is_directory(directory_))
+struct ConfigStore::Files {
+  std::map<std::string, std::string> text;  // stem -> file content, read at construction
+  std::mutex external_mutex;                 // clones on other threads share `external`
+  std::map<std::string, std::string> external;
+};
+
+ConfigStore::ConfigStore(std::string directory) : directory_(std::move(directory)), files_(std::make_shared<Files>()) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(directory_, ec))
     throw ConfigError(directory_ + ": configuration directory not found");
+  std::filesystem::recursive_directory_iterator it(directory_, ec), end;
+  for (; !ec && it != end; it.increment(ec)) {
+    const std::filesystem::path& p = it->path();
+    if (p.extension() != ".yaml") continue;
+    // A directory named x.yaml is an error only once something asks for x (as before).
+    std::error_code type_ec;
+    if (it->is_directory(type_ec)) {
+      it.disable_recursion_pending();
+      continue;
+    }
+    std::string stem = std::filesystem::relative(p, directory_, ec).replace_extension().generic_string();
+    if (ec) break;
+    files_->text.emplace(std::move(stem), read_whole_file(p.string()));
+  }
+  if (ec) throw ConfigError(directory_ + ": cannot list the configuration directory: " + ec.message());
+}
+
+ConfigStore::ConfigStore(std::string directory, std::shared_ptr<Files> files)
+    : directory_(std::move(directory)), files_(std::move(files)) {}
+
+ConfigStore ConfigStore::clone() const {
+  ConfigStore copy(directory_, files_);
+  copy.overrides_ = overrides_;
+  return copy;
 }
 
 std::string ConfigStore::default_directory() {
@@ -288,8 +328,19 @@ std::string ConfigStore::default_directory() {
 #endif
 }
 
-bool ConfigStore::exists(const std::string& stem) const {
-  return std::filesystem::exists(directory_ + "/" + stem + ".yaml");
+bool ConfigStore::exists(const std::string& stem) const { return files_->text.count(stem) > 0; }
+
+std::vector<std::string> ConfigStore::stems() const {
+  std::vector<std::string> out;
+  for (const auto& [stem, text] : files_->text) out.push_back(stem);
+  return out;  // std::map: already sorted
+}
+
+ConfigNode ConfigStore::get_path(const std::string& path) const {
+  std::lock_guard<std::mutex> lock(files_->external_mutex);
+  auto it = files_->external.find(path);
+  if (it == files_->external.end()) it = files_->external.emplace(path, read_whole_file(path)).first;
+  return ConfigNode::load_string(it->second, path);
 }
 
 void ConfigStore::add_override(const std::string& assignment) {
@@ -298,9 +349,10 @@ void ConfigStore::add_override(const std::string& assignment) {
   if (eq == std::string::npos || dot == std::string::npos || dot > eq)
     throw ConfigError("--set '" + assignment + "': expected FILE.KEY=VALUE, e.g. ddp.schedule.exponent=1.4");
   const std::string stem = assignment.substr(0, dot);
-  if (!exists(stem)) throw ConfigError("--set '" + assignment + "': no configuration file " + stem + ".yaml in " + directory_);
+  if (!exists(stem) && !std::filesystem::exists(path_of(stem)))
+    throw ConfigError("--set '" + assignment + "': no configuration file " + stem + ".yaml in " + directory_);
   // Validate now so a typo fails before any work starts.
-  ConfigNode probe = ConfigNode::load_file(directory_ + "/" + stem + ".yaml");
+  ConfigNode probe = get(stem);
   probe.override_value(assignment.substr(dot + 1, eq - dot - 1), assignment.substr(eq + 1));
   overrides_.push_back(assignment);
   cache_.erase(stem);
@@ -309,7 +361,12 @@ void ConfigStore::add_override(const std::string& assignment) {
 ConfigNode ConfigStore::get(const std::string& stem) const {
   auto it = cache_.find(stem);
   if (it != cache_.end()) return it->second;
-  ConfigNode node = ConfigNode::load_file(directory_ + "/" + stem + ".yaml");
+  const auto text = files_->text.find(stem);
+  if (text == files_->text.end()) {
+    read_whole_file(path_of(stem));  // throws the reason: missing, or not a regular file
+    throw ConfigError(path_of(stem) + ": created after the configuration directory was read");
+  }
+  ConfigNode node = ConfigNode::load_string(text->second, path_of(stem));
   for (const auto& o : overrides_) {
     const auto dot = o.find('.');
     const auto eq = o.find('=');

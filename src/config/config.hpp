@@ -78,8 +78,15 @@ class ConfigNode {
 
 /// The configuration directory: one YAML file per concern (robot.yaml, plant.yaml, ddp.yaml, ...),
 /// plus command-line overrides of the form "file.key.sub=value" (e.g. "ddp.schedule.exponent=1.4").
+///
+/// Every *.yaml file below the directory (plants/ included) is read once, when the store is built,
+/// and every later `get` parses that text: a file edited or replaced while a sweep runs cannot reach
+/// later episodes, so the configuration hash written in a sweep's header is the configuration every
+/// episode used. Stores made by `clone` (one per worker thread) share the text, never re-reading it.
 class ConfigStore {
  public:
+  /// Reads the directory. Throws ConfigError naming the directory, or a *.yaml entry that is not a
+  /// readable regular file.
   explicit ConfigStore(std::string directory = default_directory());
 
   /// The built-in directory of shipped defaults.
@@ -87,15 +94,29 @@ class ConfigStore {
 
   /// Applies "stem.dotted.key=value". Throws ConfigError if the file or key does not exist.
   void add_override(const std::string& assignment);
-  /// The parsed file `stem`.yaml with overrides applied (cached).
+  /// The parsed file `stem`.yaml with overrides applied (cached). `stem` may name a subdirectory
+  /// ("plants/gazebo").
   ConfigNode get(const std::string& stem) const;
   bool exists(const std::string& stem) const;
+  /// Every stem present, sorted ("costmap", ..., "plants/gazebo", ...).
+  std::vector<std::string> stems() const;
+  /// A YAML file given by path outside the directory (a plant profile named as a file): read at
+  /// the first call and kept, for this store and its clones, so it too is read only once.
+  ConfigNode get_path(const std::string& path) const;
+  /// The same files and overrides with nothing parsed yet: parsed nodes (yaml-cpp) and the
+  /// read-key bookkeeping are not safe to share between threads, the file text is.
+  ConfigStore clone() const;
 
   const std::string& directory() const { return directory_; }
   const std::vector<std::string>& overrides() const { return overrides_; }
 
  private:
+  struct Files;
+  ConfigStore(std::string directory, std::shared_ptr<Files> files);
+  std::string path_of(const std::string& stem) const { return directory_ + "/" + stem + ".yaml"; }
+
   std::string directory_;
+  std::shared_ptr<Files> files_;
   std::vector<std::string> overrides_;
   mutable std::map<std::string, ConfigNode> cache_;
 };

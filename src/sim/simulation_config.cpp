@@ -70,16 +70,14 @@ void SimulationConfig::validate() const {
 
 std::vector<std::string> plant_profile_names(const ConfigStore& store) {
   std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(store.directory() + "/plants", ec))
-    if (entry.is_regular_file() && entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
-  std::sort(names.begin(), names.end());
-  return names;
+  for (const std::string& stem : store.stems())
+    if (stem.starts_with("plants/") && stem.find('/', 7) == std::string::npos) names.push_back(stem.substr(7));
+  return names;  // stems() is sorted
 }
 
 ConfigNode load_plant_profile(const ConfigStore& store, const std::string& name, const std::string& where) {
   const bool is_path = name.find('/') != std::string::npos || name.ends_with(".yaml");
-  if (is_path) return ConfigNode::load_file(name);
+  if (is_path) return store.get_path(name);
   if (name.empty() || !store.exists("plants/" + name)) {
     std::string known;
     for (const auto& n : plant_profile_names(store)) known += (known.empty() ? "" : ", ") + n;

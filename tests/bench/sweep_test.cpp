@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -522,6 +523,36 @@ TEST(Sweep, ConfigPerThreadGivesEachThreadItsOwnStore) {
   EXPECT_EQ(stores.size(), 2u);
   EXPECT_EQ(exponents, (std::set<double>{2.0}));
   EXPECT_EQ(stores.count(&store), 0u);
+}
+
+// The soak of issue 14 found a sweep whose config/ was replaced part-way: episodes started after
+// that read the new files, while the header's hash still named the old ones. Every file is read
+// when the store is built; what the worker threads parse is that text.
+TEST(Sweep, EpisodesUseTheConfigurationInTheHeaderEvenWhenTheFilesChangeDuringTheRun) {
+  ScratchDir dir("frozen");
+  const std::string config = testing::make_config_dir(dir);
+  ConfigStore store(config);
+  std::mutex m;
+  std::set<double> exponents;
+  EpisodeFn fn = with_config_per_thread(store, [&](const EpisodeJob& job, const ConfigStore& cfg) {
+    const double p = cfg.get("ddp").child("schedule").get_double("exponent", 1.0, 3.0);
+    {
+      std::lock_guard<std::mutex> lock(m);
+      exponents.insert(p);
+    }
+    return FakeEpisode{}(job);
+  });
+  // Edited after the store was built and before any thread has parsed anything, then removed.
+  testing::write_text(config + "/ddp.yaml", "schedule:\n  exponent: 2.9\n  steps: 20\nname: \"ddp\"\n");
+  SweepOptions options = small_sweep(dir.file("a.jsonl"));
+  options.jobs = 2;
+  run_sweep(options, fn, store);
+  std::filesystem::remove(config + "/ddp.yaml");
+  SweepOptions again = small_sweep(dir.file("b.jsonl"));
+  run_sweep(again, fn, store);
+  EXPECT_EQ(exponents, (std::set<double>{1.7}));
+  const auto header = nlohmann::json::parse(testing::lines_of(options.out_path).at(0));
+  EXPECT_DOUBLE_EQ(header["config"]["ddp"]["schedule"]["exponent"].get<double>(), 1.7);
 }
 
 TEST(Sweep, ShardsMergeIntoTheSingleRunResult) {

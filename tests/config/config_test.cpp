@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <unistd.h>
+#include <vector>
 #include <string>
 
 namespace ddpnav {
@@ -106,6 +109,70 @@ TEST(ConfigNode, UnknownKeyNamesFileKeyAndNearestValidOne) {
     EXPECT_NE(what.find("'limits.max_sped'"), std::string::npos) << what;
     EXPECT_NE(what.find("did you mean 'limits.max_speed'"), std::string::npos) << what;
   }
+}
+
+namespace fs = std::filesystem;
+
+void write_file(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+/// A scratch configuration directory, removed at the end of the test.
+struct ScratchConfig {
+  fs::path dir = fs::temp_directory_path() / ("ddpnav-config-test-" + std::to_string(::getpid()) + "-" +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  ScratchConfig() {
+    fs::remove_all(dir);
+    write_file(dir / "ddp.yaml", "schedule:\n  exponent: 1.7\n");
+    write_file(dir / "plants" / "soft.yaml", "mu: 0.4\n");
+  }
+  ~ScratchConfig() { fs::remove_all(dir); }
+};
+
+TEST(ConfigStore, ReadsEveryFileWhenBuiltAndNeverAgain) {
+  ScratchConfig scratch;
+  ConfigStore store(scratch.dir.string());
+  EXPECT_EQ(store.stems(), (std::vector<std::string>{"ddp", "plants/soft"}));
+  const ConfigStore other_thread = store.clone();
+  // Edited, removed and added after the store was built: neither the store nor a clone sees it.
+  write_file(scratch.dir / "ddp.yaml", "schedule:\n  exponent: 2.9\n");
+  fs::remove(scratch.dir / "plants" / "soft.yaml");
+  write_file(scratch.dir / "late.yaml", "x: 1\n");
+  EXPECT_DOUBLE_EQ(store.get("ddp").child("schedule").get_double("exponent", 1.0, 3.0), 1.7);
+  EXPECT_DOUBLE_EQ(other_thread.get("ddp").child("schedule").get_double("exponent", 1.0, 3.0), 1.7);
+  EXPECT_DOUBLE_EQ(store.clone().get("plants/soft").get_double("mu", 0.0, 1.0), 0.4);
+  EXPECT_FALSE(store.exists("late"));
+  try {
+    store.get("late");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("late.yaml: created after the configuration directory was read"),
+              std::string::npos) << e.what();
+  }
+}
+
+TEST(ConfigStore, OverridesAndClonesAgree) {
+  ScratchConfig scratch;
+  ConfigStore store(scratch.dir.string());
+  store.add_override("ddp.schedule.exponent=2.0");
+  EXPECT_THROW(store.add_override("ddp.schedule.exponet=2.0"), ConfigError);
+  EXPECT_THROW(store.add_override("nofile.key=1"), ConfigError);
+  const ConfigStore copy = store.clone();
+  EXPECT_EQ(copy.overrides(), store.overrides());
+  EXPECT_DOUBLE_EQ(copy.get("ddp").child("schedule").get_double("exponent", 1.0, 3.0), 2.0);
+}
+
+TEST(ConfigStore, AFileOutsideTheDirectoryIsReadOnceForTheStoreAndItsClones) {
+  ScratchConfig scratch;
+  const fs::path outside = scratch.dir.parent_path() / (scratch.dir.filename().string() + "-profile.yaml");
+  write_file(outside, "mu: 0.3\n");
+  const ConfigStore store(scratch.dir.string());
+  EXPECT_DOUBLE_EQ(store.get_path(outside.string()).get_double("mu", 0.0, 1.0), 0.3);
+  write_file(outside, "mu: 0.9\n");
+  EXPECT_DOUBLE_EQ(store.clone().get_path(outside.string()).get_double("mu", 0.0, 1.0), 0.3);
+  fs::remove(outside);
+  EXPECT_THROW(ConfigStore(scratch.dir.string()).get_path(outside.string()), ConfigError);
 }
 
 TEST(OneLine, CutsLongTextAndJoinsLines) {
