@@ -8,3 +8,5 @@ ctest --test-dir build --output-on-failure -j "$(nproc)"
 ./tests/scaleout/run.sh build/ddpnav
 ./scripts/soak.sh --duration 100
 ./scripts/ros_test.sh                 # ROS 1 graph tests (docs/ROS.md); skipped where ROS 1 is absent
+./scripts/sanitize.sh                 # the whole suite again under ASan + UBSan (docs/ROBUSTNESS.md)
+./scripts/fuzz.sh 60                  # each libFuzzer target for 60 s from its seed corpus
