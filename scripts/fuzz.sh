@@ -27,9 +27,14 @@ for t in "${targets[@]}"; do
   dict=()
   [ -f "fuzz/$t.dict" ] && dict=(-dict="fuzz/$t.dict")
   [ -f "$build/fuzz-seeds/$t.dict" ] && dict=(-dict="$build/fuzz-seeds/$t.dict")
+  # The minimised corpus of the hour-long campaign, where it is ours to keep (fuzz/corpus/: config
+  # and sweep_jsonl; the other targets' corpora are mutated BARN data, which the repository does
+  # not hold), is read like the seeds.
+  kept=()
+  [ -d "fuzz/corpus/$t" ] && kept=("fuzz/corpus/$t")
   # New inputs go to $corpus; the seeds are read only. -timeout: one input over 10 s is a hang.
   # A fixed -seed (DDPNAV_FUZZ_SEED, default 1) makes CI's short runs repeat the same inputs.
-  "$exe" "$corpus" "$build/fuzz-seeds/$t" "${dict[@]}" -seed="${DDPNAV_FUZZ_SEED:-1}" -max_total_time="$seconds" \
+  "$exe" "$corpus" "$build/fuzz-seeds/$t" "${kept[@]}" "${dict[@]}" -seed="${DDPNAV_FUZZ_SEED:-1}" -max_total_time="$seconds" \
     -timeout=10 -rss_limit_mb=2048 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$build/fuzz-artifacts/$t-" 2>"$build/fuzz-$t.log" || {
     tail -n 40 "$build/fuzz-$t.log" >&2
