@@ -17,8 +17,13 @@
 # replays the same sequence of interruptions (what each one hits still depends on the machine's
 # speed); every start is logged in DIR/starts.log. Writes DIR/summary.txt and prints it.
 #
-#   scripts/soak.sh [--duration S] [--seed N] [--dir DIR] [--ddpnav PATH] [--reference FILE]
-#                   [--max-delay S] [-- BENCH SWEEP OPTIONS]
+#   scripts/soak.sh [--duration S] [--seed N] [--dir DIR] [--ddpnav PATH] [--config-dir DIR]
+#                   [--reference FILE] [--max-delay S] [-- BENCH SWEEP OPTIONS]
+#
+# Every start runs copies made at the beginning, in DIR/frozen/: the binary (--ddpnav, default
+# build/ddpnav) and the configuration directory (--config-dir, default config/). Each start reads
+# the configuration anew, so a rebuild or a rebase of the tree during a 2-hour soak would otherwise
+# change what later starts run (and their resumes would rightly refuse the file).
 #
 # Without sweep options: --worlds gen:1-3 --planners dwa,ddp --speeds 1.0,2.0 --trials 2 --jobs 2
 # (24 episodes), the short form scripts/test.sh runs (about 2 minutes on 2 cores). --reference
@@ -32,15 +37,16 @@ test_name=soak
 # shellcheck source=../tests/scaleout/lib.sh
 . "$repo/tests/scaleout/lib.sh"
 
-usage() { echo "soak: $*; usage: scripts/soak.sh [--duration S] [--seed N] [--dir DIR] [--ddpnav PATH] [--reference FILE] [--max-delay S] [-- SWEEP OPTIONS]" >&2; exit 2; }
-duration=0 seed=1 dir="" ddpnav="$repo/build/ddpnav" reference="" max_delay=""
+usage() { echo "soak: $*; usage: scripts/soak.sh [--duration S] [--seed N] [--dir DIR] [--ddpnav PATH] [--config-dir DIR] [--reference FILE] [--max-delay S] [-- SWEEP OPTIONS]" >&2; exit 2; }
+duration=0 seed=1 dir="" ddpnav="$repo/build/ddpnav" config_dir="$repo/config" reference="" max_delay=""
 while (($#)); do
   case "$1" in
-    --duration | --seed | --dir | --ddpnav | --reference | --max-delay) (($# >= 2)) || usage "$1 needs a value" ;;&
+    --duration | --seed | --dir | --ddpnav | --config-dir | --reference | --max-delay) (($# >= 2)) || usage "$1 needs a value" ;;&
     --duration) duration=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
     --dir) dir=$2; shift 2 ;;
     --ddpnav) ddpnav=$2; shift 2 ;;
+    --config-dir) config_dir=$2; shift 2 ;;
     --reference) reference=$2; shift 2 ;;
     --max-delay) max_delay=$2; shift 2 ;;
     --) shift; break ;;
@@ -57,7 +63,7 @@ sweep=("$@")
 for a in "${sweep[@]}"; do [[ "$a" == --out* ]] && usage "the sweep options must not hold --out (the soak chooses the files)"; done
 for c in jq prlimit unshare stat; do command -v "$c" >/dev/null || fail "$c not found: run scripts/setup.sh"; done
 [ -x "$ddpnav" ] || fail "no ddpnav at $ddpnav (build first)"
-ddpnav="$(realpath "$ddpnav")"
+[ -d "$config_dir" ] || usage "--config-dir '$config_dir': no such directory"
 
 keep_dir=1
 if [ -z "$dir" ]; then dir="$(mktemp -d /tmp/ddpnav-soak.XXXXXX)"; keep_dir=0; fi
@@ -81,6 +87,20 @@ trap cleanup EXIT
 trap 'exit 143' TERM INT
 mkdir -p "$dir/logs"
 t_begin=$(date +%s)
+
+# Freeze the binary and the configuration (see the top); the wrapper finds its copies beside itself.
+rm -rf "$dir/frozen"
+mkdir -p "$dir/frozen"
+cp "$ddpnav" "$dir/frozen/ddpnav.bin"
+cp -r "$config_dir" "$dir/frozen/config"
+cat >"$dir/frozen/ddpnav" <<'WRAPPER'
+#!/bin/sh
+here=$(dirname "$0")
+exec "$here/ddpnav.bin" --config-dir "$here/config" "$@"
+WRAPPER
+chmod +x "$dir/frozen/ddpnav"
+ddpnav="$dir/frozen/ddpnav"
+note "frozen: $(sha256sum "$dir/frozen/ddpnav.bin" | cut -c1-16) binary and $(realpath "$config_dir") copied to $dir/frozen/"
 
 # The plan: how many episodes, and whether a tmpfs can be mounted here (as root, or as a user in a
 # user namespace where the kernel allows that).
