@@ -24,14 +24,17 @@ namespace ddpnav::benchmarks {
 // The shipped configuration (config/): the structs carry no defaults.
 inline RobotSpec shipped_robot() { return RobotSpec::from_config(ConfigStore().get("robot")); }
 inline LidarConfig shipped_lidar() { return LidarConfig::from_config(ConfigStore().get("lidar")); }
+inline ConfigNode shipped_navigation(const std::string& section) { return ConfigStore().get("navigation").child(section); }
 
 /// Perception products at poses along world 0's reference path inside the obstacle field.
 struct Scene {
   struct Cycle {
     Odometry odometry;
     std::vector<Vec2> points;
-    std::unique_ptr<DistanceField> field = std::make_unique<DistanceField>();
-    std::unique_ptr<RollingCostmap> costmap = std::make_unique<RollingCostmap>();
+    std::unique_ptr<DistanceField> field =
+        std::make_unique<DistanceField>(DistanceFieldConfig::from_config(shipped_navigation("distance_field")));
+    std::unique_ptr<RollingCostmap> costmap =
+        std::make_unique<RollingCostmap>(CostmapConfig::from_config(shipped_navigation("costmap")));
     Vec2 local_goal;
   };
   std::vector<Cycle> cycles;

@@ -23,6 +23,11 @@
 namespace ddpnav {
 namespace {
 
+/// navigation.yaml's distance_field section (the config structs carry no defaults).
+DistanceFieldConfig shipped_field_config() {
+  return DistanceFieldConfig::from_config(ConfigStore().get("navigation").child("distance_field"));
+}
+
 std::vector<Circle> barn_cylinders(int index) {
   std::ifstream in(std::string(DDPNAV_BARN_DIR) + "/worlds/world_" + std::to_string(index) + ".txt");
   std::vector<Circle> out;
@@ -110,7 +115,7 @@ void half_extents(benchmark::internal::Benchmark* b) {
 
 void BM_DistanceFieldBuild(benchmark::State& state) {
   const Fixture& f = fixture();
-  DistanceFieldConfig config;
+  DistanceFieldConfig config = shipped_field_config();
   config.half_extent = static_cast<double>(state.range(0)) / 100.0;
   DistanceField field(config);
   for (auto _ : state) {
@@ -127,7 +132,7 @@ BENCHMARK(BM_DistanceFieldBuild)->Apply(half_extents)->Unit(benchmark::kMicrosec
 // sizes the work in an obstacle field seen from inside.
 void BM_DistanceFieldBuildCap(benchmark::State& state) {
   const Fixture& f = fixture();
-  DistanceFieldConfig config;
+  DistanceFieldConfig config = shipped_field_config();
   config.half_extent = static_cast<double>(state.range(0)) / 100.0;
   config.max_distance = static_cast<double>(state.range(1)) / 100.0;
   DistanceField field(config);
@@ -140,7 +145,7 @@ BENCHMARK(BM_DistanceFieldBuildCap)->Args({470, 100})->Args({470, 150})->Args({4
 
 void BM_ScanToDistanceField(benchmark::State& state) {
   const Fixture& f = fixture();
-  DistanceField field;
+  DistanceField field(shipped_field_config());
   std::vector<Vec2> points;
   points.reserve(1024);
   for (auto _ : state) {
@@ -154,7 +159,7 @@ BENCHMARK(BM_ScanToDistanceField)->Unit(benchmark::kMicrosecond);
 template <bool kRefined>
 void BM_Clearance(benchmark::State& state) {
   const Fixture& f = fixture();
-  DistanceField field;
+  DistanceField field(shipped_field_config());
   field.build(f.points, f.pose.position());
   // Query points where rollouts go: within 4 m of the robot. Precomputed, so only the query is timed.
   std::mt19937 rng(1);

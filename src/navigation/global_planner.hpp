@@ -37,7 +37,7 @@ struct GlobalPlanResult {
 
 class GlobalPlanner {
  public:
-  explicit GlobalPlanner(const GlobalPlannerConfig& config = {});
+  explicit GlobalPlanner(const GlobalPlannerConfig& config);
 
   /// Plans from start to goal on `grid` (odometry frame). `path` is cleared and filled from the
   /// start to the goal (or to the reachable cell nearest the goal). Never throws for geometry; an

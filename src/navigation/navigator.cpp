@@ -8,30 +8,39 @@
 
 namespace ddpnav {
 
+const ParamTable<NavigatorConfig>& navigator_params() {
+  using C = NavigatorConfig;
+  static const ParamTable<C> table = {
+      {"local_goal_base", &C::local_goal_base, 0.0, 20.0},
+      {"local_goal_speed_gain", &C::local_goal_speed_gain, 0.0, 20.0},
+      {"replan_every_cycles", &C::replan_every_cycles, 1, 1000},
+      {"replan_deviation", &C::replan_deviation, 0.05, 100.0},
+      {"obstacle_range", &C::obstacle_range, 0.5, 100.0},
+      {"control_period", &C::control_period, 0.001, 1.0},
+      {"min_partial_path", &C::min_partial_path, 0.0, 10.0},
+      {"stuck_time", &C::stuck_time, 0.0, 1000.0},
+      {"stuck_distance", &C::stuck_distance, 0.01, 10.0},
+      {"keep_out_radius", &C::keep_out_radius, 0.05, 5.0},
+      {"keep_out_search", &C::keep_out_search, 0.0, 10.0},
+      {"max_keep_outs", &C::max_keep_outs, 1, 1000},
+      {"local_reach_time", &C::local_reach_time, 0.1, 60.0},
+      {"local_reach_slack", &C::local_reach_slack, 0.0, 10.0},
+      {"local_reach_margin", &C::local_reach_margin, 0.0, 10.0},
+  };
+  return table;
+}
+
 NavigatorConfig NavigatorConfig::from_config(const ConfigNode& yaml) {
-  NavigatorConfig c;
   const ConfigNode nav = yaml.child("navigator");
-  c.local_goal_base = nav.get_double("local_goal_base", 0.0, 20.0);
-  c.local_goal_speed_gain = nav.get_double("local_goal_speed_gain", 0.0, 20.0);
-  c.replan_every_cycles = nav.get_int("replan_every_cycles", 1, 1000);
-  c.replan_deviation = nav.get_double("replan_deviation", 0.05, 100.0);
-  c.obstacle_range = nav.get_double("obstacle_range", 0.5, 100.0);
-  c.control_period = nav.get_double("control_period", 0.001, 1.0);
-  c.min_partial_path = nav.get_double("min_partial_path", 0.0, 10.0);
-  c.stuck_time = nav.get_double("stuck_time", 0.0, 1000.0);
-  c.stuck_distance = nav.get_double("stuck_distance", 0.01, 10.0);
-  c.keep_out_radius = nav.get_double("keep_out_radius", 0.05, 5.0);
-  c.keep_out_search = nav.get_double("keep_out_search", 0.0, 10.0);
-  c.max_keep_outs = nav.get_int("max_keep_outs", 1, 1000);
-  c.local_reach_time = nav.get_double("local_reach_time", 0.1, 60.0);
-  c.local_reach_slack = nav.get_double("local_reach_slack", 0.0, 10.0);
-  c.local_reach_margin = nav.get_double("local_reach_margin", 0.0, 10.0);
+  NavigatorConfig c = read_params(nav, navigator_params());
   const std::string policy = nav.get_string("costmap", {"auto", "always", "never"});
   c.costmap = policy == "always" ? CostmapPolicy::always : policy == "never" ? CostmapPolicy::never : CostmapPolicy::automatic;
   c.global_planner = GlobalPlannerConfig::from_config(yaml.child("global_planner"));
   c.global_inflation_radius = c.global_planner.inflation_radius;
   return c;
 }
+
+void NavigatorConfig::validate() const { check_params(navigator_params(), *this, "NavigatorConfig"); }
 
 const char* to_string(ReplanReason reason) {
   switch (reason) {
@@ -55,7 +64,7 @@ double local_half_extent(const NavigatorConfig& c, double reach_time, double max
   return std::min(configured, reach_time * max_speed + c.local_reach_margin);
 }
 DistanceFieldConfig field_config(const ConfigNode& yaml, const NavigatorConfig& c, double reach_time, double max_speed) {
-  DistanceFieldConfig f = yaml.has("distance_field") ? DistanceFieldConfig::from_config(yaml.child("distance_field")) : DistanceFieldConfig{};
+  DistanceFieldConfig f = DistanceFieldConfig::from_config(yaml.child("distance_field"));
   f.half_extent = std::max(local_half_extent(c, reach_time, max_speed, f.half_extent), f.resolution);
   return f;
 }
@@ -292,9 +301,8 @@ Navigator::Navigator(std::unique_ptr<Planner> planner, const RobotSpec& robot, c
   if (!planner_) throw std::invalid_argument("Navigator: planner is null");
   if (!std::isfinite(max_speed) || max_speed <= 0.0)
     throw std::invalid_argument("Navigator: max_speed must be finite and > 0, got " + std::to_string(max_speed));
-  if (config.replan_every_cycles < 1) throw std::invalid_argument("Navigator: replan_every_cycles must be >= 1");
-  if (!(config.local_reach_time > 0.0) || !(config.local_reach_margin >= 0.0) || !(config.replan_deviation > 0.0))
-    throw std::invalid_argument("Navigator: local_reach_time and replan_deviation must be > 0, local_reach_margin >= 0");
+  robot.validate();
+  config.validate();
   const double planner_reach = planner_->rollout_reach_time();
   if (!std::isfinite(planner_reach) || planner_reach < 0.0)
     throw std::invalid_argument("Navigator: planner '" + planner_->name() + "' reports a rollout reach time of " +

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "model/robot_spec.hpp"
 #include "msgs/messages.hpp"
 #include "navigation/global_planner.hpp"
@@ -29,40 +30,49 @@ enum class CostmapPolicy {
 enum class ReplanReason { none, no_path, periodic, partial, blocked, deviated, stuck };
 const char* to_string(ReplanReason reason);
 
+// No defaults (members are zero until read): navigation.yaml's `navigator` values, declared once in
+// navigator_params(), and its `global_planner` section.
 struct NavigatorConfig {
-  double local_goal_base = 1.0;        // m: local goal at arc length local_goal_speed_gain * v_max + base
-  double local_goal_speed_gain = 2.0;  // s
+  double local_goal_base{};        // m: local goal at arc length local_goal_speed_gain * v_max + base
+  double local_goal_speed_gain{};  // s
   // The global path is recomputed at least every replan_every_cycles cycles, and at once when a cell
   // on its way became an obstacle, the robot is more than replan_deviation from it, or it does
   // not reach the goal and the map changed.
-  int replan_every_cycles = 1;         // cycles
-  double replan_deviation = 0.5;       // m
-  double obstacle_range = 6.0;         // m: scan returns farther than this are ignored for local planning
-  double global_inflation_radius = 0.30;  // m: C-space inflation of the occupancy grid for A*
-  double control_period = 0.05;        // s: the cycle the planner is told it runs at (20 Hz)
-  double min_partial_path = 0.3;       // m: a partial path shorter than this is ignored (aim at the goal)
+  int replan_every_cycles{};       // cycles
+  double replan_deviation{};       // m
+  double obstacle_range{};         // m: scan returns farther than this are ignored for local planning
+  double global_inflation_radius{};  // m: C-space inflation of the occupancy grid for A* (global_planner.inflation_radius)
+  double control_period{};         // s: the cycle the planner is told it runs at
+  double min_partial_path{};       // m: a partial path shorter than this is ignored (aim at the goal)
   // Stuck handling, for every planner: a robot that stays within stuck_distance of one spot for
   // stuck_time has failed to pass the global path's way; the narrowest point of the path within
   // keep_out_search ahead becomes a keep-out zone of keep_out_radius for A*, which then routes
   // another way. Zones that leave the goal unreachable are dropped. stuck_time 0 = off.
-  double stuck_time = 6.0;             // s of simulated (odometry) time
-  double stuck_distance = 0.5;         // m
-  double keep_out_radius = 0.3;        // m
-  double keep_out_search = 1.5;        // m along the path from the robot
-  int max_keep_outs = 8;               // zones kept at once; the oldest go first
+  double stuck_time{};             // s of simulated (odometry) time
+  double stuck_distance{};         // m
+  double keep_out_radius{};        // m
+  double keep_out_search{};        // m along the path from the robot
+  int max_keep_outs{};             // zones kept at once; the oldest go first
   // The distance field and costmap cover what a rollout can reach: half extent
   // reach_time * max_speed + local_reach_margin (at most their configured half_extent), where
   // reach_time is the planner's Planner::rollout_reach_time() plus local_reach_slack, or
   // local_reach_time for a planner that does not report one.
-  double local_reach_time = 2.1;       // s (the longest rollout horizon and the actuation delay)
-  double local_reach_slack = 0.05;     // s
-  double local_reach_margin = 0.5;     // m (the footprint's half diagonal and some slack)
-  CostmapPolicy costmap = CostmapPolicy::automatic;
+  double local_reach_time{};       // s (the longest rollout horizon and the actuation delay)
+  double local_reach_slack{};      // s
+  double local_reach_margin{};     // m (the footprint's half diagonal and some slack)
+  CostmapPolicy costmap{};         // navigator.costmap: auto | always | never
   GlobalPlannerConfig global_planner;  // A* costs; its inflation_radius is global_inflation_radius
   /// Reads navigation.yaml: the `navigator` and `global_planner` sections. Perception grids take
   /// their own sections of the same file (distance_field, costmap, occupancy_grid).
   static NavigatorConfig from_config(const ConfigNode& navigation_yaml);
+  /// Throws std::invalid_argument naming the first `navigator` value of a hand-built config outside
+  /// the range navigation.yaml is held to (the same declarations).
+  void validate() const;
 };
+
+/// The `navigator` keys, members and ranges (one declaration; from_config and validate walk it).
+/// `costmap` (three words) is read beside it.
+const ParamTable<NavigatorConfig>& navigator_params();
 
 /// Everything one cycle did, for --trace and for tests.
 struct CycleTrace {
@@ -82,8 +92,9 @@ struct CycleTrace {
 
 class Navigator final : public Controller {
  public:
-  /// Perception sections missing from navigation_yaml (e.g. an empty ConfigNode in tests) take the
-  /// struct defaults. Throws std::invalid_argument for a null planner or a non-positive max_speed.
+  /// `navigation_yaml` must hold the distance_field, costmap and occupancy_grid sections (a missing
+  /// one is a ConfigError naming the file and key). Throws std::invalid_argument for a null
+  /// planner, a non-positive max_speed, or a robot or config outside its declared ranges.
   Navigator(std::unique_ptr<Planner> planner, const RobotSpec& robot, const NavigatorConfig& config,
             const ConfigNode& navigation_yaml, double max_speed);
   ~Navigator() override;

@@ -36,7 +36,7 @@ class RollingCostmap {
   static constexpr std::uint8_t kInscribed = 253;
   static constexpr std::uint8_t kLethal = 254;
 
-  explicit RollingCostmap(const CostmapConfig& config = {});
+  explicit RollingCostmap(const CostmapConfig& config);
   /// Rebuilds the window centred at `center` from obstacle points. Allocation-free. A cell holding
   /// a point is LETHAL; cells whose centre is within inscribed_radius of a point are INSCRIBED;
   /// beyond, (kInscribed - 1) exp(-cost_scaling (d - inscribed_radius)) up to inflation_radius,

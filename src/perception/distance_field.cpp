@@ -20,13 +20,20 @@ constexpr int kSeedRadius = 2;
 constexpr double kReachSlackCells = 3.0;
 }  // namespace
 
+const ParamTable<DistanceFieldConfig>& distance_field_params() {
+  using C = DistanceFieldConfig;
+  static const ParamTable<C> table = {
+      {"resolution", &C::resolution, 0.005, 1.0},
+      {"half_extent", &C::half_extent, 0.5, 50.0},
+      {"max_distance", &C::max_distance, 0.05, 50.0},
+      // Optional: points reserved up front (a Jackal scan has 720); more still fit, with an allocation.
+      {"point_capacity", &C::point_capacity, 16, 1 << 20, {}, {}, true, 4096},
+  };
+  return table;
+}
+
 DistanceFieldConfig DistanceFieldConfig::from_config(const ConfigNode& section) {
-  DistanceFieldConfig c;
-  c.resolution = section.get_double("resolution", 0.005, 1.0);
-  c.half_extent = section.get_double("half_extent", 0.5, 50.0);
-  c.max_distance = section.get_double("max_distance", 0.05, 50.0);
-  c.point_capacity = section.get_int_or("point_capacity", c.point_capacity, 16, 1 << 20);
-  return c;
+  return read_params(section, distance_field_params());
 }
 
 DistanceField::DistanceField(const DistanceFieldConfig& config) : config_(config) {

@@ -9,23 +9,30 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "geometry/geometry.hpp"
 #include "perception/feature_transform.hpp"
 
 namespace ddpnav {
 
+// No defaults (members are zero until read): navigation.yaml's `distance_field` values, declared
+// once in distance_field_params().
 struct DistanceFieldConfig {
-  double resolution = 0.05;   // m per cell
-  double half_extent = 6.0;   // m: the field covers center +- half_extent in x and y
-  double max_distance = 3.0;  // m: clearances are capped here (and outside the field)
-  int point_capacity = 4096;  // points reserved at construction (more are accepted, with one allocation)
-  /// Reads a `distance_field` section (resolution, half_extent, max_distance, point_capacity).
+  double resolution{};    // m per cell
+  double half_extent{};   // m: the field covers center +- half_extent in x and y
+  double max_distance{};  // m: clearances are capped here (and outside the field)
+  int point_capacity{};   // points reserved at construction (more are accepted, with one allocation)
+  /// Reads a `distance_field` section (resolution, half_extent, max_distance, point_capacity
+  /// (optional)).
   static DistanceFieldConfig from_config(const ConfigNode& section);
 };
 
+/// The `distance_field` keys, members and ranges (one declaration; from_config walks it).
+const ParamTable<DistanceFieldConfig>& distance_field_params();
+
 class DistanceField {
  public:
-  explicit DistanceField(const DistanceFieldConfig& config = {});
+  explicit DistanceField(const DistanceFieldConfig& config);
 
   /// Rebuilds the field from obstacle points (same frame as later queries), centred at `center`.
   /// Allocation-free after construction.

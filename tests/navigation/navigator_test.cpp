@@ -194,6 +194,32 @@ TEST(Navigator, BadSensorValuesAreSurvivedBadGeometryIsReported) {
   EXPECT_THROW(make_navigator(std::make_unique<FixedPlanner>(), 0.0), std::invalid_argument);
 }
 
+TEST(NavigatorConfig, HandBuiltValuesAreHeldToTheFileRanges) {
+  // The structs carry no defaults; a hand-built config or robot is checked against the same
+  // declarations navigation.yaml and robot.yaml are read with (a zero config fails at once).
+  const ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);
+  const auto error = [&](const NavigatorConfig& config, const RobotSpec& robot) -> std::string {
+    try {
+      Navigator nav(std::make_unique<FixedPlanner>(), robot, config, yaml, 1.0);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const NavigatorConfig shipped = NavigatorConfig::from_config(yaml);
+  EXPECT_EQ(error(shipped, test::shipped_robot()), "");
+  NavigatorConfig c = shipped;
+  c.replan_every_cycles = 0;
+  EXPECT_EQ(error(c, test::shipped_robot()), "NavigatorConfig: replan_every_cycles = 0 outside [1, 1000]");
+  c = shipped;
+  c.local_reach_time = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(error(c, test::shipped_robot()).find("local_reach_time"), std::string::npos);
+  EXPECT_NE(error(NavigatorConfig{}, test::shipped_robot()).find("NavigatorConfig: "), std::string::npos);
+  RobotSpec robot = test::shipped_robot();
+  robot.footprint.width = 0.0;
+  EXPECT_EQ(error(shipped, robot), "RobotSpec: footprint.width = 0 outside [0.05, 5]");
+}
+
 TEST(Navigator, BarnMapPathKeepsClearOfTheCylinders) {
   DDPNAV_REQUIRE_BARN();
   // Drive (teleport) along the dataset's reference path of world 0, scanning as we go; then the

@@ -11,6 +11,10 @@
 namespace ddpnav {
 namespace {
 
+// The field these tests were written against (DistanceFieldConfig has no defaults): 0.05 m cells,
+// +-6 m, clearances capped at 3 m.
+DistanceFieldConfig test_config() { return {0.05, 6.0, 3.0, 4096}; }
+
 double brute_force(const std::vector<Vec2>& pts, Vec2 q, double cap) {
   double best = cap;
   for (const Vec2& p : pts) best = std::min(best, distance(p, q));
@@ -18,7 +22,7 @@ double brute_force(const std::vector<Vec2>& pts, Vec2 q, double cap) {
 }
 
 TEST(DistanceField, SinglePointIsExactEverywhere) {
-  DistanceField field;  // 0.05 m, +-6 m, cap 3 m
+  DistanceField field(test_config());  // 0.05 m, +-6 m, cap 3 m
   const Vec2 obstacle{0.337, -1.211};
   field.build({obstacle}, {0.1, 0.2});
   std::mt19937 rng(7);
@@ -34,7 +38,7 @@ TEST(DistanceField, SinglePointIsExactEverywhere) {
 }
 
 TEST(DistanceField, MatchesBruteForceOverRandomPoints) {
-  DistanceField field;
+  DistanceField field(test_config());
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> u(-5.0, 5.0);
   const Vec2 center{3.0, -2.0};
@@ -63,7 +67,7 @@ TEST(DistanceField, MatchesBruteForceOverRandomPoints) {
 }
 
 TEST(DistanceField, WallOfScanPointsAndCap) {
-  DistanceField field;
+  DistanceField field(test_config());
   std::vector<Vec2> wall;
   for (int i = -100; i <= 100; ++i) wall.push_back({1.0, 0.01 * i});
   field.build(wall, {0.0, 0.0});
@@ -75,7 +79,7 @@ TEST(DistanceField, WallOfScanPointsAndCap) {
 }
 
 TEST(DistanceField, PointsJustOutsideTheFieldStillCount) {
-  DistanceField field;
+  DistanceField field(test_config());
   const Vec2 outside{7.0, 0.0};  // 1 m beyond the +6 m edge
   field.build({outside}, {0.0, 0.0});
   EXPECT_NEAR(field.clearance({5.5, 0.0}), 1.5, 1e-12);
@@ -85,7 +89,7 @@ TEST(DistanceField, PointsJustOutsideTheFieldStillCount) {
 }
 
 TEST(DistanceField, EmptyAndNonFiniteInput) {
-  DistanceField field;
+  DistanceField field(test_config());
   field.build({}, {0.0, 0.0});
   EXPECT_TRUE(field.empty());
   EXPECT_DOUBLE_EQ(field.clearance({0.0, 0.0}), 3.0);
@@ -99,7 +103,7 @@ TEST(DistanceField, EmptyAndNonFiniteInput) {
 }
 
 TEST(DistanceField, RebuildFollowsTheRobot) {
-  DistanceField field;
+  DistanceField field(test_config());
   field.build({{0.0, 0.0}}, {0.0, 0.0});
   field.build({{10.0, 10.0}}, {10.0, 9.0});
   EXPECT_NEAR(field.clearance({10.0, 9.0}), 1.0, 1e-12);
@@ -109,6 +113,7 @@ TEST(DistanceField, RebuildFollowsTheRobot) {
 TEST(DistanceField, FromConfigAndBadConfig) {
   const auto c = DistanceFieldConfig::from_config(
       ConfigNode::load_string("resolution: 0.1\nhalf_extent: 4\nmax_distance: 2\n", "navigation.yaml"));
+  EXPECT_EQ(c.point_capacity, 4096);  // optional: the declared fallback
   DistanceField f(c);
   EXPECT_EQ(f.cells_per_side(), 80);
   EXPECT_THROW(DistanceFieldConfig::from_config(
@@ -140,7 +145,7 @@ TEST(DistanceField, CylinderSurfacesNearObstaclesAreAccurate) {
       pts.push_back({centre.x + 0.075 * std::cos(a), centre.y + 0.075 * std::sin(a)});
     }
   }
-  DistanceField field;
+  DistanceField field(test_config());
   field.build(pts, {0.0, 0.0});
   std::vector<double> near_errors, refined_errors;
   for (int i = 0; i < 20000; ++i) {
@@ -188,7 +193,7 @@ TEST(DistanceField, SkippingFarTilesLosesNothingWithinTheCap) {
   }
   for (int i = 0; i < 80; ++i) pts.push_back({-4.0, -2.0 + 0.05 * i});
   for (const double cap : {0.3, 1.0, 2.0}) {
-    DistanceFieldConfig near_config;
+    DistanceFieldConfig near_config = test_config();
     near_config.half_extent = 4.7;
     near_config.max_distance = cap;
     DistanceFieldConfig everywhere = near_config;

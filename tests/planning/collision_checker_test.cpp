@@ -16,7 +16,7 @@ namespace {
 const RectangleFootprint kJackal{0.508, 0.430};
 
 DistanceField field_of(const std::vector<Vec2>& points, Vec2 centre = {0.0, 0.0}) {
-  DistanceField f;
+  DistanceField f(test::test_field_config());
   f.build(points, centre);
   return f;
 }

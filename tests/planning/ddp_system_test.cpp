@@ -52,7 +52,7 @@ std::vector<Vec2> straight_path(Vec2 a, Vec2 b) {
 /// A closed loop: the planner's command drives an ideal diff-drive plant for 0.05 s per cycle.
 struct Loop {
   std::vector<Vec2> points;
-  DistanceField field;
+  DistanceField field{test::test_field_config()};
   Odometry odom;
   Vec2 goal;
   std::vector<Vec2> path;

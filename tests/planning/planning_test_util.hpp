@@ -41,6 +41,10 @@ inline VelocityLimits jackal_limits() {
 /// circle alone where a step gives no points, no sweep bisection.
 inline CollisionCheckConfig test_collision_config() { return {0.02, 0.5, 0.02, 0, 0}; }
 
+/// The distance field the tests were written against (DistanceFieldConfig has no defaults):
+/// 0.05 m cells, +-6 m, clearances capped at 3 m.
+inline DistanceFieldConfig test_field_config() { return {0.05, 6.0, 3.0, 4096}; }
+
 inline ConfigStore shipped_config() { return ConfigStore(std::string(DDPNAV_SOURCE_DIR) + "/config"); }
 
 inline PlannerOptions options(double max_speed = 1.0, std::uint64_t seed = 1) {
@@ -54,7 +58,7 @@ inline PlannerOptions options(double max_speed = 1.0, std::uint64_t seed = 1) {
 /// Obstacle points, the perception products built from them, and a request over them.
 struct Scene {
   std::vector<Vec2> points;
-  DistanceField field;
+  DistanceField field{test_field_config()};
   // The costmap the planning tests were written against (CostmapConfig has no defaults): 0.05 m
   // cells, +-5 m, inscribed 0.22 m, inflation 0.5 m, scaling 10.
   RollingCostmap costmap{CostmapConfig{0.05, 5.0, 0.22, 0.5, 10.0, 4096}};
