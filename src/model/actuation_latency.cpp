@@ -5,11 +5,17 @@
 
 namespace ddpnav {
 
+const ParamTable<ActuationLatency>& actuation_latency_params() {
+  using L = ActuationLatency;
+  static const ParamTable<L> table = {
+      {"delay", &L::delay, 0.0, 1.0},
+      {"velocity_time_constant", &L::velocity_time_constant, 0.0, 2.0},
+  };
+  return table;
+}
+
 ActuationLatency ActuationLatency::from_config(const ConfigNode& section) {
-  ActuationLatency l;
-  l.delay = section.get_double("delay", 0.0, 1.0);
-  l.velocity_time_constant = section.get_double("velocity_time_constant", 0.0, 2.0);
-  return l;
+  return read_params(section, actuation_latency_params());
 }
 
 void ActuationLatency::predict(MotionState& s, const MotionControl& u, const VelocityLimits& lim,

@@ -4,15 +4,18 @@
 #pragma once
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "model/actuator_dynamics.hpp"
 #include "model/motion_model.hpp"
 #include "model/robot_spec.hpp"
 
 namespace ddpnav {
 
+// No defaults (members are zero until read): a planner file's `latency` section, declared once in
+// actuation_latency_params() (the model schedule's prior reads it through from_config too).
 struct ActuationLatency {
-  double delay = 0.0;                   // s, 0 = plan from the measured state
-  double velocity_time_constant = 0.0;  // s, 0 = velocities jump to the command
+  double delay{};                   // s, 0 = plan from the measured state
+  double velocity_time_constant{};  // s, 0 = velocities jump to the command
 
   /// Reads a planner's `latency` section (delay [0, 1], velocity_time_constant [0, 2]).
   static ActuationLatency from_config(const ConfigNode& section);
@@ -27,5 +30,8 @@ struct ActuationLatency {
   void predict(MotionState& s, const MotionControl& command, const VelocityLimits& limits,
                const ActuatorDynamics* rich = nullptr) const;
 };
+
+/// The `latency` keys, members and ranges (one declaration; from_config walks it).
+const ParamTable<ActuationLatency>& actuation_latency_params();
 
 }  // namespace ddpnav

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/actuation_latency.hpp"
+
 namespace ddpnav {
 namespace {
 
@@ -34,22 +36,39 @@ double ActuatorDynamics::yaw_gain_at(double v) const {
   return std::clamp(yaw_rate_gain + yaw_rate_gain_per_speed * std::abs(v), kGainMin, kGainMax);
 }
 
+const ParamTable<ModelScheduleConfig>& model_schedule_params() {
+  using C = ModelScheduleConfig;
+  static const ParamTable<C> table = {
+      {"model", &C::rich, 0.0, 0.0, {"kinematic", "rich"}, "rich"},
+      {"rich_horizon", &C::rich_horizon, 0.0, 60.0},
+      {"identification", &C::identify, 0.0, 0.0, {"off", "online"}, "online"},
+      {"yaw_rate_gain", +[](C& c) -> double& { return c.prior.yaw_rate_gain; }, kGainMin, kGainMax},
+      {"yaw_rate_gain_per_speed", +[](C& c) -> double& { return c.prior.yaw_rate_gain_per_speed; }, kSlopeMin, kSlopeMax},
+      {"yaw_time_constant", +[](C& c) -> double& { return c.prior.yaw_time_constant; }, 0.0, 2.0},
+      {"max_lateral_acceleration", +[](C& c) -> double& { return c.prior.max_lateral_acceleration; }, 0.0, 100.0},
+      {"min_samples", &C::min_samples, 10, 1000},
+  };
+  return table;
+}
+
 ModelScheduleConfig ModelScheduleConfig::from_config(const ConfigNode& yaml) {
+  const ActuationLatency latency = ActuationLatency::from_config(yaml.child("latency"));
   ModelScheduleConfig c;
-  const ConfigNode latency = yaml.child("latency");
-  c.prior.delay = latency.get_double("delay", 0.0, 1.0);
-  c.prior.velocity_time_constant = latency.get_double("velocity_time_constant", 0.0, 2.0);
-  if (!yaml.has("dynamics")) return c;
-  const ConfigNode d = yaml.child("dynamics");
-  c.rich = d.get_string("model", {"kinematic", "rich"}) == "rich";
-  c.rich_horizon = d.get_double("rich_horizon", 0.0, 60.0);
-  c.identify = d.get_string("identification", {"off", "online"}) == "online";
-  c.prior.yaw_rate_gain = d.get_double("yaw_rate_gain", kGainMin, kGainMax);
-  c.prior.yaw_rate_gain_per_speed = d.get_double("yaw_rate_gain_per_speed", kSlopeMin, kSlopeMax);
-  c.prior.yaw_time_constant = d.get_double("yaw_time_constant", 0.0, 2.0);
-  c.prior.max_lateral_acceleration = d.get_double("max_lateral_acceleration", 0.0, 100.0);
-  c.min_samples = d.get_int("min_samples", 10, 1000);
+  if (yaml.has("dynamics")) {
+    c = read_params(yaml.child("dynamics"), model_schedule_params());
+  } else {  // the kinematic model, no identification (the identifier still needs a valid prior)
+    c.prior = ActuatorDynamics::kinematic();
+    c.min_samples = 1000;  // unused: identification is off
+  }
+  c.prior.delay = latency.delay;
+  c.prior.velocity_time_constant = latency.velocity_time_constant;
   return c;
+}
+
+void ModelScheduleConfig::validate() const {
+  check_params(model_schedule_params(), *this, "ModelScheduleConfig");
+  check_params(actuation_latency_params(), ActuationLatency{prior.delay, prior.velocity_time_constant},
+               "ModelScheduleConfig: latency");
 }
 
 template <int N>
@@ -88,7 +107,10 @@ bool ActuatorIdentifier::Rls<N>::update(const std::array<double, N>& phi, double
   return ok && finite(error2);
 }
 
-ActuatorIdentifier::ActuatorIdentifier(const ModelScheduleConfig& config) : config_(config) { reset(); }
+ActuatorIdentifier::ActuatorIdentifier(const ModelScheduleConfig& config) : config_(config) {
+  config_.validate();
+  reset();
+}
 
 void ActuatorIdentifier::reset_candidate(Candidate& c) const {
   c.speed.reset({0.0, 1.0});

@@ -12,30 +12,36 @@
 #include <array>
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 
 namespace ddpnav {
 
-/// What the rich model says about the base. A default-constructed value is the kinematic model.
+/// What the rich model says about the base. No defaults (members are zero until set): the prior
+/// comes from a planner file (ModelScheduleConfig), estimates from the identifier; kinematic() is
+/// the unicycle.
 struct ActuatorDynamics {
-  double delay = 0.0;                     // s: a command acts this long after it is sent
-  double velocity_time_constant = 0.0;    // s: first-order lag of the forward speed
-  double yaw_time_constant = 0.0;         // s: first-order lag of the yaw rate
-  double yaw_rate_gain = 1.0;             // reached yaw rate / commanded, at standstill
-  double yaw_rate_gain_per_speed = 0.0;   // 1/(m/s): the gain's growth with |v|
-  double max_lateral_acceleration = 0.0;  // m/s^2: |v w| of the path is capped here; 0 = no cap
+  double delay{};                     // s: a command acts this long after it is sent
+  double velocity_time_constant{};    // s: first-order lag of the forward speed
+  double yaw_time_constant{};         // s: first-order lag of the yaw rate
+  double yaw_rate_gain{};             // reached yaw rate / commanded, at standstill
+  double yaw_rate_gain_per_speed{};   // 1/(m/s): the gain's growth with |v|
+  double max_lateral_acceleration{};  // m/s^2: |v w| of the path is capped here; 0 = no cap
 
+  /// The kinematic model: no delay or lag, the commanded yaw rate (gain 1), no friction cap.
+  static ActuatorDynamics kinematic() { return {0.0, 0.0, 0.0, 1.0, 0.0, 0.0}; }
   /// The yaw-rate gain at forward speed v, clamped into the identifier's bounds [0.3, 3].
   double yaw_gain_at(double v) const;
 };
 
 /// A planner's `dynamics` section: which model the near steps use, for how long, and where its
-/// parameters come from.
+/// parameters come from. No defaults (members are zero until read): declared once in
+/// model_schedule_params() (and the `latency` keys in actuation_latency_params()).
 struct ModelScheduleConfig {
-  bool rich = false;           // model: kinematic | rich
-  double rich_horizon = 0.0;   // s: steps starting before this use the rich model
-  bool identify = false;       // identification: off | online
-  ActuatorDynamics prior;      // the YAML values (delay and velocity lag come from `latency`)
-  int min_samples = 40;        // identification: cycles of history before an estimate is trusted
+  bool rich{};             // model: kinematic | rich
+  double rich_horizon{};   // s: steps starting before this use the rich model
+  bool identify{};         // identification: off | online
+  ActuatorDynamics prior;  // the YAML values (delay and velocity lag come from `latency`)
+  int min_samples{};       // identification: cycles of history before an estimate is trusted
 
   /// Reads a planner file's `dynamics` section (model, rich_horizon [0, 60], identification,
   /// yaw_rate_gain [0.3, 3], yaw_rate_gain_per_speed [-1, 2], yaw_time_constant [0, 2],
@@ -43,7 +49,13 @@ struct ModelScheduleConfig {
   /// [0, 1], velocity_time_constant [0, 2]). Without a `dynamics` section: the kinematic model,
   /// no identification.
   static ModelScheduleConfig from_config(const ConfigNode& planner_yaml);
+  /// Throws std::invalid_argument naming the first value of a hand-built config outside the range
+  /// a planner file is held to (the same declarations).
+  void validate() const;
 };
+
+/// The `dynamics` keys, members and ranges (one declaration; from_config and validate walk it).
+const ParamTable<ModelScheduleConfig>& model_schedule_params();
 
 /// Online identification of the delay, the velocity lag and the yaw-rate gain from what the
 /// planner sent and what odometry reported, one sample per control cycle. For each candidate
@@ -57,7 +69,8 @@ class ActuatorIdentifier {
   static constexpr int kMaxDelayCycles = 3;
   static constexpr int kHistory = 8;  // commands remembered (>= kMaxDelayCycles + 2)
 
-  explicit ActuatorIdentifier(const ModelScheduleConfig& config = {});
+  /// Throws std::invalid_argument for a config outside its declared ranges (validate()).
+  explicit ActuatorIdentifier(const ModelScheduleConfig& config);
 
   /// Forgets everything (a new episode).
   void reset();

@@ -25,14 +25,23 @@ int checker_points(const ConfigNode& yaml, const std::string& variant, const Rob
 
 }  // namespace
 
+const ParamTable<PlannerLimits>& planner_limit_params() {
+  using L = PlannerLimits;
+  static const ParamTable<L> table = {
+      {"min_linear_velocity", &L::min_linear_velocity, -10.0, 0.0},
+      {"max_angular_velocity", &L::max_angular_velocity, 0.01, 20.0},
+  };
+  return table;
+}
+
 PlannerLimits PlannerLimits::make(const RobotSpec& robot, double max_speed, const ConfigNode& section) {
   const VelocityLimits& r = robot.limits;
   if (!std::isfinite(max_speed) || max_speed <= 0.0)
     throw std::invalid_argument("planner max_speed must be finite and > 0, got " + std::to_string(max_speed));
-  PlannerLimits l;
+  PlannerLimits l = read_params(section, planner_limit_params());
   l.max_linear_velocity = std::min(max_speed, r.max_linear_velocity);
-  l.min_linear_velocity = std::max(section.get_double("min_linear_velocity", -10.0, 0.0), r.min_linear_velocity);
-  l.max_angular_velocity = std::min(section.get_double("max_angular_velocity", 0.01, 20.0), r.max_angular_velocity);
+  l.min_linear_velocity = std::max(l.min_linear_velocity, r.min_linear_velocity);
+  l.max_angular_velocity = std::min(l.max_angular_velocity, r.max_angular_velocity);
   l.max_linear_acceleration = r.max_linear_acceleration;
   l.max_angular_acceleration = r.max_angular_acceleration;
   return l;
@@ -77,7 +86,10 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
                CollisionCheckConfig::from_config(yaml.child("collision"))),
       source_(source),
       costs_(make_critics(yaml.child("critics"), allowed_critics)),
-      path_(yaml.child("path").get_int("max_points", 8, 100000), yaml.child("path").get_double("spacing", 0.01, 1.0)) {
+      path_(yaml.child("path").get_int("max_points", 8, 100000), yaml.child("path").get_double("spacing", 0.01, 1.0)),
+      latency_(ActuationLatency::from_config(yaml.child("latency"))),
+      model_schedule_(ModelScheduleConfig::from_config(yaml)),
+      identifier_(model_schedule_) {
   if (yaml.child("collision").has("hard_horizon")) {
     hard_horizon_ = yaml.child("collision").get_double("hard_horizon", 0.0, 60.0);
     braking_deceleration_ = yaml.child("collision").get_double("braking_deceleration", 0.1, 100.0);
@@ -88,9 +100,6 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
   }
   built_limits_ = limits_;
   max_diagnostic_rollouts_ = yaml.child("diagnostics").get_int("max_rollouts", 0, 100000);
-  latency_ = ActuationLatency::from_config(yaml.child("latency"));
-  model_schedule_ = ModelScheduleConfig::from_config(yaml);
-  identifier_ = ActuatorIdentifier(model_schedule_);
   dynamics_ = identifier_.estimate();
   batch_.allocate(capacity, engine_.steps());
   costs_.allocate(capacity);

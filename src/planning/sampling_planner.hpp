@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "config/config.hpp"
+#include "config/param_table.hpp"
 #include "model/actuation_latency.hpp"
 #include "model/fidelity_schedule.hpp"
 #include "model/motion_model.hpp"
@@ -21,12 +22,13 @@ namespace ddpnav {
 
 /// The planner's velocity box for this run: the robot's limits, the speed setting and the planner's
 /// own (tighter) choices. Commands are always clamped into it.
+/// No defaults (members are zero until made): make() sets every one.
 struct PlannerLimits {
-  double min_linear_velocity = 0.0;   // m/s
-  double max_linear_velocity = 1.0;   // m/s
-  double max_angular_velocity = 2.0;  // rad/s
-  double max_linear_acceleration = 20.0;
-  double max_angular_acceleration = 25.0;
+  double min_linear_velocity{};   // m/s
+  double max_linear_velocity{};   // m/s
+  double max_angular_velocity{};  // rad/s
+  double max_linear_acceleration{};
+  double max_angular_acceleration{};
 
   /// From the robot, the speed setting (capped by the robot's maximum) and a planner's `limits`
   /// section (min_linear_velocity, max_angular_velocity; each capped by the robot's).
@@ -35,6 +37,10 @@ struct PlannerLimits {
   /// Clamps into the box; a non-finite component becomes 0 (then clamped).
   VelocityCommand clamp(VelocityCommand u) const;
 };
+
+/// The keys of a planner file's `limits` section, their members and ranges (one declaration; make()
+/// reads them, then caps each by the robot's).
+const ParamTable<PlannerLimits>& planner_limit_params();
 
 /// The rollout start from odometry; false when the pose is not finite (the planner must stop).
 /// Non-finite velocities are read as 0.
@@ -105,7 +111,7 @@ class SamplingPlanner : public Planner {
   FootprintCollisionChecker checker_;
   CollisionSource source_;
   std::uint8_t costmap_point_threshold_ = RollingCostmap::kLethal;
-  double costmap_escape_time_ = 0.5;
+  double costmap_escape_time_{};  // collision.escape_time (costmap planners only)
   CostFunction costs_;
   LocalPath path_;
   RolloutBatch batch_;
@@ -114,7 +120,7 @@ class SamplingPlanner : public Planner {
   CollisionStatistics collision_stats_;
   ActuationLatency latency_;
   double hard_horizon_ = 0.0;           // s, 0 = every collision rejects
-  double braking_deceleration_ = 4.9;   // m/s^2
+  double braking_deceleration_{};       // m/s^2, collision.braking_deceleration (read with hard_horizon)
   // The model schedule (`dynamics` section): the rich model of the near steps and its identifier.
   ModelScheduleConfig model_schedule_;
   ActuatorIdentifier identifier_;

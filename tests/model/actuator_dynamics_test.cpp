@@ -16,6 +16,7 @@ namespace {
 
 ModelScheduleConfig online_config() {
   ModelScheduleConfig c;
+  c.prior = ActuatorDynamics::kinematic();
   c.rich = true;
   c.rich_horizon = 0.5;
   c.identify = true;
@@ -55,6 +56,41 @@ struct KnownBase {
     id.observe(v, w, cv, cw, 0.05);
   }
 };
+
+TEST(ModelScheduleConfig, OneDeclarationReadsTheFileAndChecksAHandBuiltConfig) {
+  const std::string latency = "latency: {delay: 0.05, velocity_time_constant: 0.04}\n";
+  const ModelScheduleConfig read = ModelScheduleConfig::from_config(ConfigNode::load_string(
+      latency + "dynamics: {model: rich, rich_horizon: 0.5, identification: online, yaw_rate_gain: 1.2,"
+                " yaw_rate_gain_per_speed: 0.1, yaw_time_constant: 0.06, max_lateral_acceleration: 4.9,"
+                " min_samples: 30}\n",
+      "dwa.yaml"));
+  EXPECT_TRUE(read.rich && read.identify);
+  EXPECT_EQ(read.rich_horizon, 0.5);
+  EXPECT_EQ(read.prior.delay, 0.05);
+  EXPECT_EQ(read.prior.velocity_time_constant, 0.04);
+  EXPECT_EQ(read.prior.yaw_rate_gain, 1.2);
+  EXPECT_EQ(read.prior.yaw_rate_gain_per_speed, 0.1);
+  EXPECT_EQ(read.prior.yaw_time_constant, 0.06);
+  EXPECT_EQ(read.prior.max_lateral_acceleration, 4.9);
+  EXPECT_EQ(read.min_samples, 30);
+  EXPECT_NO_THROW(ActuatorIdentifier{read});
+  // Without a dynamics section: the kinematic model with the file's latency, no identification.
+  const ModelScheduleConfig plain = ModelScheduleConfig::from_config(ConfigNode::load_string(latency, "dwa.yaml"));
+  EXPECT_FALSE(plain.rich || plain.identify);
+  EXPECT_EQ(plain.prior.yaw_rate_gain, 1.0);
+  EXPECT_EQ(plain.prior.delay, 0.05);
+  EXPECT_NO_THROW(ActuatorIdentifier{plain});
+  // A hand-built config is held to the same ranges (no defaults: a zero prior has gain 0).
+  try {
+    ActuatorIdentifier id{ModelScheduleConfig{}};
+    FAIL() << "a zero config was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "ModelScheduleConfig: yaw_rate_gain = 0 outside [0.3, 3]");
+  }
+  ModelScheduleConfig late = online_config();
+  late.prior.delay = 2.0;
+  EXPECT_THROW(ActuatorIdentifier{late}, std::invalid_argument);
+}
 
 TEST(ActuatorIdentifier, RecoversTheDelayLagsAndYawGainOfAKnownBase) {
   ActuatorIdentifier id(online_config());
@@ -158,7 +194,7 @@ TEST(ModelSchedule, RichStepsTurnAtTheGainAndUnderTheFrictionCapThenTheUnicycle)
   start.w = 1.0;
   MotionBatch kin = one_sample_batch(20, 1.0f, 1.0f);
   model.propagate(start, sched, kin, 1);
-  ActuatorDynamics d;
+  ActuatorDynamics d = ActuatorDynamics::kinematic();
   d.yaw_rate_gain = 1.5;
   model.set_rich_dynamics(d, 0.5);
   MotionBatch rich = one_sample_batch(20, 1.0f, 1.0f);
@@ -168,7 +204,7 @@ TEST(ModelSchedule, RichStepsTurnAtTheGainAndUnderTheFrictionCapThenTheUnicycle)
   EXPECT_NEAR(rich.yaw(0, 19) - rich.yaw(0, 9), 1.0 * 0.5, 1e-3);
   EXPECT_NEAR(kin.yaw(0, 19), 1.0, 1e-4);
   // The friction cap: at 2 m/s and 2.5 m/s^2, the path turns at most 1.25 rad/s.
-  d = {};
+  d = ActuatorDynamics::kinematic();
   d.max_lateral_acceleration = 2.5;
   model.set_rich_dynamics(d, 10.0);
   start.v = 2.0;
@@ -183,7 +219,7 @@ TEST(ModelSchedule, RichStepsTurnAtTheGainAndUnderTheFrictionCapThenTheUnicycle)
   lim.max_angular_acceleration = 1000.0;  // so the gain, not the limit, sets the yaw rate
   MotionState s;
   s.v = 1.0;
-  ActuatorDynamics g;
+  ActuatorDynamics g = ActuatorDynamics::kinematic();
   g.yaw_rate_gain = 2.0;
   lat.predict(s, {1.0, 1.0}, lim, &g);
   EXPECT_NEAR(s.w, 2.0, 1e-9);
