@@ -18,19 +18,28 @@
 
 namespace {
 
+using namespace ddpnav;
+
 constexpr int kUsageError = 2;
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace ddpnav;
-  CLI::App app{"ddpnav: Decremental Dynamics Planning for robot navigation"};
-  app.set_version_flag("--version", DDPNAV_VERSION);
-  app.require_subcommand(1);
-  // Global options may also follow the subcommand (`ddpnav run --barn-dir DIR ...`).
-  app.fallthrough();
-
+// Every subcommand's options, filled by CLI11, and the subcommand objects that say which one ran.
+struct CommandLine {
   GlobalOptions global;
+  WorldOptions world;
+  RunOptions run;
+  BenchCliOptions bench;
+  MergeOptions merge;
+  ReportCliOptions report;
+  CalibrateCliOptions calibrate;
+  CLI::App* world_cmd = nullptr;
+  CLI::App* run_cmd = nullptr;
+  CLI::App* bench_cmd = nullptr;
+  CLI::App* merge_cmd = nullptr;
+  CLI::App* report_cmd = nullptr;
+  CLI::App* calibrate_cmd = nullptr;
+};
+
+void add_global_options(CLI::App& app, GlobalOptions& global) {
   app.add_option("--barn-dir", global.barn_dir,
                  "BARN worlds: a BARN Challenge checkout or the plain-text folder (for barn:N); "
                  "default $DDPNAV_BARN_DIR");
@@ -40,74 +49,69 @@ int main(int argc, char** argv) {
       ->take_all();
   app.add_option("--plant", global.plant,
                  "plant profile: ideal, gazebo (default), field, ode, or a profile .yaml file (docs/PLANT.md)");
+}
 
-  WorldOptions world_options;
-  auto* world_cmd = app.add_subcommand("world", "print a world's summary as JSON");
-  world_cmd->add_option("world", world_options.world, "file path (.txt or .world), barn:N or gen:SEED")->required();
-  world_cmd->add_flag("--cylinders", world_options.list_cylinders, "also list every cylinder");
-  world_cmd->add_option("--render", world_options.render_path, "draw the world (.png or .svg)");
+CLI::App* add_world_command(CLI::App& app, WorldOptions& world) {
+  auto* cmd = app.add_subcommand("world", "print a world's summary as JSON");
+  cmd->add_option("world", world.world, "file path (.txt or .world), barn:N or gen:SEED")->required();
+  cmd->add_flag("--cylinders", world.list_cylinders, "also list every cylinder");
+  cmd->add_option("--render", world.render_path, "draw the world (.png or .svg)");
+  return cmd;
+}
 
-  RunOptions run_options;
-  auto* run_cmd = app.add_subcommand("run", "run one episode and print its result as JSON");
-  run_cmd->add_option("--world", run_options.job.world, "file path, barn:N or gen:SEED")->required();
-  run_cmd->add_option("--planner", run_options.job.planner, planner_list_text())
-      ->required();
-  run_cmd->add_option("--max-speed", run_options.job.max_speed, "maximum linear velocity (m/s)")->default_val(1.0);
-  run_cmd->add_option("--seed", run_options.job.seed, "seed for noise and sampling")->default_val(1)->check(seed_validator());
-  run_cmd->add_option("--trial", run_options.job.trial, "trial index (enters the episode seed)")
+CLI::App* add_run_command(CLI::App& app, RunOptions& run) {
+  auto* cmd = app.add_subcommand("run", "run one episode and print its result as JSON");
+  cmd->add_option("--world", run.job.world, "file path, barn:N or gen:SEED")->required();
+  cmd->add_option("--planner", run.job.planner, planner_list_text())->required();
+  cmd->add_option("--max-speed", run.job.max_speed, "maximum linear velocity (m/s)")->default_val(1.0);
+  cmd->add_option("--seed", run.job.seed, "seed for noise and sampling")->default_val(1)->check(seed_validator());
+  cmd->add_option("--trial", run.job.trial, "trial index (enters the episode seed)")
       ->default_val(0)
       ->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--render", run_options.render_path, "draw the episode (.png or .svg)");
-  run_cmd->add_option("--render-cycles", run_options.render_cycles, "control cycles whose rollouts to draw")
-      ->delimiter(',');
-  run_cmd->add_option("--trace", run_options.trace_path, "write one JSON line per control cycle");
+  cmd->add_option("--render", run.render_path, "draw the episode (.png or .svg)");
+  cmd->add_option("--render-cycles", run.render_cycles, "control cycles whose rollouts to draw")->delimiter(',');
+  cmd->add_option("--trace", run.trace_path, "write one JSON line per control cycle");
+  return cmd;
+}
 
-  BenchCliOptions bench_options;
-  auto* bench_cmd = app.add_subcommand("bench", "run a sweep of episodes into a JSON-lines file");
-  add_bench_options(*bench_cmd, bench_options);
+CLI::App* add_merge_command(CLI::App& app, MergeOptions& merge) {
+  auto* cmd = app.add_subcommand("merge", "merge the shard files of one sweep into one file");
+  cmd->add_option("out", merge.out_path, "merged output (.jsonl)")->required();
+  cmd->add_option("inputs", merge.inputs, "shard files")->required()->check(CLI::ExistingFile);
+  return cmd;
+}
 
-  MergeOptions merge_options;
-  auto* merge_cmd = app.add_subcommand("merge", "merge the shard files of one sweep into one file");
-  merge_cmd->add_option("out", merge_options.out_path, "merged output (.jsonl)")->required();
-  merge_cmd->add_option("inputs", merge_options.inputs, "shard files")->required()->check(CLI::ExistingFile);
+CLI::App* add_report_command(CLI::App& app, ReportCliOptions& report) {
+  auto* cmd = app.add_subcommand("report", "tables (Markdown) and an HTML page from sweep files");
+  cmd->add_option("files", report.files, "sweep files (.jsonl)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--markdown", report.markdown_path, "write the Markdown tables here (default stdout)");
+  cmd->add_option("--html", report.html_path, "write the self-contained HTML page here");
+  cmd->add_flag("--require-complete", report.require_complete,
+                "exit status 1 (after writing the report) when planned episodes are missing");
+  return cmd;
+}
 
-  ReportCliOptions report_options;
-  auto* report_cmd = app.add_subcommand("report", "tables (Markdown) and an HTML page from sweep files");
-  report_cmd->add_option("files", report_options.files, "sweep files (.jsonl)")->required()->check(CLI::ExistingFile);
-  report_cmd->add_option("--markdown", report_options.markdown_path, "write the Markdown tables here (default stdout)");
-  report_cmd->add_option("--html", report_options.html_path, "write the self-contained HTML page here");
-  report_cmd->add_flag("--require-complete", report_options.require_complete,
-                       "exit status 1 (after writing the report) when planned episodes are missing");
+void add_commands(CLI::App& app, CommandLine& cli) {
+  add_global_options(app, cli.global);
+  cli.world_cmd = add_world_command(app, cli.world);
+  cli.run_cmd = add_run_command(app, cli.run);
+  cli.bench_cmd = app.add_subcommand("bench", "run a sweep of episodes into a JSON-lines file");
+  add_bench_options(*cli.bench_cmd, cli.bench);
+  cli.merge_cmd = add_merge_command(app, cli.merge);
+  cli.report_cmd = add_report_command(app, cli.report);
+  cli.calibrate_cmd = app.add_subcommand("calibrate", "fit the fast plant to the ODE Jackal: profile, report, plots");
+  add_calibrate_options(*cli.calibrate_cmd, cli.calibrate);
+}
 
-  CalibrateCliOptions calibrate_options;
-  auto* calibrate_cmd = app.add_subcommand("calibrate", "fit the fast plant to the ODE Jackal: profile, report, plots");
-  add_calibrate_options(*calibrate_cmd, calibrate_options);
-
+// The subcommand that was given, with every user error mapped to one line and exit status 2.
+int run_command(const CommandLine& cli) {
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    // One line, as for every other user error (CLI11's own message adds a "Run with --help" line).
-    std::cerr << "ddpnav: " << one_line(e.what(), 500) << " (see --help)\n";
-    return kUsageError;
-  }
-  if (global.barn_dir.empty()) {
-    if (const char* env = std::getenv("DDPNAV_BARN_DIR")) global.barn_dir = env;
-  }
-  if (global.config_dir.empty()) global.config_dir = ConfigStore::default_directory();
-
-  try {
-    if (*world_cmd) return command_world(global, world_options);
-    if (*run_cmd) return command_run(global, run_options);
-    if (*bench_cmd) return command_bench(global, bench_options);
-    if (*merge_cmd) return command_merge(merge_options);
-    if (*report_cmd) return command_report(global, report_options);
-    if (*calibrate_cmd) return command_calibrate(global, calibrate_options);
+    if (*cli.world_cmd) return command_world(cli.global, cli.world);
+    if (*cli.run_cmd) return command_run(cli.global, cli.run);
+    if (*cli.bench_cmd) return command_bench(cli.global, cli.bench);
+    if (*cli.merge_cmd) return command_merge(cli.merge);
+    if (*cli.report_cmd) return command_report(cli.global, cli.report);
+    if (*cli.calibrate_cmd) return command_calibrate(cli.global, cli.calibrate);
   } catch (const WorldError& e) {
     std::cerr << "ddpnav: world error: " << one_line(e.what(), 500) << '\n';
     return kUsageError;
@@ -125,4 +129,35 @@ int main(int argc, char** argv) {
     return 1;
   }
   return kUsageError;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ddpnav: Decremental Dynamics Planning for robot navigation"};
+  app.set_version_flag("--version", DDPNAV_VERSION);
+  app.require_subcommand(1);
+  // Global options may also follow the subcommand (`ddpnav run --barn-dir DIR ...`).
+  app.fallthrough();
+  CommandLine cli;
+  add_commands(app, cli);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line, as for every other user error (CLI11's own message adds a "Run with --help" line).
+    std::cerr << "ddpnav: " << one_line(e.what(), 500) << " (see --help)\n";
+    return kUsageError;
+  }
+  if (cli.global.barn_dir.empty()) {
+    if (const char* env = std::getenv("DDPNAV_BARN_DIR")) cli.global.barn_dir = env;
+  }
+  if (cli.global.config_dir.empty()) cli.global.config_dir = ConfigStore::default_directory();
+  return run_command(cli);
 }

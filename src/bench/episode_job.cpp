@@ -74,6 +74,86 @@ void validate_configuration(const ConfigStore& config) {
   config.get("lidar").reject_unused_keys();
 }
 
+namespace {
+
+// One line of `--trace`: what the controller saw and decided in a control cycle.
+nlohmann::json cycle_trace_json(int cycle, double sim_time, const Odometry& odom, const VelocityCommand& command,
+                                const CycleTrace& c) {
+  nlohmann::json terms = nlohmann::json::object();
+  for (const auto& [term, value] : c.diagnostics.best_cost_terms) terms[term] = value;
+  return {
+      {"cycle", cycle},
+      {"time", sim_time},
+      {"pose", pose_json(odom.pose)},
+      {"velocity", {odom.linear_velocity, odom.angular_velocity}},
+      {"mode", to_string(c.diagnostics.mode)},
+      {"command", {command.linear, command.angular}},
+      {"local_goal", {c.local_goal.x, c.local_goal.y}},
+      {"global_path_found", c.global_path_found},
+      {"replan", to_string(c.replan_reason)},
+      {"keep_outs", c.keep_outs},
+      {"samples", c.diagnostics.samples_evaluated},
+      {"valid_samples", c.diagnostics.samples_valid},
+      {"best_cost", c.diagnostics.best_cost},
+      {"best_cost_terms", terms},
+      {"fallback", c.diagnostics.fallback},
+      {"scan_valid", c.scan.valid},
+      {"scan_dropped", c.scan.dropped_nan + c.scan.dropped_negative + c.scan.dropped_below_min},
+  };
+}
+
+RolloutSnapshot rollout_snapshot(int cycle, const Odometry& odom, const CycleTrace& c) {
+  RolloutSnapshot snapshot;
+  snapshot.cycle = cycle;
+  snapshot.pose = odom.pose;
+  if (c.diagnostics.rollouts) snapshot.samples = *c.diagnostics.rollouts;
+  snapshot.chosen = c.diagnostics.chosen;
+  snapshot.local_goal = c.local_goal;
+  return snapshot;
+}
+
+// The observer that writes the trace and keeps the rollouts of the cycles to draw; empty when
+// neither is asked for, so an episode without artifacts pays nothing per cycle.
+CycleObserver artifact_observer(const Navigator& navigator, const EpisodeArtifacts* artifacts, std::ofstream& trace,
+                                RenderOptions& render_options) {
+  const bool want_rollouts = artifacts && !artifacts->render_path.empty() && !artifacts->render_rollout_cycles.empty();
+  if (!trace.is_open() && !want_rollouts) return {};
+  return [&navigator, artifacts, &trace, &render_options, want_rollouts](int cycle, double sim_time,
+                                                                         const Odometry& odom,
+                                                                         const VelocityCommand& command) {
+    const CycleTrace& c = navigator.last_cycle();
+    if (trace.is_open()) trace << cycle_trace_json(cycle, sim_time, odom, command, c).dump() << '\n';
+    const auto& wanted = artifacts->render_rollout_cycles;
+    if (want_rollouts && std::find(wanted.begin(), wanted.end(), cycle) != wanted.end())
+      render_options.rollouts.push_back(rollout_snapshot(cycle, odom, c));
+  };
+}
+
+nlohmann::json episode_json(const EpisodeJob& job, const SimulationConfig& simulation, const EpisodeResult& result) {
+  return {
+      {"world", job.world},
+      {"planner", job.planner},
+      {"plant", simulation.plant_profile},
+      {"max_speed", job.max_speed},
+      {"seed", job.seed},
+      {"trial", job.trial},
+      {"status", to_string(result.status)},
+      {"time", result.time},
+      {"optimal_time", result.optimal_time},
+      {"score", result.score},
+      {"cycles", result.cycles},
+      {"plan_ms_median", result.plan_ms_median},
+      {"plan_ms_max", result.plan_ms_max},
+      {"plan_cpu_ms_median", result.plan_cpu_ms_median},
+      {"distance", result.distance_travelled},
+      {"min_clearance", result.min_clearance},
+      {"invalid_commands", result.invalid_commands},
+      {"final_pose", pose_json(result.final_pose)},
+  };
+}
+
+}  // namespace
+
 nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config, const std::string& barn_dir,
                                EpisodeArtifacts* artifacts) {
   World world = load_world(job.world, barn_dir);
@@ -96,73 +176,11 @@ nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config,
     if (!trace) throw std::invalid_argument(artifacts->trace_path + ": cannot open trace file for writing");
   }
   RenderOptions render_options = harness_render_options(simulation);
-  const bool want_rollouts = artifacts && !artifacts->render_path.empty() && !artifacts->render_rollout_cycles.empty();
-  navigator.capture_rollouts(want_rollouts);
-
-  CycleObserver observer;
-  if (trace.is_open() || want_rollouts) {
-    observer = [&](int cycle, double sim_time, const Odometry& odom, const VelocityCommand& command) {
-      const CycleTrace& c = navigator.last_cycle();
-      if (trace.is_open()) {
-        nlohmann::json terms = nlohmann::json::object();
-        for (const auto& [term, value] : c.diagnostics.best_cost_terms) terms[term] = value;
-        nlohmann::json line = {
-            {"cycle", cycle},
-            {"time", sim_time},
-            {"pose", pose_json(odom.pose)},
-            {"velocity", {odom.linear_velocity, odom.angular_velocity}},
-            {"mode", to_string(c.diagnostics.mode)},
-            {"command", {command.linear, command.angular}},
-            {"local_goal", {c.local_goal.x, c.local_goal.y}},
-            {"global_path_found", c.global_path_found},
-            {"replan", to_string(c.replan_reason)},
-            {"keep_outs", c.keep_outs},
-            {"samples", c.diagnostics.samples_evaluated},
-            {"valid_samples", c.diagnostics.samples_valid},
-            {"best_cost", c.diagnostics.best_cost},
-            {"best_cost_terms", terms},
-            {"fallback", c.diagnostics.fallback},
-            {"scan_valid", c.scan.valid},
-            {"scan_dropped", c.scan.dropped_nan + c.scan.dropped_negative + c.scan.dropped_below_min},
-        };
-        trace << line.dump() << '\n';
-      }
-      if (want_rollouts &&
-          std::find(artifacts->render_rollout_cycles.begin(), artifacts->render_rollout_cycles.end(), cycle) !=
-              artifacts->render_rollout_cycles.end()) {
-        RolloutSnapshot snapshot;
-        snapshot.cycle = cycle;
-        snapshot.pose = odom.pose;
-        if (c.diagnostics.rollouts) snapshot.samples = *c.diagnostics.rollouts;
-        snapshot.chosen = c.diagnostics.chosen;
-        snapshot.local_goal = c.local_goal;
-        render_options.rollouts.push_back(std::move(snapshot));
-      }
-    };
-  }
+  navigator.capture_rollouts(artifacts && !artifacts->render_path.empty() && !artifacts->render_rollout_cycles.empty());
+  const CycleObserver observer = artifact_observer(navigator, artifacts, trace, render_options);
 
   EpisodeResult result = run_episode(world, navigator, simulation, seed, observer);
-
-  nlohmann::json out = {
-      {"world", job.world},
-      {"planner", job.planner},
-      {"plant", simulation.plant_profile},
-      {"max_speed", job.max_speed},
-      {"seed", job.seed},
-      {"trial", job.trial},
-      {"status", to_string(result.status)},
-      {"time", result.time},
-      {"optimal_time", result.optimal_time},
-      {"score", result.score},
-      {"cycles", result.cycles},
-      {"plan_ms_median", result.plan_ms_median},
-      {"plan_ms_max", result.plan_ms_max},
-      {"plan_cpu_ms_median", result.plan_cpu_ms_median},
-      {"distance", result.distance_travelled},
-      {"min_clearance", result.min_clearance},
-      {"invalid_commands", result.invalid_commands},
-      {"final_pose", pose_json(result.final_pose)},
-  };
+  nlohmann::json out = episode_json(job, simulation, result);
 
   if (artifacts) {
     if (!artifacts->render_path.empty() &&
