@@ -311,7 +311,10 @@ std::int32_t GlobalPlanner::search(const SearchFrame& s, std::int32_t start_cell
   return best_cell;
 }
 
-void GlobalPlanner::relax_neighbours(const SearchFrame& s, std::int32_t cell, float g_here) {
+// inline: it runs once per expansion, and a member function (external linkage) is otherwise kept
+// as a call: BM_GlobalPlanBarn/0 (A* alone) took 337 us that way against 311 us before the split
+// and 298 us inlined (minimum CPU time of 15 runs each, on the loaded 2-core machine).
+inline void GlobalPlanner::relax_neighbours(const SearchFrame& s, std::int32_t cell, float g_here) {
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   const std::size_t c = static_cast<std::size_t>(cell);
