@@ -162,9 +162,10 @@ void ActuatorIdentifier::observe(double v, double w, double uv, double uw, doubl
     bool updated = false;
     for (int d = 0; d <= kMaxDelayCycles && d < history_; ++d) {
       Candidate& c = candidates_[static_cast<std::size_t>(d)];
-      const bool ok = c.speed.update({v_prev_, v_cmd_[d]}, v, kForgetting) &
-                      c.yaw.update({w_prev_, w_cmd_[d], std::abs(v_prev_) * w_cmd_[d]}, w, kForgetting);
-      if (!ok) reset_candidate(c);  // diverged: this delay's filters start again from the prior
+      // Both filters update every cycle (no short-circuit), then a divergence of either resets both.
+      const bool speed_ok = c.speed.update({v_prev_, v_cmd_[d]}, v, kForgetting);
+      const bool yaw_ok = c.yaw.update({w_prev_, w_cmd_[d], std::abs(v_prev_) * w_cmd_[d]}, w, kForgetting);
+      if (!speed_ok || !yaw_ok) reset_candidate(c);  // diverged: this delay's filters start again from the prior
       updated = true;
     }
     if (updated) ++samples_;
