@@ -148,6 +148,16 @@ foreach(module geometry msgs config model perception planning navigation sim ren
   endif()
 endforeach()
 
+# No function over about 80 lines (issue 11, part 4): the textual check runs with the tests, so a
+# long function is found where it is written rather than in review.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME FunctionLengths.NoFunctionOverEightyLines
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/function_lengths.py --max 80
+                   ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/ros/src ${CMAKE_SOURCE_DIR}/benchmarks
+                   ${CMAKE_SOURCE_DIR}/fuzz)
+endif()
+
 if(DDPNAV_FUZZ AND DDPNAV_HAVE_LIBFUZZER)
   add_subdirectory(fuzz)
 endif()

@@ -10,6 +10,7 @@ packages=(
   libode-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   parallel
+  python3                                 # the FunctionLengths test (scripts/function_lengths.py)
   slurmctld slurmd slurm-client munge jq  # tests/scaleout: a private one-node Slurm cluster
   openssh-server openssh-client           # tests/scaleout: GNU parallel to a host over ssh
   clang-14 libclang-rt-14-dev             # scripts/sanitize.sh, scripts/fuzz.sh: ASan + UBSan, libFuzzer
