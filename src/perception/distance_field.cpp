@@ -65,7 +65,9 @@ void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
   origin_xf_ = static_cast<float>(origin_.x);
   origin_yf_ = static_cast<float>(origin_.y);
   const detail::GridFrame g{size_, size_, h, origin_};
-  detail::clear_features(g, nearest_index_, dist2_);
+  // Only the tiles the last build could write (all of them before the first build; tiles_ still
+  // marks them, and a build without points writes nothing) need resetting.
+  detail::clear_active_tiles(g, tiles_, nearest_index_, dist2_);
   points_.clear();
   local_.clear();
   const double reach = config_.max_distance;

@@ -58,6 +58,17 @@ inline void relax(std::size_t c, std::size_t n, float cx, float cy, const LocalF
 
 }  // namespace
 
+void clear_active_tiles(const GridFrame& g, const ActiveTiles& tiles, std::vector<std::int32_t>& nearest, std::vector<float>& dist2) {
+  for (int iy = 0; iy < g.ny; ++iy) {
+    const std::size_t base = g.index(0, iy);
+    tiles.for_each_span(g.nx, iy, [&](int first, int end) {
+      std::fill(nearest.begin() + static_cast<std::ptrdiff_t>(base + first), nearest.begin() + static_cast<std::ptrdiff_t>(base + end), -1);
+      std::fill(dist2.begin() + static_cast<std::ptrdiff_t>(base + first), dist2.begin() + static_cast<std::ptrdiff_t>(base + end),
+                std::numeric_limits<float>::infinity());
+    });
+  }
+}
+
 void ActiveTiles::resize(const GridFrame& g) {
   tiles_x_ = (g.nx + kTile - 1) / kTile;
   tiles_y_ = (g.ny + kTile - 1) / kTile;

@@ -40,6 +40,14 @@ inline void clear_features(const GridFrame& g, std::vector<std::int32_t>& neares
   dist2.assign(nearest.size(), std::numeric_limits<float>::infinity());
 }
 
+class ActiveTiles;
+
+/// Resets the cells of the active tiles only: after a build whose features lie within these
+/// tiles' reach, every cell outside them still holds the reset values (the seed blocks stay
+/// within one tile of their point's tile, which is always active, and the propagation writes
+/// active tiles only), so this gives the same arrays as clear_features at a fraction of the stores.
+void clear_active_tiles(const GridFrame& g, const ActiveTiles& tiles, std::vector<std::int32_t>& nearest, std::vector<float>& dist2);
+
 /// Offers feature `index` at `p` to cell (ix, iy) (clamped into the grid, so points just outside
 /// still reach the border cells); the cell keeps the feature nearest to its centre.
 /// Returns true when the cell took it.

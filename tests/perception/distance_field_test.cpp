@@ -220,3 +220,57 @@ TEST(DistanceField, SkippingFarTilesLosesNothingWithinTheCap) {
 
 }  // namespace
 }  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// build() resets only the tiles the previous build could have written; a field rebuilt over a
+// sequence of moving, changing scenes (empty ones, points far outside, a cap that leaves most
+// tiles idle) must answer exactly as a field built once from nothing.
+TEST(DistanceField, ReusedFieldAnswersExactlyAsAFreshOne) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const double cap : {0.4, 3.0}) {
+    DistanceFieldConfig config = test_config();
+    config.half_extent = 3.1;
+    config.max_distance = cap;
+    DistanceField reused(config);
+    Vec2 centre{0.0, 0.0};
+    int compared = 0, within = 0;
+    for (int cycle = 0; cycle < 40; ++cycle) {
+      centre = centre + Vec2{unit(rng) - 0.5, unit(rng) - 0.5} * (cycle % 7 == 0 ? 8.0 : 0.3);
+      std::vector<Vec2> pts;
+      const int clusters = cycle % 5 == 4 ? 0 : static_cast<int>(unit(rng) * 12.0);
+      for (int c = 0; c < clusters; ++c) {
+        const Vec2 o = centre + Vec2{unit(rng) - 0.5, unit(rng) - 0.5} * 9.0;  // some beyond the field
+        for (int k = 0; k < 10; ++k) pts.push_back(o + Vec2{std::cos(0.3 * k), std::sin(0.3 * k)} * 0.12);
+      }
+      reused.build(pts, centre);
+      DistanceField fresh(config);
+      fresh.build(pts, centre);
+      ASSERT_EQ(reused.origin().x, fresh.origin().x);
+      ASSERT_EQ(reused.origin().y, fresh.origin().y);
+      const Vec2 o = fresh.origin();
+      const int n = fresh.cells_per_side();
+      for (int iy = 0; iy < n; ++iy) {
+        for (int ix = 0; ix < n; ++ix) {
+          const Vec2 q{o.x + (ix + 0.3) * 0.05, o.y + (iy + 0.6) * 0.05};
+          ASSERT_EQ(reused.clearance(q), fresh.clearance(q)) << "cycle " << cycle << " cell " << ix << " " << iy;
+          ASSERT_EQ(reused.clearance(static_cast<float>(q.x), static_cast<float>(q.y)), fresh.clearance(static_cast<float>(q.x), static_cast<float>(q.y)));
+          ASSERT_EQ(reused.clearance_refined(q), fresh.clearance_refined(q));
+          Vec2 a{0.0, 0.0}, b{0.0, 0.0};
+          ASSERT_EQ(reused.nearest_obstacle(q, a), fresh.nearest_obstacle(q, b));
+          ASSERT_EQ(a.x, b.x);
+          ASSERT_EQ(a.y, b.y);
+          ++compared;
+          within += fresh.clearance(q) < cap;
+        }
+      }
+    }
+    EXPECT_GT(compared, 40 * 100 * 100);
+    EXPECT_GT(within, 10000) << "cap " << cap;  // the scenes are not empty
+  }
+}
+
+}  // namespace
+}  // namespace ddpnav
