@@ -349,10 +349,14 @@ void ConfigStore::add_override(const std::string& assignment) {
   if (eq == std::string::npos || dot == std::string::npos || dot > eq)
     throw ConfigError("--set '" + assignment + "': expected FILE.KEY=VALUE, e.g. ddp.schedule.exponent=1.4");
   const std::string stem = assignment.substr(0, dot);
-  if (!exists(stem) && !std::filesystem::exists(path_of(stem)))
-    throw ConfigError("--set '" + assignment + "': no configuration file " + stem + ".yaml in " + directory_);
-  // Validate now so a typo fails before any work starts.
-  ConfigNode probe = get(stem);
+  if (!exists(stem)) {
+    if (!std::filesystem::exists(path_of(stem)))
+      throw ConfigError("--set '" + assignment + "': no configuration file " + stem + ".yaml in " + directory_);
+    get(stem);  // throws why it was not read (not a regular file, or created since)
+  }
+  // Validate now so a typo fails before any work starts, on a parse of its own: a node from get()
+  // shares its YAML with the cache and with what callers were given (yaml-cpp nodes are references).
+  ConfigNode probe = ConfigNode::load_string(files_->text.at(stem), path_of(stem));
   probe.override_value(assignment.substr(dot + 1, eq - dot - 1), assignment.substr(eq + 1));
   overrides_.push_back(assignment);
   cache_.erase(stem);

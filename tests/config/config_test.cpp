@@ -158,6 +158,12 @@ TEST(ConfigStore, OverridesAndClonesAgree) {
   store.add_override("ddp.schedule.exponent=2.0");
   EXPECT_THROW(store.add_override("ddp.schedule.exponet=2.0"), ConfigError);
   EXPECT_THROW(store.add_override("nofile.key=1"), ConfigError);
+  // A node handed out before another override keeps its values.
+  const ConfigNode before = store.get("ddp");
+  store.add_override("ddp.schedule.exponent=2.5");
+  EXPECT_DOUBLE_EQ(before.child("schedule").get_double("exponent", 1.0, 3.0), 2.0);
+  EXPECT_DOUBLE_EQ(store.get("ddp").child("schedule").get_double("exponent", 1.0, 3.0), 2.5);
+  store.add_override("ddp.schedule.exponent=2.0");
   const ConfigStore copy = store.clone();
   EXPECT_EQ(copy.overrides(), store.overrides());
   EXPECT_DOUBLE_EQ(copy.get("ddp").child("schedule").get_double("exponent", 1.0, 3.0), 2.0);
