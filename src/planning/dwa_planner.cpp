@@ -14,13 +14,9 @@ const std::vector<std::string>& dwa_critics() {
 
 DwaSampling read_sampling(const ConfigNode& yaml) { return DwaSampling::from_config(yaml.child("sampling")); }
 
-int capacity_of(const ConfigNode& yaml) {
-  const DwaSampling s = read_sampling(yaml);
-  return s.linear_samples * (s.angular_samples + 1);
+std::unique_ptr<DynamicWindowGrid> make_grid(const DwaSampling& s) {
+  return std::make_unique<DynamicWindowGrid>(s.linear_samples, s.angular_samples, s.window_linear, s.window_angular);
 }
-
-// n evenly spaced values over [lo, hi], endpoints included (one value: the middle).
-double grid_value(double lo, double hi, int i, int n) { return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1); }
 
 }  // namespace
 
@@ -39,7 +35,7 @@ DwaSampling DwaSampling::from_config(const ConfigNode& section) { return read_pa
 
 DwaPlanner::DwaPlanner(std::string name, const ConfigNode& yaml, const std::string& variant, const PlannerOptions& options)
     : SamplingPlanner(std::move(name), yaml, variant, options, CollisionSource::distance_field, dwa_critics(),
-                      capacity_of(yaml)),
+                      make_grid(read_sampling(yaml))->capacity(), make_grid(read_sampling(yaml))),
       sampling_(read_sampling(yaml)) {}
 
 void DwaPlanner::after_collision_check() {
@@ -58,36 +54,7 @@ void DwaPlanner::after_collision_check() {
 
 VelocityCommand DwaPlanner::plan(const PlanningRequest& request, PlanDiagnostics& diagnostics) {
   if (!begin_cycle(request, diagnostics)) return stop(diagnostics);
-  const PlannerLimits& L = limits_;
-  const double v0 = std::clamp(start_.v, L.min_linear_velocity, L.max_linear_velocity);
-  const double w0 = std::clamp(start_.w, -L.max_angular_velocity, L.max_angular_velocity);
-  const double v_lo = std::max(v0 - sampling_.window_linear, L.min_linear_velocity);
-  const double v_hi = std::min(v0 + sampling_.window_linear, L.max_linear_velocity);
-  const double w_lo = std::max(w0 - sampling_.window_angular, -L.max_angular_velocity);
-  const double w_hi = std::min(w0 + sampling_.window_angular, L.max_angular_velocity);
-
-  // Straight driving matters most in corridors: add w = 0 when the grid straddles it but misses it.
-  const int nw = sampling_.angular_samples;
-  bool add_straight = w_lo < 0.0 && w_hi > 0.0;
-  for (int j = 0; j < nw && add_straight; ++j) add_straight = std::abs(grid_value(w_lo, w_hi, j, nw)) > 1e-9;
-  const int columns = nw + (add_straight ? 1 : 0);
-  const int n = sampling_.linear_samples * columns;
-
-  auto v_col = batch_.v_cmd.col(0);
-  auto w_col = batch_.w_cmd.col(0);
-  int s = 0;
-  for (int i = 0; i < sampling_.linear_samples; ++i) {
-    const double v = grid_value(v_lo, v_hi, i, sampling_.linear_samples);
-    for (int j = 0; j < columns; ++j, ++s) {
-      v_col[s] = static_cast<float>(v);
-      w_col[s] = static_cast<float>(j < nw ? grid_value(w_lo, w_hi, j, nw) : 0.0);
-    }
-  }
-  for (int t = 1; t < batch_.steps(); ++t) {
-    batch_.v_cmd.col(t).head(n) = batch_.v_cmd.col(0).head(n);
-    batch_.w_cmd.col(t).head(n) = batch_.w_cmd.col(0).head(n);
-  }
-
+  const int n = draw_controls(sampling_request(), batch_.capacity());
   evaluate(request, n);
   const int best = best_sample();
   fill_diagnostics(best, diagnostics);

@@ -61,17 +61,15 @@ MppiPlanner::MppiPlanner(std::string name, const ConfigNode& yaml, const std::st
                          const PlannerOptions& options, bool log_mppi)
     : SamplingPlanner(std::move(name), yaml, variant, options,
                       log_mppi ? CollisionSource::costmap : CollisionSource::distance_field,
-                      log_mppi ? log_mppi_critics() : mppi_critics(), read_sampling(yaml).samples),
-      sampling_(read_sampling(yaml)),
-      distribution_(make_distribution(sampling_)),
-      rng_(options.seed) {
+                      log_mppi ? log_mppi_critics() : mppi_critics(), read_sampling(yaml).samples,
+                      make_distribution(read_sampling(yaml))),
+      sampling_(read_sampling(yaml)) {
   const int K = engine_.steps();
   mean_v_.setZero(K);
   mean_w_.setZero(K);
   shifted_v_.setZero(K);
   shifted_w_.setZero(K);
   weights_.setZero(sampling_.samples);
-  distribution_->allocate(sampling_.samples, K);
   order_.resize(static_cast<std::size_t>(sampling_.samples));
   best_weight_.setZero(sampling_.samples);
   mean_batch_.allocate(1, K);
@@ -79,7 +77,6 @@ MppiPlanner::MppiPlanner(std::string name, const ConfigNode& yaml, const std::st
 
 void MppiPlanner::reset() {
   SamplingPlanner::reset();
-  rng_.seed(options_.seed);
   initialised_ = false;
   mean_v_.setZero();
   mean_w_.setZero();
@@ -106,17 +103,6 @@ void MppiPlanner::warm_start(double elapsed) {
   }
   mean_v_ = shifted_v_;
   mean_w_ = shifted_w_;
-}
-
-void MppiPlanner::sample_controls(int n) {
-  SamplingRequest r;
-  r.schedule = &schedule();
-  r.v_min = limits_.min_linear_velocity;
-  r.v_max = limits_.max_linear_velocity;
-  r.w_max = limits_.max_angular_velocity;
-  r.mean_v = mean_v_.data();
-  r.mean_w = mean_w_.data();
-  distribution_->sample(r, rng_, batch_, n);
 }
 
 bool MppiPlanner::update_mean() {
@@ -153,8 +139,10 @@ VelocityCommand MppiPlanner::plan(const PlanningRequest& request, PlanDiagnostic
   if (!begin_cycle(request, diagnostics)) return stop(diagnostics);
   const double elapsed = std::isfinite(request.time_step) && request.time_step > 0.0 ? request.time_step : 0.0;
   warm_start(elapsed);
-  const int n = sampling_.samples;
-  sample_controls(n);
+  SamplingRequest sampling = sampling_request();
+  sampling.mean_v = mean_v_.data();
+  sampling.mean_w = mean_w_.data();
+  const int n = draw_controls(sampling, sampling_.samples);
   evaluate(request, n);
   const int best = best_sample();
   fill_diagnostics(best, diagnostics);

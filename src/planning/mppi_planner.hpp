@@ -54,13 +54,10 @@ class MppiPlanner final : public SamplingPlanner {
 
  private:
   void warm_start(double elapsed);
-  void sample_controls(int n);
   /// Weighted average of the valid samples into mean_v_/mean_w_; false when none is valid.
   bool update_mean();
 
   MppiSampling sampling_;
-  std::unique_ptr<SamplingDistribution> distribution_;
-  NormalSampler rng_;
   bool initialised_ = false;
   Eigen::ArrayXf mean_v_, mean_w_, shifted_v_, shifted_w_;
   Eigen::ArrayXf weights_;

@@ -72,7 +72,7 @@ MeanPerturbation::MeanPerturbation(std::unique_ptr<StepNoise> noise, double line
 
 void MeanPerturbation::allocate(int capacity, int /*steps*/) { noise_->allocate(capacity); }
 
-void MeanPerturbation::sample(const SamplingRequest& r, NormalSampler& rng, MotionBatch& batch, int n) {
+int MeanPerturbation::sample(const SamplingRequest& r, NormalSampler& rng, MotionBatch& batch, int n) {
   const float v_lo = static_cast<float>(r.v_min), v_hi = static_cast<float>(r.v_max);
   const float w_hi = static_cast<float>(r.w_max);
   for (int t = 0; t < r.schedule->steps(); ++t) {
@@ -88,6 +88,64 @@ void MeanPerturbation::sample(const SamplingRequest& r, NormalSampler& rng, Moti
       wc[n - 1] = 0.0f;
     }
   }
+  return n;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The dynamic window
+
+VelocityWindow VelocityWindow::clipped_to_box(const SamplingRequest& r, double half_linear, double half_angular) {
+  return {std::clamp(r.v - half_linear, r.v_min, r.v_max), std::clamp(r.v + half_linear, r.v_min, r.v_max),
+          std::clamp(r.w - half_angular, -r.w_max, r.w_max), std::clamp(r.w + half_angular, -r.w_max, r.w_max)};
+}
+
+VelocityWindow VelocityWindow::around_clamped_velocity(const SamplingRequest& r, double half_linear, double half_angular) {
+  const double v0 = std::clamp(r.v, r.v_min, r.v_max);
+  const double w0 = std::clamp(r.w, -r.w_max, r.w_max);
+  return {std::max(v0 - half_linear, r.v_min), std::min(v0 + half_linear, r.v_max), std::max(w0 - half_angular, -r.w_max),
+          std::min(w0 + half_angular, r.w_max)};
+}
+
+// ---------------------------------------------------------------------------------------------
+// DWA: the (v, w) grid
+
+namespace {
+// n evenly spaced values over [lo, hi], endpoints included (one value: the middle).
+double grid_value(double lo, double hi, int i, int n) { return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1); }
+}  // namespace
+
+DynamicWindowGrid::DynamicWindowGrid(int linear_samples, int angular_samples, double window_linear, double window_angular)
+    : linear_samples_(linear_samples),
+      angular_samples_(angular_samples),
+      window_linear_(window_linear),
+      window_angular_(window_angular) {
+  if (linear_samples_ < 1 || angular_samples_ < 1) throw std::invalid_argument("DynamicWindowGrid: needs >= 1 point per axis");
+}
+
+int DynamicWindowGrid::sample(const SamplingRequest& r, NormalSampler& /*rng*/, MotionBatch& batch, int n) {
+  const VelocityWindow win = VelocityWindow::around_clamped_velocity(r, window_linear_, window_angular_);
+  const int nw = angular_samples_;
+  bool add_straight = win.w_lo < 0.0 && win.w_hi > 0.0;
+  for (int j = 0; j < nw && add_straight; ++j) add_straight = std::abs(grid_value(win.w_lo, win.w_hi, j, nw)) > 1e-9;
+  const int columns = nw + (add_straight ? 1 : 0);
+  const int count = linear_samples_ * columns;
+  if (count > n) throw std::invalid_argument("DynamicWindowGrid: the batch holds fewer rows than the grid");
+  auto v_col = batch.v_cmd.col(0);
+  auto w_col = batch.w_cmd.col(0);
+  int s = 0;
+  for (int i = 0; i < linear_samples_; ++i) {
+    const double v = grid_value(win.v_lo, win.v_hi, i, linear_samples_);
+    for (int j = 0; j < columns; ++j, ++s) {
+      v_col[s] = static_cast<float>(v);
+      w_col[s] = static_cast<float>(j < nw ? grid_value(win.w_lo, win.w_hi, j, nw) : 0.0);
+    }
+  }
+  // Constant commands: every step repeats the first.
+  for (int t = 1; t < r.schedule->steps(); ++t) {
+    batch.v_cmd.col(t).head(count) = v_col.head(count);
+    batch.w_cmd.col(t).head(count) = w_col.head(count);
+  }
+  return count;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -104,18 +162,19 @@ void DynamicWindowSampling::allocate(int capacity, int steps) {
 
 DynamicWindowSampling::Nominal DynamicWindowSampling::draw_nominal(const SamplingRequest& r, NormalSampler& rng, int s,
                                                                    double horizon) const {
+  const VelocityWindow& win = window_;
   Nominal m{0.0, 0.0, 0.0, 0.0, horizon + 1.0, true};
   if (params_.warm_start && s == 0) {
-    m.v = std::clamp(r.previous.linear, v_lo_, v_hi_);
-    m.w = std::clamp(r.previous.angular, w_lo_, w_hi_);
+    m.v = std::clamp(r.previous.linear, win.v_lo, win.v_hi);
+    m.w = std::clamp(r.previous.angular, win.w_lo, win.w_hi);
     m.noisy = false;
   } else if (params_.warm_start && s == 1) {
-    m.v = v_hi_;
-    m.w = std::clamp(0.0, w_lo_, w_hi_);
+    m.v = win.v_hi;
+    m.w = std::clamp(0.0, win.w_lo, win.w_hi);
     m.noisy = false;
   } else {
-    m.v = v_lo_ + (v_hi_ - v_lo_) * rng.uniform();
-    m.w = w_lo_ + (w_hi_ - w_lo_) * rng.uniform();
+    m.v = win.v_lo + (win.v_hi - win.v_lo) * rng.uniform();
+    m.w = win.w_lo + (win.w_hi - win.w_lo) * rng.uniform();
   }
   const double a_lat = r.max_lateral_acceleration;
   m.w_bound = a_lat > 0.0 ? std::min(r.w_max, a_lat / std::max(std::abs(m.v), 1e-3)) : r.w_max;
@@ -153,13 +212,9 @@ void DynamicWindowSampling::fill_sample(const SamplingRequest& r, const Nominal&
   command_w_[static_cast<std::size_t>(s)] = sum_w / sum_t;
 }
 
-void DynamicWindowSampling::sample(const SamplingRequest& r, NormalSampler& rng, MotionBatch& batch, int n) {
+int DynamicWindowSampling::sample(const SamplingRequest& r, NormalSampler& rng, MotionBatch& batch, int n) {
   if (r.schedule->steps() != steps_) throw std::invalid_argument("DynamicWindowSampling: schedule and allocation differ");
-  // The window around the measured velocity, inside the box.
-  v_lo_ = std::clamp(r.v - params_.window_linear, r.v_min, r.v_max);
-  v_hi_ = std::clamp(r.v + params_.window_linear, r.v_min, r.v_max);
-  w_lo_ = std::clamp(r.w - params_.window_angular, -r.w_max, r.w_max);
-  w_hi_ = std::clamp(r.w + params_.window_angular, -r.w_max, r.w_max);
+  window_ = VelocityWindow::clipped_to_box(r, params_.window_linear, params_.window_angular);
   const double horizon = r.schedule->horizon();
   rng.fill_normal(noise_.data(), static_cast<std::size_t>(n) * static_cast<std::size_t>(steps_) * 2);
   for (int s = 0; s < n; ++s) {
@@ -168,6 +223,7 @@ void DynamicWindowSampling::sample(const SamplingRequest& r, NormalSampler& rng,
     nominal_w_[static_cast<std::size_t>(s)] = m.w;
     fill_sample(r, m, s, batch);
   }
+  return n;
 }
 
 }  // namespace ddpnav

@@ -1,9 +1,10 @@
-// Where sampling planners draw their control sequences from, behind one interface (in the spirit of
-// MPPI-Generic's sampling distributions): MPPI's perturbations of a mean sequence, whose per-step
-// noise is Gaussian, normal x log-normal (Log-MPPI) or either of them Ornstein-Uhlenbeck correlated in
-// time, and the DDP system's dynamic window of nominal commands with Gaussian noise and optional
-// two-segment (turn, then straighten) samples. A distribution fills the control rows of a batch;
-// the planner rolls them out. Same seed, same samples; nothing allocates after allocate().
+// Where every sampling planner draws its control sequences from, behind one interface (in the
+// spirit of MPPI-Generic's sampling distributions): MPPI's perturbations of a mean sequence, whose
+// per-step noise is Gaussian, normal x log-normal (Log-MPPI) or either of them Ornstein-Uhlenbeck
+// correlated in time; DWA's deterministic (v, w) grid over the dynamic window; and the DDP system's
+// dynamic window of nominal commands with Gaussian noise and optional two-segment (turn, then
+// straighten) samples. A distribution fills the control rows of a batch; the planner rolls them
+// out. Same seed, same samples; nothing allocates after allocate().
 #pragma once
 
 #include <memory>
@@ -38,8 +39,20 @@ class SamplingDistribution {
   virtual ~SamplingDistribution() = default;
   /// Sizes scratch storage for up to `capacity` samples of `steps` steps (never per cycle).
   virtual void allocate(int capacity, int steps) = 0;
-  /// Fills the control rows [0, n) of batch (v_cmd and w_cmd, every step) from `rng`.
-  virtual void sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) = 0;
+  /// Fills the control rows [0, k) of batch (v_cmd and w_cmd, every step) from `rng` and returns k:
+  /// n for the random distributions, the grid's size (at most n) for a deterministic grid.
+  virtual int sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) = 0;
+};
+
+/// A box of (v, w) around the measured velocity: the dynamic window of Fox et al. 1997.
+struct VelocityWindow {
+  double v_lo = 0.0, v_hi = 0.0, w_lo = 0.0, w_hi = 0.0;
+  /// The window slides with the measured velocity and is cut by the request's box, so a robot
+  /// faster than the box gets a window squeezed to the box's top (the DDP system).
+  static VelocityWindow clipped_to_box(const SamplingRequest& r, double half_linear, double half_angular);
+  /// The window around the measured velocity clamped into the box first, so a robot faster than
+  /// the box still gets a full-width window below the box's top (DWA).
+  static VelocityWindow around_clamped_velocity(const SamplingRequest& r, double half_linear, double half_angular);
 };
 
 /// Log-normal factor parameters of the NLN noise (log-MPPI_ros `Normal2LogN(0, mean(std))`, with the
@@ -102,12 +115,29 @@ class MeanPerturbation final : public SamplingDistribution {
  public:
   MeanPerturbation(std::unique_ptr<StepNoise> noise, double linear_std, double angular_std, bool include_stop);
   void allocate(int capacity, int steps) override;
-  void sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) override;
+  int sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) override;
 
  private:
   std::unique_ptr<StepNoise> noise_;
   double linear_std_, angular_std_;
   bool include_stop_;
+};
+
+/// DWA: a deterministic grid of constant commands over the dynamic window, linear_samples speeds
+/// by angular_samples turn rates (endpoints included), plus w = 0 at every speed when the window
+/// straddles it but the grid misses it (straight driving matters most in corridors). Draws nothing
+/// from the generator; sample() returns the grid's size.
+class DynamicWindowGrid final : public SamplingDistribution {
+ public:
+  DynamicWindowGrid(int linear_samples, int angular_samples, double window_linear, double window_angular);
+  /// The largest grid: every speed with one extra turn rate.
+  int capacity() const { return linear_samples_ * (angular_samples_ + 1); }
+  void allocate(int /*capacity*/, int /*steps*/) override {}
+  int sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) override;
+
+ private:
+  int linear_samples_, angular_samples_;
+  double window_linear_, window_angular_;
 };
 
 /// The DDP system: per sample a nominal (v, w) uniform over the dynamic window around the measured
@@ -121,7 +151,7 @@ class DynamicWindowSampling final : public SamplingDistribution {
  public:
   DynamicWindowSampling(const DdpSamplingParameters& params, double command_horizon);
   void allocate(int capacity, int steps) override;
-  void sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) override;
+  int sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) override;
 
   const std::vector<double>& nominal_v() const { return nominal_v_; }
   const std::vector<double>& nominal_w() const { return nominal_w_; }
@@ -140,8 +170,7 @@ class DynamicWindowSampling final : public SamplingDistribution {
   DdpSamplingParameters params_;
   double command_horizon_;
   int steps_ = 0;
-  // Window of this cycle (set by sample()).
-  double v_lo_ = 0.0, v_hi_ = 0.0, w_lo_ = 0.0, w_hi_ = 0.0;
+  VelocityWindow window_;  // this cycle's (set by sample())
   std::vector<float> noise_;
   std::vector<double> nominal_v_, nominal_w_, command_v_, command_w_;
 };

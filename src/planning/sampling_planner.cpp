@@ -76,7 +76,8 @@ bool rollout_start_from(const Odometry& odometry, RolloutStart& start) {
 
 SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const std::string& variant,
                                  const PlannerOptions& options, CollisionSource source,
-                                 const std::vector<std::string>& allowed_critics, int capacity)
+                                 const std::vector<std::string>& allowed_critics, int capacity,
+                                 std::unique_ptr<SamplingDistribution> distribution)
     : name_(std::move(name)),
       options_(options),
       limits_(PlannerLimits::make(options.robot, options.max_speed, yaml.child("limits"))),
@@ -86,6 +87,8 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
                CollisionCheckConfig::from_config(yaml.child("collision"))),
       source_(source),
       costs_(make_critics(yaml.child("critics"), allowed_critics)),
+      distribution_(std::move(distribution)),
+      rng_(options.seed),
       path_(yaml.child("path").get_int("max_points", 8, 100000), yaml.child("path").get_double("spacing", 0.01, 1.0)),
       latency_(ActuationLatency::from_config(yaml.child("latency"))),
       model_schedule_(ModelScheduleConfig::from_config(yaml)),
@@ -101,7 +104,9 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
   built_limits_ = limits_;
   max_diagnostic_rollouts_ = yaml.child("diagnostics").get_int("max_rollouts", 0, 100000);
   dynamics_ = identifier_.estimate();
+  if (distribution_ == nullptr) throw std::invalid_argument(name_ + ": a sampling planner needs a sampling distribution");
   batch_.allocate(capacity, engine_.steps());
+  distribution_->allocate(capacity, engine_.steps());
   costs_.allocate(capacity);
   context_.batch = &batch_;
   context_.schedule = &engine_.schedule();
@@ -113,6 +118,23 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
 void SamplingPlanner::reset() {
   previous_command_ = {};
   identifier_.reset();
+  rng_.seed(options_.seed);
+}
+
+SamplingRequest SamplingPlanner::sampling_request() const {
+  SamplingRequest r;
+  r.schedule = &schedule();
+  r.v_min = limits_.min_linear_velocity;
+  r.v_max = limits_.max_linear_velocity;
+  r.w_max = limits_.max_angular_velocity;
+  r.v = start_.v;
+  r.w = start_.w;
+  r.previous = previous_command_;
+  return r;
+}
+
+int SamplingPlanner::draw_controls(const SamplingRequest& request, int capacity) {
+  return distribution_->sample(request, rng_, batch_, capacity);
 }
 
 void SamplingPlanner::predict_over_delay(double period) {

@@ -1,6 +1,7 @@
 // What every sampling planner shares: limits, the schedule and rollout engine, the collision check,
-// the critics, the cycle's start state and local path, fallbacks and diagnostics. DWA and the MPPI
-// family differ only in how they fill the control batch and how they pick the command from it.
+// the critics, the cycle's start state and local path, fallbacks and diagnostics, and the sampling
+// distribution the candidates are drawn from. DWA and the MPPI family differ only in which
+// distribution fills the control batch and how they pick the command from it.
 #pragma once
 
 #include <memory>
@@ -17,6 +18,8 @@
 #include "planning/critics.hpp"
 #include "planning/planner.hpp"
 #include "planning/rollout.hpp"
+#include "planning/sampling.hpp"
+#include "planning/sampling_distribution.hpp"
 
 namespace ddpnav {
 
@@ -67,14 +70,20 @@ class SamplingPlanner : public Planner {
 
  protected:
   /// Reads the common sections of `yaml`: limits, collision, schedule.<variant>, critics, and
-  /// diagnostics. `capacity` is the largest batch the planner will use.
+  /// diagnostics. `capacity` is the largest batch the planner will use; `distribution` is where its
+  /// candidates come from (sized here, drawn with a generator seeded by options.seed).
   SamplingPlanner(std::string name, const ConfigNode& yaml, const std::string& variant, const PlannerOptions& options,
-                  CollisionSource source, const std::vector<std::string>& allowed_critics, int capacity);
+                  CollisionSource source, const std::vector<std::string>& allowed_critics, int capacity,
+                  std::unique_ptr<SamplingDistribution> distribution);
 
   /// Checks the request, reads the start state and prepares the local path. False: the planner
   /// cannot plan this cycle (an input is missing or not finite: diagnostics.mode says which) and
   /// must send a safe stop (the caller fills diagnostics via stop()).
   bool begin_cycle(const PlanningRequest& request, PlanDiagnostics& diagnostics);
+  /// This cycle's box, schedule and start velocity, for the distribution (no mean sequence).
+  SamplingRequest sampling_request() const;
+  /// Fills the control rows of batch_ from the distribution (at most `capacity` rows); returns how many.
+  int draw_controls(const SamplingRequest& request, int capacity);
   /// Propagates, collision-checks and scores the first `samples` rows of batch_.
   void evaluate(const PlanningRequest& request, int samples);
   /// Between the collision check and the costs (e.g. DWA's admissible-velocity rule).
@@ -113,6 +122,8 @@ class SamplingPlanner : public Planner {
   std::uint8_t costmap_point_threshold_ = RollingCostmap::kLethal;
   double costmap_escape_time_{};  // collision.escape_time (costmap planners only)
   CostFunction costs_;
+  std::unique_ptr<SamplingDistribution> distribution_;
+  NormalSampler rng_;
   LocalPath path_;
   RolloutBatch batch_;
   RolloutStart start_;

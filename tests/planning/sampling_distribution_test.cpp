@@ -101,6 +101,122 @@ TEST(MeanPerturbation, KeepsTheMeanAndAStopInsideTheBox) {
   EXPECT_GT(b.v_cmd.maxCoeff(), 0.95f);  // the noise reaches the box
 }
 
+// The window DWA samples: around the measured velocity clamped into the box, so a robot faster than
+// the box keeps a full-width window; the DDP system's slides with the measured velocity and is cut.
+TEST(VelocityWindow, ClampsTheCentreOrTheEdges) {
+  SamplingRequest r;
+  r.v_min = -0.2;
+  r.v_max = 1.0;
+  r.w_max = 1.5;
+  r.v = 1.4;  // faster than the box (e.g. after the speed limit dropped)
+  r.w = -1.0;
+  const VelocityWindow dwa = VelocityWindow::around_clamped_velocity(r, 0.3, 0.8);
+  EXPECT_DOUBLE_EQ(dwa.v_lo, 0.7);
+  EXPECT_DOUBLE_EQ(dwa.v_hi, 1.0);
+  EXPECT_DOUBLE_EQ(dwa.w_lo, -1.5);
+  EXPECT_DOUBLE_EQ(dwa.w_hi, -0.2);
+  const VelocityWindow ddp = VelocityWindow::clipped_to_box(r, 0.3, 0.8);
+  EXPECT_DOUBLE_EQ(ddp.v_lo, 1.0);
+  EXPECT_DOUBLE_EQ(ddp.v_hi, 1.0);
+  EXPECT_DOUBLE_EQ(ddp.w_lo, -1.5);
+  EXPECT_DOUBLE_EQ(ddp.w_hi, -0.2);
+  // Inside the box the two agree.
+  r.v = 0.5;
+  r.w = 0.1;
+  const VelocityWindow a = VelocityWindow::around_clamped_velocity(r, 0.3, 0.8);
+  const VelocityWindow b = VelocityWindow::clipped_to_box(r, 0.3, 0.8);
+  EXPECT_EQ(a.v_lo, b.v_lo);
+  EXPECT_EQ(a.v_hi, b.v_hi);
+  EXPECT_EQ(a.w_lo, b.w_lo);
+  EXPECT_EQ(a.w_hi, b.w_hi);
+}
+
+struct GridFixture {
+  FidelitySchedule schedule = FidelitySchedule::uniform(0.1, 8, 8);
+  MotionBatch b;
+  SamplingRequest r;
+  GridFixture() {
+    b.v_cmd.setConstant(64, 8, -9.0f);
+    b.w_cmd.setConstant(64, 8, -9.0f);
+    r.schedule = &schedule;
+    r.v_min = 0.0;
+    r.v_max = 2.0;
+    r.w_max = 1.0;
+    r.v = 1.0;
+    r.w = 0.05;
+  }
+};
+
+TEST(DynamicWindowGrid, CoversTheWindowEvenlyWithConstantCommands) {
+  GridFixture f;
+  DynamicWindowGrid grid(3, 4, 0.5, 0.6);  // v in {0.5, 1, 1.5}; w window [-0.55, 0.65]
+  NormalSampler rng(1);
+  const int n = grid.sample(f.r, rng, f.b, 64);
+  // 4 turn rates miss w = 0 although the window straddles it: a fifth column drives straight.
+  ASSERT_EQ(n, 3 * 5);
+  EXPECT_LE(n, grid.capacity());
+  double sum_v = 0.0, sum_w = 0.0;
+  int straight = 0;
+  for (int s = 0; s < n; ++s) {
+    for (int t = 1; t < 8; ++t) {
+      EXPECT_EQ(f.b.v_cmd(s, t), f.b.v_cmd(s, 0));
+      EXPECT_EQ(f.b.w_cmd(s, t), f.b.w_cmd(s, 0));
+    }
+    EXPECT_GE(f.b.v_cmd(s, 0), 0.5f - 1e-6f);
+    EXPECT_LE(f.b.v_cmd(s, 0), 1.5f + 1e-6f);
+    EXPECT_GE(f.b.w_cmd(s, 0), -0.55f - 1e-6f);
+    EXPECT_LE(f.b.w_cmd(s, 0), 0.65f + 1e-6f);
+    sum_v += f.b.v_cmd(s, 0);
+    if (f.b.w_cmd(s, 0) == 0.0f) ++straight;
+    else sum_w += f.b.w_cmd(s, 0);
+  }
+  // An even grid: the mean of each axis is the window's centre (the straight column aside).
+  EXPECT_NEAR(sum_v / n, 1.0, 1e-6);
+  EXPECT_NEAR(sum_w / (n - straight), 0.05, 1e-6);
+  EXPECT_EQ(straight, 3);
+  EXPECT_FLOAT_EQ(f.b.v_cmd(0, 0), 0.5f);
+  EXPECT_FLOAT_EQ(f.b.w_cmd(0, 0), -0.55f);
+  EXPECT_FLOAT_EQ(f.b.v_cmd(n - 1, 0), 1.5f);
+  EXPECT_EQ(f.b.v_cmd(n, 0), -9.0f);  // rows past the grid are untouched
+}
+
+TEST(DynamicWindowGrid, StaysInsideTheBox) {
+  GridFixture f;
+  f.r.v = 2.6;  // measured faster than the box
+  f.r.w = -3.0;
+  DynamicWindowGrid grid(5, 7, 1.0, 0.5);
+  NormalSampler rng(1);
+  const int n = grid.sample(f.r, rng, f.b, 64);
+  ASSERT_EQ(n, 35);  // the window [-1, -0.5] does not straddle w = 0
+  for (int s = 0; s < n; ++s)
+    for (int t = 0; t < 8; ++t) {
+      EXPECT_GE(f.b.v_cmd(s, t), 1.0f);
+      EXPECT_LE(f.b.v_cmd(s, t), 2.0f);
+      EXPECT_GE(f.b.w_cmd(s, t), -1.0f);
+      EXPECT_LE(f.b.w_cmd(s, t), -0.5f);
+    }
+  // One point per axis: the window's middle.
+  DynamicWindowGrid single(1, 1, 0.4, 0.4);
+  f.r.v = 1.0;
+  f.r.w = 0.0;
+  ASSERT_EQ(single.sample(f.r, rng, f.b, 64), 1);
+  EXPECT_FLOAT_EQ(f.b.v_cmd(0, 0), 1.0f);
+  EXPECT_FLOAT_EQ(f.b.w_cmd(0, 0), 0.0f);
+}
+
+TEST(DynamicWindowGrid, SameRequestSameGridAndNoDraws) {
+  GridFixture f;
+  DynamicWindowGrid grid(4, 6, 0.3, 0.5);
+  NormalSampler used(7), fresh(7);
+  MotionBatch other = f.b;
+  const int n = grid.sample(f.r, used, f.b, 64);
+  EXPECT_EQ(grid.sample(f.r, fresh, other, 64), n);
+  EXPECT_TRUE((f.b.v_cmd == other.v_cmd).all());
+  EXPECT_TRUE((f.b.w_cmd == other.w_cmd).all());
+  // A deterministic grid leaves the generator where it was.
+  EXPECT_EQ(used.uniform(), NormalSampler(7).uniform());
+}
+
 struct WindowFixture {
   FidelitySchedule schedule = FidelitySchedule::decremental(2.0, 20, 1.7, 16);
   DdpSamplingParameters p;
