@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -73,12 +74,14 @@ std::vector<std::pair<std::string, std::string>> sequence_plots(const CommandSeq
 
 std::string error_table(const std::vector<std::pair<std::string, std::vector<ErrorSummary>>>& rows) {
   std::ostringstream s;
-  s << "| plant | sequences | position RMS (m) | yaw RMS (rad) | speed RMS (m/s) | yaw-rate RMS (rad/s) | points |\n"
-    << "|---|---|---|---|---|---|---|\n";
+  s << "| plant | sequences | position RMS (m) | yaw RMS (rad) | speed RMS (m/s) | yaw-rate RMS (rad/s) | mean along (m) | "
+       "mean outward (m) | points |\n"
+    << "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [plant, errors] : rows)
     for (const ErrorSummary& e : errors)
       s << "| " << plant << " | " << e.kind << " | " << number(e.position_rms, 3) << " | " << number(e.yaw_rms, 3) << " | "
-        << number(e.speed_rms, 3) << " | " << number(e.yaw_rate_rms, 3) << " | " << e.points << " |\n";
+        << number(e.speed_rms, 3) << " | " << number(e.yaw_rate_rms, 3) << " | " << number(e.along_bias, 2) << " | "
+        << number(e.outward_bias, 2) << " | " << e.points << " |\n";
   return s.str();
 }
 
@@ -129,6 +132,58 @@ std::string fast_profile_yaml(const PlantConfig& c, const std::string& header_co
   return s.str();
 }
 
+namespace {
+
+/// Command sequences and the reference plant's recorded response to each.
+struct RecordedSet {
+  std::vector<CommandSequence> sequences;
+  std::vector<RecordedRun> runs;
+};
+
+RecordedSet record_reference(const SimulationConfig& reference, std::vector<CommandSequence> sequences,
+                             const CalibrationOptions& options, std::uint64_t seed) {
+  RecordedSet set{std::move(sequences), {}};
+  const World open_field = make_world_from_cylinders({}, "calibration");
+  for (const CommandSequence& seq : set.sequences) {
+    const auto plant = make_plant(reference, open_field, seed);
+    set.runs.push_back(record_run(*plant, seq, options.control_rate, options.physics_rate));
+  }
+  return set;
+}
+
+/// The fit's sequence kinds and "all", then the held-out kinds (their own "all" left out).
+std::vector<ErrorSummary> fit_and_held_out_errors(const PlantConfig& plant, const RecordedSet& fit,
+                                                  const RecordedSet& held_out, const CalibrationOptions& options) {
+  std::vector<ErrorSummary> rows = calibration_errors(plant, fit.sequences, fit.runs, options);
+  std::vector<ErrorSummary> extra = calibration_errors(plant, held_out.sequences, held_out.runs, options);
+  extra.pop_back();
+  for (ErrorSummary& e : extra) e.kind += " (held out)";
+  rows.insert(rows.end(), extra.begin(), extra.end());
+  return rows;
+}
+
+/// Open-loop plots of the named sequences of `set`: reference against fitted against ideal.
+void write_plots(std::ostringstream& md, const std::string& out_dir, const RecordedSet& set,
+                 const std::set<std::string>& names, const PlantConfig& fitted, const PlantConfig& ideal,
+                 const CalibrationOptions& options) {
+  for (std::size_t i = 0; i < set.sequences.size(); ++i) {
+    const std::string& name = set.sequences[i].name;
+    if (!names.contains(name)) continue;
+    Plant fast(fitted, 1), exact(ideal, 1);
+    const RecordedRun f = record_run(fast, set.sequences[i], options.control_rate, options.physics_rate);
+    const RecordedRun e = record_run(exact, set.sequences[i], options.control_rate, options.physics_rate);
+    md << "- " << name << ":";
+    for (const auto& [panel, svg] : sequence_plots(set.sequences[i], set.runs[i], f, e, options.control_rate)) {
+      const std::string file = "plots/" + name + "-" + panel + ".svg";
+      write_file(out_dir + "/" + file, svg);
+      md << " [" << panel << "](" << file << ")";
+    }
+    md << "\n";
+  }
+}
+
+}  // namespace
+
 void run_calibration(const ConfigStore& store, const CalibrateOptions& o, std::ostream& log) {
   const auto t0 = std::chrono::steady_clock::now();
   const SimulationConfig reference = profile_config(store, o.reference_profile);
@@ -138,14 +193,9 @@ void run_calibration(const ConfigStore& store, const CalibrateOptions& o, std::o
   CalibrationOptions options;
   options.control_rate = start.control_rate;
   options.physics_rate = start.physics_rate;
-  const std::vector<CommandSequence> sequences = calibration_sequences(options.control_rate, o.seed);
-  std::vector<RecordedRun> runs;
-  const World open_field = make_world_from_cylinders({}, "calibration");
-  for (const CommandSequence& seq : sequences) {
-    const auto plant = make_plant(reference, open_field, o.seed);
-    runs.push_back(record_run(*plant, seq, options.control_rate, options.physics_rate));
-  }
-  const FitResult fit = fit_fast_plant(start.plant, sequences, runs, options);
+  const RecordedSet fit_set = record_reference(reference, calibration_sequences(options.control_rate, o.seed), options, o.seed);
+  const FitResult fit = fit_fast_plant(start.plant, fit_set.sequences, fit_set.runs, options);
+  const RecordedSet held_out = record_reference(reference, validation_sequences(options.control_rate, o.seed), options, o.seed);
   // The exact plant (the shipped `ideal` profile) under the start profile's limits.
   PlantConfig ideal = profile_config(store, "ideal").plant;
   ideal.max_linear_velocity = start.plant.max_linear_velocity;
@@ -155,40 +205,33 @@ void run_calibration(const ConfigStore& store, const CalibrateOptions& o, std::o
 
   std::filesystem::create_directories(o.out_dir + "/plots");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::size_t n_fit = fit_set.sequences.size();
   std::ostringstream header;
   header << "# The fast plant (src/sim/plant.hpp) fitted to the '" << o.reference_profile
-         << "' profile by `ddpnav calibrate` (docs/PLANT.md):\n# " << sequences.size()
+         << "' profile by `ddpnav calibrate` (docs/PLANT.md):\n# " << n_fit
          << " command sequences, residual RMS " << number(fit.cost_before) << " -> " << number(fit.cost_after)
          << " (start: '" << o.start_profile << "'), seed " << o.seed << ".\n";
   write_file(o.out_dir + "/gazebo.yaml", fast_profile_yaml(fit.fitted, header.str()));
 
   std::ostringstream md;
   md << "# Calibration: fast plant fitted to `" << o.reference_profile << "`\n\n"
-     << sequences.size() << " sequences at " << options.control_rate << " Hz; windows of " << options.window
+     << n_fit << " sequences at " << options.control_rate << " Hz; windows of " << options.window
      << " s every " << options.window_stride << " s, each starting the fast plant from the reference state; errors at "
      << "horizons 0.5, 1, 1.5, 2 s. Residual RMS " << number(fit.cost_before) << " -> " << number(fit.cost_after) << " after "
      << fit.iterations << " Levenberg-Marquardt iterations (" << number(seconds, 3) << " s).\n\n"
      << "| parameter | start | fitted |\n|---|---|---|\n";
   for (const FitParameter& p : fit_parameters(start.plant))
     md << "| " << p.key << " | " << number(start.plant.*(p.field)) << " | " << number(fit.fitted.*(p.field)) << " |\n";
-  md << "\n" << error_table({{"gazebo (fitted)", calibration_errors(fit.fitted, sequences, runs, options)},
-                             {o.start_profile + " (start)", calibration_errors(start.plant, sequences, runs, options)},
-                             {"ideal", calibration_errors(ideal, sequences, runs, options)}});
+  md << "\n" << error_table({{"gazebo (fitted)", fit_and_held_out_errors(fit.fitted, fit_set, held_out, options)},
+                             {o.start_profile + " (start)", fit_and_held_out_errors(start.plant, fit_set, held_out, options)},
+                             {"ideal", fit_and_held_out_errors(ideal, fit_set, held_out, options)}});
+  md << "\nThe held-out rows are " << held_out.sequences.size() << " sequences not used by the fit, as a navigating "
+     << "planner commands (`validation_sequences`, src/sim/calibration.hpp). The mean along and outward "
+     << "errors are signed (+: the fast plant ahead of the reference, outside its turn): a bias there "
+     << "would show in episodes where RMS alone does not.\n";
   md << "\nPlots (open loop from rest, whole sequence):\n\n";
-  for (std::size_t i = 0; i < sequences.size(); ++i) {
-    const std::string& name = sequences[i].name;
-    if (name != "step-w-2.0-at-2.0" && name != "step-w-4.0-in-place" && name != "chirp-w-at-1.0" && name != "random-0") continue;
-    Plant fast(fit.fitted, 1), exact(ideal, 1);
-    const RecordedRun f = record_run(fast, sequences[i], options.control_rate, options.physics_rate);
-    const RecordedRun e = record_run(exact, sequences[i], options.control_rate, options.physics_rate);
-    md << "- " << name << ":";
-    for (const auto& [panel, svg] : sequence_plots(sequences[i], runs[i], f, e, options.control_rate)) {
-      const std::string file = "plots/" + name + "-" + panel + ".svg";
-      write_file(o.out_dir + "/" + file, svg);
-      md << " [" << panel << "](" << file << ")";
-    }
-    md << "\n";
-  }
+  write_plots(md, o.out_dir, fit_set, {"step-w-4.0-in-place", "chirp-w-at-1.0", "random-0"}, fit.fitted, ideal, options);
+  write_plots(md, o.out_dir, held_out, {"drive-0-at-2.0"}, fit.fitted, ideal, options);
   write_file(o.out_dir + "/calibration.md", md.str());
   log << "calibrate: residual RMS " << number(fit.cost_before) << " -> " << number(fit.cost_after) << "; wrote "
       << o.out_dir << "/gazebo.yaml and calibration.md (" << number(seconds, 3) << " s)\n";

@@ -4,6 +4,7 @@
 #include <unsupported/Eigen/NumericalDiff>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -89,9 +90,57 @@ void add_random(std::vector<CommandSequence>& out, double rate, std::uint64_t se
   }
 }
 
+/// Commands as a navigating planner sends them, the regime the fit must hold in during episodes:
+/// cruise at the speed limit with a turn rate that changes every cycle (an Ornstein-Uhlenbeck
+/// process, 1.25 rad/s stationary spread, 0.5 s correlation), bounded so that the lateral
+/// acceleration stays under 3 m/s^2 as the planners' limits keep it, and now and then (0.4 a
+/// second) a hard stop of 0.3-1 s while still turning (every sample blocked), then a 0.5 s ramp
+/// back up. Held out of the fit: `validation_sequences`.
+void add_drive(std::vector<CommandSequence>& out, double rate, std::uint64_t seed) {
+  constexpr double kCorrelationTime = 0.5, kSpread = 1.25, kLateralAcceleration = 3.0, kStopsPerSecond = 0.4;
+  const std::array<double, 4> speeds{2.0, 2.0, 1.5, 1.0};
+  for (std::size_t i = 0; i < speeds.size(); ++i) {
+    RandomStream rng(seed, 200 + static_cast<std::uint64_t>(i));
+    const double v_max = speeds[i];
+    CommandSequence s{"drive-" + std::to_string(i) + "-at-" + std::to_string(v_max).substr(0, 3), "drive", {}};
+    const int n = static_cast<int>(std::lround(12.0 * rate));
+    const double decay = std::exp(-1.0 / (kCorrelationTime * rate));
+    const double kick = kSpread * std::sqrt(1.0 - decay * decay);
+    double v = 0.0, w = 0.0;
+    int stop_left = 0;
+    for (int k = 0; k < n; ++k) {
+      if (stop_left == 0 && k > rate && rng.uniform() < kStopsPerSecond / rate)
+        stop_left = static_cast<int>(std::lround((0.3 + 0.7 * rng.uniform()) * rate));
+      if (stop_left > 0) {
+        --stop_left;
+        v = 0.0;
+      } else {
+        v = std::min(v_max, v + 2.0 * v_max / rate);
+      }
+      w = decay * w + kick * rng.gaussian();
+      const double w_limit = std::min(2.5, kLateralAcceleration / std::max(v, 1.2));
+      s.commands.push_back({v, std::clamp(w, -w_limit, w_limit)});
+    }
+    out.push_back(std::move(s));
+  }
+}
+
 struct Errors {
   double dx, dy, dyaw, dv, dvy, dw;
+  // The position error in the reference's own frame: along its heading (+: the fast plant is
+  // ahead) and across it, signed by the reference's turn (+: the fast plant is further outside
+  // the turn). Their means show a bias (e.g. a longer stop, a wider slide) that RMS alone hides.
+  double along, outward;
 };
+
+Errors state_errors(const PlantState& a, const PlantState& b) {
+  const double dx = a.pose.x - b.pose.x, dy = a.pose.y - b.pose.y;
+  const double c = std::cos(b.pose.yaw), s = std::sin(b.pose.yaw);
+  const double left = -s * dx + c * dy;
+  const double turn = b.angular_velocity > 0.05 ? 1.0 : (b.angular_velocity < -0.05 ? -1.0 : 0.0);
+  return {dx, dy, wrap_angle(a.pose.yaw - b.pose.yaw), a.linear_velocity - b.linear_velocity,
+          a.lateral_velocity - b.lateral_velocity, a.angular_velocity - b.angular_velocity, c * dx + s * dy, -turn * left};
+}
 
 /// Calls f(kind, errors) for every window and horizon of every sequence.
 template <typename F>
@@ -114,11 +163,7 @@ void for_each_error(const PlantConfig& fast, const std::vector<CommandSequence>&
         plant.set_target(commands[static_cast<std::size_t>(s + k - 1)]);
         for (int j = 0; j < substeps; ++j) plant.step(dt);
         if (std::find(horizon_ticks.begin(), horizon_ticks.end(), k) == horizon_ticks.end()) continue;
-        const PlantState& a = plant.state();
-        const PlantState& b = states[static_cast<std::size_t>(s + k)];
-        f(sequences[i].kind, Errors{a.pose.x - b.pose.x, a.pose.y - b.pose.y, wrap_angle(a.pose.yaw - b.pose.yaw),
-                                    a.linear_velocity - b.linear_velocity, a.lateral_velocity - b.lateral_velocity,
-                                    a.angular_velocity - b.angular_velocity});
+        f(sequences[i].kind, state_errors(plant.state(), states[static_cast<std::size_t>(s + k)]));
       }
     }
   }
@@ -180,6 +225,12 @@ std::vector<CommandSequence> calibration_sequences(double control_rate, std::uin
   return out;
 }
 
+std::vector<CommandSequence> validation_sequences(double control_rate, std::uint64_t seed) {
+  std::vector<CommandSequence> out;
+  add_drive(out, control_rate, seed);
+  return out;
+}
+
 RecordedRun record_run(PlantModel& plant, const CommandSequence& sequence, double control_rate, double physics_rate) {
   const int substeps = static_cast<int>(std::lround(physics_rate / control_rate));
   RecordedRun run;
@@ -234,6 +285,8 @@ std::vector<ErrorSummary> calibration_errors(const PlantConfig& fast, const std:
     s.yaw_rms += e.dyaw * e.dyaw;
     s.speed_rms += 0.5 * (e.dv * e.dv + e.dvy * e.dvy);
     s.yaw_rate_rms += e.dw * e.dw;
+    s.along_bias += e.along;
+    s.outward_bias += e.outward;
     ++s.points;
   };
   for_each_error(fast, sequences, reference, o, [&](const std::string& kind, const Errors& e) {
@@ -251,6 +304,8 @@ std::vector<ErrorSummary> calibration_errors(const PlantConfig& fast, const std:
     s.yaw_rms = std::sqrt(s.yaw_rms / n);
     s.speed_rms = std::sqrt(s.speed_rms / n);
     s.yaw_rate_rms = std::sqrt(s.yaw_rate_rms / n);
+    s.along_bias /= n;
+    s.outward_bias /= n;
   }
   return out;
 }

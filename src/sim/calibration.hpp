@@ -15,13 +15,18 @@ namespace ddpnav {
 /// One test drive: a command per control period.
 struct CommandSequence {
   std::string name;   // e.g. "step-v-1.5"
-  std::string kind;   // step, ramp, chirp, random
+  std::string kind;   // step, ramp, chirp, random (fit); drive (validation)
   std::vector<VelocityCommand> commands;
 };
 
 /// Steps, ramps, chirps and random sequences in v and w up to 2 m/s and 4 rad/s, turning on the
 /// spot and at speed. Deterministic in `seed`.
 std::vector<CommandSequence> calibration_sequences(double control_rate, std::uint64_t seed);
+
+/// Held out of the fit, to check it where episodes need it: "drive" sequences as a navigating
+/// planner commands (cruise at 1-2 m/s turning every cycle within 3 m/s^2 of lateral acceleration,
+/// hard stops while turning, restarts). Deterministic in `seed`.
+std::vector<CommandSequence> validation_sequences(double control_rate, std::uint64_t seed);
 
 /// The true states at every control tick: states[k] just before command k (size commands + 1).
 struct RecordedRun {
@@ -62,6 +67,8 @@ struct ErrorSummary {
   double yaw_rms = 0.0;      // rad
   double speed_rms = 0.0;    // m/s (forward and lateral)
   double yaw_rate_rms = 0.0; // rad/s
+  double along_bias = 0.0;   // m, mean position error along the reference's heading (+: ahead)
+  double outward_bias = 0.0; // m, mean error across it, + outside the reference's turn
   int points = 0;
 };
 /// RMS errors per sequence kind (and "all" last), over the same windows and horizons as the fit.

@@ -2,6 +2,7 @@
 // parameters back.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <set>
 
@@ -86,6 +87,54 @@ TEST(Calibration, FitRecoversTheParametersOfAKnownFastPlant) {
   ASSERT_EQ(before.size(), 5u);
   EXPECT_EQ(after.back().kind, "all");
   for (std::size_t i = 0; i < after.size(); ++i) EXPECT_LT(after[i].position_rms, 0.1 * before[i].position_rms);
+}
+
+TEST(Calibration, HeldOutSequencesDriveAsAPlannerWithinItsLimits) {
+  const auto sequences = validation_sequences(20.0, 1);
+  ASSERT_EQ(sequences.size(), 4u);
+  bool stop_while_turning = false, turn_at_top_speed = false;
+  for (const auto& s : sequences) {
+    EXPECT_EQ(s.kind, "drive");
+    for (const auto& c : s.commands) {
+      ASSERT_TRUE(std::isfinite(c.linear) && std::isfinite(c.angular));
+      EXPECT_GE(c.linear, 0.0);
+      EXPECT_LE(c.linear, 2.0);
+      EXPECT_LE(std::abs(c.angular), 2.5);
+      EXPECT_LE(std::abs(c.angular) * std::max(c.linear, 1.2), 3.0 + 1e-9);  // lateral acceleration
+      stop_while_turning |= c.linear == 0.0 && std::abs(c.angular) > 0.5;
+      turn_at_top_speed |= c.linear >= 1.99 && std::abs(c.angular) > 0.5;
+    }
+  }
+  EXPECT_TRUE(stop_while_turning);
+  EXPECT_TRUE(turn_at_top_speed);
+  EXPECT_EQ(validation_sequences(20.0, 1).back().commands.back().angular, sequences.back().commands.back().angular);
+  EXPECT_NE(validation_sequences(20.0, 2).back().commands.back().angular, sequences.back().commands.back().angular);
+}
+
+TEST(Calibration, SignedErrorsShowWhichWayTheFastPlantIsOff) {
+  // The reference drives exactly; a plant that lags falls behind it, one that slides ends outside
+  // its turns.
+  const auto sequences = validation_sequences(20.0, 1);
+  const PlantConfig exact = test::ideal_plant();
+  std::vector<RecordedRun> runs;
+  for (const auto& s : sequences) {
+    Plant p(exact, 1);
+    runs.push_back(record_run(p, s, 20.0, 200.0));
+  }
+  const CalibrationOptions options;
+  PlantConfig lagging = exact;
+  lagging.velocity_time_constant = 0.3;
+  PlantConfig sliding = exact;
+  sliding.max_lateral_acceleration = 2.0;
+  sliding.lateral_slip_velocity = 0.1;
+  const ErrorSummary same = calibration_errors(exact, sequences, runs, options).back();
+  const ErrorSummary behind = calibration_errors(lagging, sequences, runs, options).back();
+  const ErrorSummary outside = calibration_errors(sliding, sequences, runs, options).back();
+  EXPECT_NEAR(same.along_bias, 0.0, 1e-12);
+  EXPECT_NEAR(same.outward_bias, 0.0, 1e-12);
+  EXPECT_LT(behind.along_bias, -0.02);
+  EXPECT_GT(outside.outward_bias, 0.02);
+  EXPECT_LT(std::abs(outside.along_bias), outside.outward_bias);
 }
 
 }  // namespace
