@@ -43,17 +43,92 @@ void seed_feature_block(const GridFrame& g, int ix, int iy, Vec2 p, std::int32_t
 
 namespace {
 
-// Offers the feature of neighbour cell n to cell c, whose centre is (cx, cy).
-inline void relax(std::size_t c, std::size_t n, float cx, float cy, const LocalFeature* features, std::int32_t* nearest,
-                  float* dist2) {
-  const std::int32_t f = nearest[n];
-  if (f < 0 || f == nearest[c]) return;
-  const float dx = cx - features[f].x, dy = cy - features[f].y;
-  const float d2 = dx * dx + dy * dy;
-  if (d2 < dist2[c]) {
-    dist2[c] = d2;
-    nearest[c] = f;
+// Cells a side whose centres fit the raster's table on the stack (both grids that use the raster
+// refuse more than 8192 cells a side); a wider grid takes its table from the heap.
+constexpr int kStackColumns = 8192;
+
+// The raster's cell-to-cell offers. A cell's centre x is read from a table, (ix + 0.5) h per
+// column, only when an offer gets past the two skip tests (a neighbour without a feature, or with
+// the cell's own): nearly every offer stops there, and converting ix per cell was about a tenth
+// of the raster's instructions. Read from a table, the centre also cannot be fused into the
+// subtraction (cx - x as one FMA), which would round differently from the rest of the grid code.
+struct Raster {
+  const LocalFeature* features;
+  std::int32_t* nearest;
+  float* dist2;
+  const float* centre;  // centre[i] = (i + 0.5) h, in float
+
+  // Offers the feature of neighbour cell n to cell c (column ix, centre height cy).
+  void relax(std::size_t c, std::size_t n, int ix, float cy) const {
+    const std::int32_t f = nearest[n];
+    if (f < 0 || f == nearest[c]) return;
+    const float dx = centre[ix] - features[f].x, dy = cy - features[f].y;
+    const float d2 = dx * dx + dy * dy;
+    if (d2 < dist2[c]) {
+      dist2[c] = d2;
+      nearest[c] = f;
+    }
   }
+};
+
+// The forward pass over the span [first, end) of row iy (base: the row's first cell): each cell
+// is offered its left (within the span), lower-left, lower and lower-right neighbours' features in
+// that order, then the row is swept back offering the right neighbour's. The grid's borders are
+// peeled off the loop (the first cell, column nx - 1, row 0) so the inner loop tests no bounds;
+// the offers and their order are those of the plain loop.
+void forward_span(const Raster r, std::size_t base, std::size_t row, int iy, int nx, int first, int end, float cy) {
+  if (iy == 0) {
+    for (int ix = first + 1; ix < end; ++ix) r.relax(base + ix, base + ix - 1, ix, cy);
+  } else {
+    std::size_t c = base + static_cast<std::size_t>(first);
+    if (first > 0) r.relax(c, c - row - 1, first, cy);
+    r.relax(c, c - row, first, cy);
+    if (first + 1 < nx) r.relax(c, c - row + 1, first, cy);
+    const int inner_end = std::min(end, nx - 1);
+    for (int ix = first + 1; ix < inner_end; ++ix) {
+      c = base + static_cast<std::size_t>(ix);
+      r.relax(c, c - 1, ix, cy);
+      r.relax(c, c - row - 1, ix, cy);
+      r.relax(c, c - row, ix, cy);
+      r.relax(c, c - row + 1, ix, cy);
+    }
+    if (end == nx && nx - 1 > first) {
+      c = base + static_cast<std::size_t>(nx - 1);
+      r.relax(c, c - 1, nx - 1, cy);
+      r.relax(c, c - row - 1, nx - 1, cy);
+      r.relax(c, c - row, nx - 1, cy);
+    }
+  }
+  for (int ix = end - 2; ix >= first; --ix) r.relax(base + ix, base + ix + 1, ix, cy);
+}
+
+// The backward pass over the span, mirrored: right (within the span), upper-right, upper and
+// upper-left, cells right to left, then the sweep back offering the left neighbour's.
+void backward_span(const Raster r, std::size_t base, std::size_t row, int iy, int ny, int nx, int first, int end, float cy) {
+  if (iy + 1 == ny) {
+    for (int ix = end - 2; ix >= first; --ix) r.relax(base + ix, base + ix + 1, ix, cy);
+  } else {
+    const int last = end - 1;
+    std::size_t c = base + static_cast<std::size_t>(last);
+    if (last + 1 < nx) r.relax(c, c + row + 1, last, cy);
+    r.relax(c, c + row, last, cy);
+    if (last > 0) r.relax(c, c + row - 1, last, cy);
+    const int inner_first = std::max(first, 1);
+    for (int ix = last - 1; ix >= inner_first; --ix) {
+      c = base + static_cast<std::size_t>(ix);
+      r.relax(c, c + 1, ix, cy);
+      r.relax(c, c + row + 1, ix, cy);
+      r.relax(c, c + row, ix, cy);
+      r.relax(c, c + row - 1, ix, cy);
+    }
+    if (first == 0 && last > 0) {
+      c = base;
+      r.relax(c, c + 1, 0, cy);
+      r.relax(c, c + row + 1, 0, cy);
+      r.relax(c, c + row, 0, cy);
+    }
+  }
+  for (int ix = first + 1; ix < end; ++ix) r.relax(base + ix, base + ix - 1, ix, cy);
 }
 
 }  // namespace
@@ -132,57 +207,35 @@ void propagate_features(const GridFrame& g, const LocalFeature* features, std::v
                         std::vector<float>& dist2_v, const ActiveTiles* tiles) {
   const int nx = g.nx, ny = g.ny;
   const std::size_t row = static_cast<std::size_t>(nx);
-  std::int32_t* nearest = nearest_v.data();
-  float* dist2 = dist2_v.data();
   const float h = static_cast<float>(g.resolution);
+  // Cell centres along either axis (the same values for x and y); read, not recomputed, so that
+  // no offer fuses one into an FMA.
+  const int longest = std::max(nx, ny);
+  float stack_centres[kStackColumns];
+  std::vector<float> heap_centres;
+  float* centres = stack_centres;
+  if (longest > kStackColumns) {
+    heap_centres.resize(static_cast<std::size_t>(longest));
+    centres = heap_centres.data();
+  }
+  for (int i = 0; i < longest; ++i) centres[i] = (static_cast<float>(i) + 0.5f) * h;
+  const Raster r{features, nearest_v.data(), dist2_v.data(), centres};
   // Cells outside the spans hold no feature, so the spans need no special borders: a neighbour
   // there offers nothing.
   auto spans = [&](int iy, auto&& f) {
     if (tiles == nullptr) f(0, nx);
     else tiles->for_each_span(nx, iy, f);
   };
-  // Forward: rows bottom to top; each cell looks at its left, lower-left, lower and lower-right
-  // neighbours, then the row is swept back looking right.
+  // Forward: rows bottom to top; backward: rows top to bottom (the 8SSEDT mask).
   for (int iy = 0; iy < ny; ++iy) {
-    const float cy = (static_cast<float>(iy) + 0.5f) * h;
+    const float cy = centres[iy];
     const std::size_t base = static_cast<std::size_t>(iy) * row;
-    spans(iy, [&](int first, int end) {
-      for (int ix = first; ix < end; ++ix) {
-        const std::size_t c = base + static_cast<std::size_t>(ix);
-        const float cx = (static_cast<float>(ix) + 0.5f) * h;
-        if (ix > first) relax(c, c - 1, cx, cy, features, nearest, dist2);
-        if (iy > 0) {
-          if (ix > 0) relax(c, c - row - 1, cx, cy, features, nearest, dist2);
-          relax(c, c - row, cx, cy, features, nearest, dist2);
-          if (ix + 1 < nx) relax(c, c - row + 1, cx, cy, features, nearest, dist2);
-        }
-      }
-      for (int ix = end - 2; ix >= first; --ix) {
-        const std::size_t c = base + static_cast<std::size_t>(ix);
-        relax(c, c + 1, (static_cast<float>(ix) + 0.5f) * h, cy, features, nearest, dist2);
-      }
-    });
+    spans(iy, [&](int first, int end) { forward_span(r, base, row, iy, nx, first, end, cy); });
   }
-  // Backward: rows top to bottom, mirrored.
   for (int iy = ny - 1; iy >= 0; --iy) {
-    const float cy = (static_cast<float>(iy) + 0.5f) * h;
+    const float cy = centres[iy];
     const std::size_t base = static_cast<std::size_t>(iy) * row;
-    spans(iy, [&](int first, int end) {
-      for (int ix = end - 1; ix >= first; --ix) {
-        const std::size_t c = base + static_cast<std::size_t>(ix);
-        const float cx = (static_cast<float>(ix) + 0.5f) * h;
-        if (ix + 1 < end) relax(c, c + 1, cx, cy, features, nearest, dist2);
-        if (iy + 1 < ny) {
-          if (ix + 1 < nx) relax(c, c + row + 1, cx, cy, features, nearest, dist2);
-          relax(c, c + row, cx, cy, features, nearest, dist2);
-          if (ix > 0) relax(c, c + row - 1, cx, cy, features, nearest, dist2);
-        }
-      }
-      for (int ix = first + 1; ix < end; ++ix) {
-        const std::size_t c = base + static_cast<std::size_t>(ix);
-        relax(c, c - 1, (static_cast<float>(ix) + 0.5f) * h, cy, features, nearest, dist2);
-      }
-    });
+    spans(iy, [&](int first, int end) { backward_span(r, base, row, iy, ny, nx, first, end, cy); });
   }
 }
 
