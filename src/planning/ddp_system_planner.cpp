@@ -53,7 +53,8 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
       engine_(model_, FidelitySchedule::from_config(config.schedule, options.robot.footprint_points)),
       modes_(config.transitions, {}, config.recovery.max_time),
       rng_(options.seed),
-      sampling_(config.sampling, config.selection.command_horizon),
+      sampling_(make_ddp_nominal_source(config.sampling), config.sampling.linear_stddev, config.sampling.angular_stddev,
+                config.selection.command_horizon),
       costs_(std::max({config.high_speed.samples, config.low_speed.samples, config.recovery_mode.samples})) {
   if (!finite(options.max_speed) || options.max_speed <= 0.0)
     throw std::invalid_argument("ddp: max_speed must be finite and > 0, got " + std::to_string(options.max_speed));

@@ -136,7 +136,7 @@ class DdpSystemPlanner final : public Planner {
   // Per-cycle buffers, sized once at construction (capacity = the largest sample count).
   RolloutBatch batch_;
   RolloutBatch check_batch_;  // the few candidate commands that are re-verified before sending
-  DynamicWindowSampling sampling_;
+  NominalJitterSampling sampling_;  // the dynamic window, in two segments (make_ddp_nominal_source)
   DdpCostFunction costs_;
   std::vector<DdpPathMeasure> path_measure_;
   std::vector<double> selection_weight_;  // best-N weights, by rank

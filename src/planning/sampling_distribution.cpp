@@ -149,29 +149,23 @@ int DynamicWindowGrid::sample(const SamplingRequest& r, NormalSampler& /*rng*/, 
 }
 
 // ---------------------------------------------------------------------------------------------
-// The DDP system: dynamic window, two-segment samples
+// The DDP system: nominal commands from the dynamic window, two segments, per-step jitter
 
-DynamicWindowSampling::DynamicWindowSampling(const DdpSamplingParameters& params, double command_horizon)
-    : params_(params), command_horizon_(command_horizon) {}
-
-void DynamicWindowSampling::allocate(int capacity, int steps) {
-  steps_ = steps;
-  noise_.assign(static_cast<std::size_t>(capacity) * static_cast<std::size_t>(steps) * 2, 0.0f);
-  for (auto* v : {&nominal_v_, &nominal_w_, &command_v_, &command_w_}) v->assign(static_cast<std::size_t>(capacity), 0.0);
+void DynamicWindowNominal::begin(const SamplingRequest& r) {
+  window_ = VelocityWindow::clipped_to_box(r, params_.window_linear, params_.window_angular);
 }
 
-DynamicWindowSampling::Nominal DynamicWindowSampling::draw_nominal(const SamplingRequest& r, NormalSampler& rng, int s,
-                                                                   double horizon) const {
+NominalCommand DynamicWindowNominal::draw(const SamplingRequest& r, NormalSampler& rng, int s) {
   const VelocityWindow& win = window_;
-  Nominal m{0.0, 0.0, 0.0, 0.0, horizon + 1.0, true};
+  NominalCommand m;
   if (params_.warm_start && s == 0) {
     m.v = std::clamp(r.previous.linear, win.v_lo, win.v_hi);
     m.w = std::clamp(r.previous.angular, win.w_lo, win.w_hi);
-    m.noisy = false;
+    m.fixed = true;
   } else if (params_.warm_start && s == 1) {
     m.v = win.v_hi;
     m.w = std::clamp(0.0, win.w_lo, win.w_hi);
-    m.noisy = false;
+    m.fixed = true;
   } else {
     m.v = win.v_lo + (win.v_hi - win.v_lo) * rng.uniform();
     m.w = win.w_lo + (win.w_hi - win.w_lo) * rng.uniform();
@@ -180,23 +174,50 @@ DynamicWindowSampling::Nominal DynamicWindowSampling::draw_nominal(const Samplin
   m.w_bound = a_lat > 0.0 ? std::min(r.w_max, a_lat / std::max(std::abs(m.v), 1e-3)) : r.w_max;
   m.w = std::clamp(m.w, -m.w_bound, m.w_bound);
   m.w_second = m.w;
-  if (m.noisy && params_.switch_fraction > 0.0 && rng.uniform() < params_.switch_fraction) {
-    m.t_switch = params_.switch_time_min + (params_.switch_time_max - params_.switch_time_min) * rng.uniform();
-    m.w_second = rng.uniform() < params_.straighten_fraction ? 0.0 : m.w_bound * (2.0 * rng.uniform() - 1.0);
-  }
   return m;
 }
 
-void DynamicWindowSampling::fill_sample(const SamplingRequest& r, const Nominal& m, int s, MotionBatch& batch) {
+TwoSegmentNominal::TwoSegmentNominal(std::unique_ptr<NominalCommandSource> first, const DdpSamplingParameters& params)
+    : first_(std::move(first)), params_(params) {
+  if (first_ == nullptr) throw std::invalid_argument("TwoSegmentNominal: needs a first segment's source");
+}
+
+NominalCommand TwoSegmentNominal::draw(const SamplingRequest& r, NormalSampler& rng, int s) {
+  NominalCommand m = first_->draw(r, rng, s);
+  if (m.fixed || !(params_.switch_fraction > 0.0) || !(rng.uniform() < params_.switch_fraction)) return m;
+  m.t_switch = params_.switch_time_min + (params_.switch_time_max - params_.switch_time_min) * rng.uniform();
+  m.w_second = rng.uniform() < params_.straighten_fraction ? 0.0 : m.w_bound * (2.0 * rng.uniform() - 1.0);
+  return m;
+}
+
+std::unique_ptr<NominalCommandSource> make_ddp_nominal_source(const DdpSamplingParameters& params) {
+  std::unique_ptr<NominalCommandSource> source = std::make_unique<DynamicWindowNominal>(params);
+  if (params.switch_fraction > 0.0) source = std::make_unique<TwoSegmentNominal>(std::move(source), params);
+  return source;
+}
+
+NominalJitterSampling::NominalJitterSampling(std::unique_ptr<NominalCommandSource> source, double linear_std,
+                                             double angular_std, double command_horizon)
+    : source_(std::move(source)), linear_std_(linear_std), angular_std_(angular_std), command_horizon_(command_horizon) {
+  if (source_ == nullptr) throw std::invalid_argument("NominalJitterSampling: needs a nominal command source");
+}
+
+void NominalJitterSampling::allocate(int capacity, int steps) {
+  steps_ = steps;
+  noise_.assign(static_cast<std::size_t>(capacity) * static_cast<std::size_t>(steps) * 2, 0.0f);
+  for (auto* v : {&nominal_v_, &nominal_w_, &command_v_, &command_w_}) v->assign(static_cast<std::size_t>(capacity), 0.0);
+}
+
+void NominalJitterSampling::fill_sample(const SamplingRequest& r, const NominalCommand& m, int s, MotionBatch& batch) {
   const float* nz = noise_.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(steps_) * 2;
   double sum_v = 0.0, sum_w = 0.0, sum_t = 0.0;
   for (int t = 0; t < steps_; ++t) {
     const StepFidelity& step = r.schedule->step(t);
-    const double w_nominal = step.start_time >= m.t_switch ? m.w_second : m.w;
+    const double w_nominal = m.turn_rate_at(step.start_time);
     double vt = m.v, wt = w_nominal;
-    if (m.noisy) {
-      vt = std::clamp(m.v + params_.linear_stddev * nz[2 * t], r.v_min, r.v_max);
-      wt = std::clamp(w_nominal + params_.angular_stddev * nz[2 * t + 1], -m.w_bound, m.w_bound);
+    if (!m.fixed) {
+      vt = std::clamp(m.v + linear_std_ * nz[2 * t], r.v_min, r.v_max);
+      wt = std::clamp(w_nominal + angular_std_ * nz[2 * t + 1], -m.w_bound, m.w_bound);
     }
     batch.v_cmd(s, t) = static_cast<float>(vt);
     batch.w_cmd(s, t) = static_cast<float>(wt);
@@ -212,13 +233,14 @@ void DynamicWindowSampling::fill_sample(const SamplingRequest& r, const Nominal&
   command_w_[static_cast<std::size_t>(s)] = sum_w / sum_t;
 }
 
-int DynamicWindowSampling::sample(const SamplingRequest& r, NormalSampler& rng, MotionBatch& batch, int n) {
-  if (r.schedule->steps() != steps_) throw std::invalid_argument("DynamicWindowSampling: schedule and allocation differ");
-  window_ = VelocityWindow::clipped_to_box(r, params_.window_linear, params_.window_angular);
-  const double horizon = r.schedule->horizon();
+int NominalJitterSampling::sample(const SamplingRequest& r, NormalSampler& rng, MotionBatch& batch, int n) {
+  if (r.schedule->steps() != steps_) throw std::invalid_argument("NominalJitterSampling: schedule and allocation differ");
+  source_->begin(r);
+  // All jitter first, then the nominal commands sample by sample: the order the draws have always
+  // had, so that a seed keeps its samples.
   rng.fill_normal(noise_.data(), static_cast<std::size_t>(n) * static_cast<std::size_t>(steps_) * 2);
   for (int s = 0; s < n; ++s) {
-    const Nominal m = draw_nominal(r, rng, s, horizon);
+    const NominalCommand m = source_->draw(r, rng, s);
     nominal_v_[static_cast<std::size_t>(s)] = m.v;
     nominal_w_[static_cast<std::size_t>(s)] = m.w;
     fill_sample(r, m, s, batch);

@@ -2,11 +2,12 @@
 // spirit of MPPI-Generic's sampling distributions): MPPI's perturbations of a mean sequence, whose
 // per-step noise is Gaussian, normal x log-normal (Log-MPPI) or either of them Ornstein-Uhlenbeck
 // correlated in time; DWA's deterministic (v, w) grid over the dynamic window; and the DDP system's
-// dynamic window of nominal commands with Gaussian noise and optional two-segment (turn, then
-// straighten) samples. A distribution fills the control rows of a batch; the planner rolls them
+// nominal commands with per-step Gaussian jitter, drawn from a stack of nominal-command sources: the
+// dynamic window, then optionally two segments (turn, then straighten). A distribution fills the control rows of a batch; the planner rolls them
 // out. Same seed, same samples; nothing allocates after allocate().
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -140,37 +141,83 @@ class DynamicWindowGrid final : public SamplingDistribution {
   double window_linear_, window_angular_;
 };
 
-/// The DDP system: per sample a nominal (v, w) uniform over the dynamic window around the measured
-/// velocity (window half-widths from DdpSamplingParameters), |w| bounded by the lateral
-/// acceleration, plus per-step Gaussian noise. With warm_start, sample 0 repeats the previous command
-/// and sample 1 drives straight at the window's top speed (both noise-free). Two-segment samples
-/// (switch_fraction of them) turn at a second rate, often straight, from a switch time on: "turn,
-/// then go straight through the gap", which one arc cannot express. Keeps each sample's nominal
-/// command and its time-weighted mean over the first command_horizon seconds.
-class DynamicWindowSampling final : public SamplingDistribution {
+/// One sample's nominal command over the horizon: a speed and a turn rate that may change once.
+struct NominalCommand {
+  double v = 0.0, w = 0.0;  // m/s, rad/s
+  double w_bound = 0.0;     // rad/s: this sample's |w| limit (the lateral acceleration at v)
+  double w_second = 0.0;    // rad/s: the turn rate from t_switch on
+  double t_switch = std::numeric_limits<double>::infinity();  // s: never, unless a component splits the horizon
+  bool fixed = false;  // a warm-start sample: sent as drawn, with no jitter and no switch
+  double turn_rate_at(double time) const { return time >= t_switch ? w_second : w; }
+};
+
+/// Where NominalJitterSampling takes each sample's nominal command from. Drawn one sample at a time
+/// so that stacked sources interleave their draws per sample (one seed, one sequence of samples,
+/// whichever sources are stacked).
+class NominalCommandSource {
  public:
-  DynamicWindowSampling(const DdpSamplingParameters& params, double command_horizon);
+  virtual ~NominalCommandSource() = default;
+  /// Once a cycle, before the draws (e.g. to place the window).
+  virtual void begin(const SamplingRequest& /*request*/) {}
+  virtual NominalCommand draw(const SamplingRequest& request, NormalSampler& rng, int s) = 0;
+};
+
+/// The dynamic window around the measured velocity (half-widths window_linear / window_angular),
+/// clipped to the box: (v, w) uniform over it, then |w| bounded by max_lateral_acceleration / |v|.
+/// With warm_start, sample 0 repeats the previous command and sample 1 drives straight at the
+/// window's top speed (both fixed).
+class DynamicWindowNominal final : public NominalCommandSource {
+ public:
+  explicit DynamicWindowNominal(const DdpSamplingParameters& params) : params_(params) {}
+  void begin(const SamplingRequest& request) override;
+  NominalCommand draw(const SamplingRequest& request, NormalSampler& rng, int s) override;
+  const VelocityWindow& window() const { return window_; }
+
+ private:
+  DdpSamplingParameters params_;
+  VelocityWindow window_;
+};
+
+/// Two-segment samples: switch_fraction of another source's samples (not the fixed ones) change to a
+/// second turn rate at a time uniform in [switch_time_min, switch_time_max]; straighten_fraction of
+/// those go straight, the others turn at a rate uniform in +-w_bound. "Turn, then go straight
+/// through the gap", which one arc cannot express.
+class TwoSegmentNominal final : public NominalCommandSource {
+ public:
+  TwoSegmentNominal(std::unique_ptr<NominalCommandSource> first, const DdpSamplingParameters& params);
+  void begin(const SamplingRequest& request) override { first_->begin(request); }
+  NominalCommand draw(const SamplingRequest& request, NormalSampler& rng, int s) override;
+
+ private:
+  std::unique_ptr<NominalCommandSource> first_;
+  DdpSamplingParameters params_;
+};
+
+/// The DDP system's source: the dynamic window, in two segments when switch_fraction > 0.
+std::unique_ptr<NominalCommandSource> make_ddp_nominal_source(const DdpSamplingParameters& params);
+
+/// Per sample a nominal command from `source`, with per-step Gaussian jitter (linear_std,
+/// angular_std: v clamped into the box, w into the sample's bound); fixed samples are sent as
+/// drawn. Keeps each sample's nominal command and its time-weighted mean over the first
+/// command_horizon seconds (step 0 always counts), which the DDP system's selection averages.
+class NominalJitterSampling final : public SamplingDistribution {
+ public:
+  NominalJitterSampling(std::unique_ptr<NominalCommandSource> source, double linear_std, double angular_std,
+                        double command_horizon);
   void allocate(int capacity, int steps) override;
   int sample(const SamplingRequest& request, NormalSampler& rng, MotionBatch& batch, int n) override;
 
   const std::vector<double>& nominal_v() const { return nominal_v_; }
   const std::vector<double>& nominal_w() const { return nominal_w_; }
-  /// Per sample: the time-weighted mean command over the command window (step 0 always counts).
   const std::vector<double>& command_v() const { return command_v_; }
   const std::vector<double>& command_w() const { return command_w_; }
 
  private:
-  struct Nominal {
-    double v, w, w_bound, w_second, t_switch;
-    bool noisy;
-  };
-  Nominal draw_nominal(const SamplingRequest& r, NormalSampler& rng, int s, double horizon) const;
-  void fill_sample(const SamplingRequest& r, const Nominal& nominal, int s, MotionBatch& batch);
+  void fill_sample(const SamplingRequest& r, const NominalCommand& nominal, int s, MotionBatch& batch);
 
-  DdpSamplingParameters params_;
-  double command_horizon_;
+  std::unique_ptr<NominalCommandSource> source_;
+  double linear_std_, angular_std_, command_horizon_;
   int steps_ = 0;
-  VelocityWindow window_;  // this cycle's (set by sample())
   std::vector<float> noise_;
   std::vector<double> nominal_v_, nominal_w_, command_v_, command_w_;
 };

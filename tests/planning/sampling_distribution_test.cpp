@@ -246,11 +246,127 @@ struct WindowFixture {
   }
 };
 
-TEST(DynamicWindowSampling, StaysInTheWindowAndTheLateralBound) {
+// The DDP system's stack, as its planner builds it.
+NominalJitterSampling ddp_sampling(const DdpSamplingParameters& p, double command_horizon) {
+  return NominalJitterSampling(make_ddp_nominal_source(p), p.linear_stddev, p.angular_stddev, command_horizon);
+}
+
+TEST(DynamicWindowNominal, UniformOverTheWindowWithWarmStartAndLateralBound) {
   WindowFixture f;
   f.p.window_linear = 0.4;
   f.p.window_angular = 0.5;
-  DynamicWindowSampling dist(f.p, 2.0);
+  f.r.max_lateral_acceleration = 0.0;  // off: the window alone bounds w
+  DynamicWindowNominal source(f.p);
+  source.begin(f.r);
+  EXPECT_DOUBLE_EQ(source.window().v_lo, 0.6);
+  EXPECT_DOUBLE_EQ(source.window().v_hi, 1.4);
+  NormalSampler rng(6);
+  const NominalCommand previous = source.draw(f.r, rng, 0), straight = source.draw(f.r, rng, 1);
+  EXPECT_TRUE(previous.fixed && straight.fixed);
+  EXPECT_DOUBLE_EQ(previous.v, 0.9);
+  EXPECT_DOUBLE_EQ(previous.w, 0.1);
+  EXPECT_DOUBLE_EQ(straight.v, 1.4);
+  EXPECT_DOUBLE_EQ(straight.w, 0.0);
+  double sum_v = 0.0, sum_w = 0.0, sq_v = 0.0;
+  for (int s = 2; s < kN + 2; ++s) {
+    const NominalCommand m = source.draw(f.r, rng, s);
+    EXPECT_FALSE(m.fixed);
+    EXPECT_EQ(m.turn_rate_at(10.0), m.w);  // one segment: the rate never changes
+    sum_v += m.v;
+    sum_w += m.w;
+    sq_v += (m.v - 1.0) * (m.v - 1.0);
+  }
+  // Uniform over [0.6, 1.4] x [-0.3, 0.7]: centred, with spread width / sqrt(12).
+  EXPECT_NEAR(sum_v / kN, 1.0, 0.01);
+  EXPECT_NEAR(sum_w / kN, 0.2, 0.015);
+  EXPECT_NEAR(std::sqrt(sq_v / kN), 0.8 / std::sqrt(12.0), 0.01);
+  // The lateral bound: |w| <= a / |v|.
+  f.r.max_lateral_acceleration = 0.2;
+  for (int s = 2; s < 200; ++s) {
+    const NominalCommand m = source.draw(f.r, rng, s);
+    EXPECT_DOUBLE_EQ(m.w_bound, std::min(2.0, 0.2 / m.v));
+    EXPECT_LE(std::abs(m.w), m.w_bound);
+  }
+}
+
+TEST(TwoSegmentNominal, SplitsTheHorizonForItsShareOfTheSamples) {
+  WindowFixture f;
+  f.p.switch_fraction = 0.4;
+  f.p.straighten_fraction = 0.5;
+  TwoSegmentNominal source(std::make_unique<DynamicWindowNominal>(f.p), f.p);
+  source.begin(f.r);
+  NormalSampler rng(8);
+  EXPECT_FALSE(std::isfinite(source.draw(f.r, rng, 0).t_switch));  // warm-start samples stay as they are
+  EXPECT_FALSE(std::isfinite(source.draw(f.r, rng, 1).t_switch));
+  int switched = 0, straightened = 0;
+  double sum_t = 0.0;
+  for (int s = 2; s < kN + 2; ++s) {
+    const NominalCommand m = source.draw(f.r, rng, s);
+    if (!std::isfinite(m.t_switch)) {
+      EXPECT_EQ(m.w_second, m.w);
+      continue;
+    }
+    ++switched;
+    sum_t += m.t_switch;
+    EXPECT_GE(m.t_switch, 0.2);
+    EXPECT_LE(m.t_switch, 1.2);
+    EXPECT_LE(std::abs(m.w_second), m.w_bound);
+    EXPECT_EQ(m.turn_rate_at(m.t_switch - 1e-6), m.w);
+    EXPECT_EQ(m.turn_rate_at(m.t_switch), m.w_second);
+    if (m.w_second == 0.0) ++straightened;
+  }
+  EXPECT_NEAR(static_cast<double>(switched) / kN, 0.4, 0.03);
+  EXPECT_NEAR(static_cast<double>(straightened) / switched, 0.5, 0.04);
+  EXPECT_NEAR(sum_t / switched, 0.7, 0.03);  // switch times uniform over [0.2, 1.2]
+  // The first segment's draws are the window's own: the same seed gives the same first rates.
+  DynamicWindowNominal plain(f.p);
+  plain.begin(f.r);
+  TwoSegmentNominal again(std::make_unique<DynamicWindowNominal>(f.p), f.p);
+  again.begin(f.r);
+  NormalSampler ra(3), rb(3), rc(3);
+  const NominalCommand a = again.draw(f.r, ra, 5), b = source.draw(f.r, rb, 5), c = plain.draw(f.r, rc, 5);
+  EXPECT_EQ(a.v, b.v);
+  EXPECT_EQ(a.w, b.w);
+  EXPECT_EQ(a.t_switch, b.t_switch);
+  EXPECT_EQ(a.v, c.v);
+  EXPECT_EQ(a.w, c.w);
+}
+
+TEST(NominalJitterSampling, JitterHasTheConfiguredSpreadAndRespectsTheBounds) {
+  WindowFixture f;
+  f.p.linear_stddev = 0.1;
+  f.p.angular_stddev = 0.2;
+  f.r.v_min = -10.0;  // far from the box: the jitter is not clipped
+  f.r.v_max = 10.0;
+  f.r.w_max = 10.0;
+  f.r.max_lateral_acceleration = 0.0;
+  NominalJitterSampling dist(make_ddp_nominal_source(f.p), 0.1, 0.2, 2.0);
+  dist.allocate(200, 20);
+  NormalSampler rng(12);
+  ASSERT_EQ(dist.sample(f.r, rng, f.b, 200), 200);
+  std::vector<float> dv, dw;
+  for (int s = 2; s < 200; ++s)
+    for (int t = 0; t < 20; ++t) {
+      dv.push_back(f.b.v_cmd(s, t) - static_cast<float>(dist.nominal_v()[static_cast<std::size_t>(s)]));
+      dw.push_back(f.b.w_cmd(s, t) - static_cast<float>(dist.nominal_w()[static_cast<std::size_t>(s)]));
+    }
+  const Moments mv = moments(dv.data(), static_cast<int>(dv.size())), mw = moments(dw.data(), static_cast<int>(dw.size()));
+  EXPECT_NEAR(mv.mean, 0.0, 0.01);
+  EXPECT_NEAR(mv.std, 0.1, 0.005);
+  EXPECT_NEAR(mw.mean, 0.0, 0.02);
+  EXPECT_NEAR(mw.std, 0.2, 0.01);
+  // Fixed (warm-start) samples carry no jitter.
+  for (int t = 0; t < 20; ++t) {
+    EXPECT_EQ(f.b.v_cmd(0, t), 0.9f);
+    EXPECT_EQ(f.b.w_cmd(0, t), 0.1f);
+  }
+}
+
+TEST(DdpSampling, StaysInTheWindowAndTheLateralBound) {
+  WindowFixture f;
+  f.p.window_linear = 0.4;
+  f.p.window_angular = 0.5;
+  NominalJitterSampling dist = ddp_sampling(f.p, 2.0);
   dist.allocate(200, 20);
   NormalSampler rng(2);
   dist.sample(f.r, rng, f.b, 200);
@@ -273,14 +389,14 @@ TEST(DynamicWindowSampling, StaysInTheWindowAndTheLateralBound) {
   }
 }
 
-TEST(DynamicWindowSampling, CommandIsTheTimeWeightedMeanOverTheCommandWindow) {
+TEST(DdpSampling, CommandIsTheTimeWeightedMeanOverTheCommandWindow) {
   WindowFixture f;
-  DynamicWindowSampling dist(f.p, 0.0);  // 0: the first step alone
+  NominalJitterSampling dist = ddp_sampling(f.p, 0.0);  // 0: the first step alone
   dist.allocate(200, 20);
   NormalSampler rng(2);
   dist.sample(f.r, rng, f.b, 50);
   for (int s = 0; s < 50; ++s) EXPECT_NEAR(dist.command_v()[static_cast<std::size_t>(s)], f.b.v_cmd(s, 0), 1e-6);
-  DynamicWindowSampling whole(f.p, 10.0);
+  NominalJitterSampling whole = ddp_sampling(f.p, 10.0);
   whole.allocate(200, 20);
   NormalSampler rng2(2);
   whole.sample(f.r, rng2, f.b, 50);
@@ -289,7 +405,7 @@ TEST(DynamicWindowSampling, CommandIsTheTimeWeightedMeanOverTheCommandWindow) {
   EXPECT_NEAR(whole.command_v()[7], sum / f.schedule.horizon(), 1e-5);
 }
 
-TEST(DynamicWindowSampling, TwoSegmentSamplesStraightenAfterTheSwitch) {
+TEST(DdpSampling, TwoSegmentSamplesStraightenAfterTheSwitch) {
   WindowFixture f;
   f.p.switch_fraction = 1.0;
   f.p.straighten_fraction = 1.0;
@@ -297,7 +413,7 @@ TEST(DynamicWindowSampling, TwoSegmentSamplesStraightenAfterTheSwitch) {
   f.p.switch_time_max = 0.5;
   f.p.angular_stddev = 0.0;
   f.p.warm_start = false;
-  DynamicWindowSampling dist(f.p, 2.0);
+  NominalJitterSampling dist = ddp_sampling(f.p, 2.0);
   dist.allocate(200, 20);
   NormalSampler rng(4);
   dist.sample(f.r, rng, f.b, 100);
@@ -308,10 +424,10 @@ TEST(DynamicWindowSampling, TwoSegmentSamplesStraightenAfterTheSwitch) {
     }
 }
 
-TEST(DynamicWindowSampling, SameSeedSameSamples) {
+TEST(DdpSampling, SameSeedSameSamples) {
   WindowFixture f;
   f.p.switch_fraction = 0.5;
-  DynamicWindowSampling a(f.p, 2.0), b(f.p, 2.0);
+  NominalJitterSampling a = ddp_sampling(f.p, 2.0), b = ddp_sampling(f.p, 2.0);
   a.allocate(200, 20);
   b.allocate(200, 20);
   NormalSampler ra(9), rb(9);
