@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "planning_test_util.hpp"
+
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -436,6 +438,78 @@ TEST(DdpSampling, SameSeedSameSamples) {
   b.sample(f.r, rb, other, 200);
   EXPECT_TRUE((f.b.v_cmd == other.v_cmd).all());
   EXPECT_TRUE((f.b.w_cmd == other.w_cmd).all());
+}
+
+
+// The MPPI family's stacks: the same seed gives the same samples, whichever noise is stacked.
+std::unique_ptr<SamplingDistribution> perturbation(int kind) {
+  std::unique_ptr<StepNoise> noise;
+  if (kind == 0) noise = std::make_unique<GaussianNoise>();
+  else noise = std::make_unique<NormalLogNormalNoise>(LogNormalFactor::from_normal_std(0.2, 0.5));
+  if (kind == 2) noise = std::make_unique<OuCorrelatedNoise>(std::move(noise), 0.3);
+  return std::make_unique<MeanPerturbation>(std::move(noise), 0.3, 0.6, true);
+}
+
+TEST(MeanPerturbation, SameSeedSameSamplesForEveryNoise) {
+  const auto schedule = FidelitySchedule::decremental(2.0, 20, 1.7, 16);
+  std::vector<float> mean_v(20, 0.7f), mean_w(20, 0.2f);
+  SamplingRequest r;
+  r.schedule = &schedule;
+  r.v_min = -0.2;
+  r.v_max = 1.5;
+  r.w_max = 2.0;
+  r.mean_v = mean_v.data();
+  r.mean_w = mean_w.data();
+  for (int kind = 0; kind < 3; ++kind) {
+    auto a = perturbation(kind), b = perturbation(kind);
+    a->allocate(128, 20);
+    b->allocate(128, 20);
+    MotionBatch ba, bb;
+    ba.v_cmd.setZero(128, 20);
+    ba.w_cmd.setZero(128, 20);
+    bb = ba;
+    NormalSampler ra(21), rb(21);
+    ASSERT_EQ(a->sample(r, ra, ba, 128), 128);
+    ASSERT_EQ(b->sample(r, rb, bb, 128), 128);
+    EXPECT_TRUE((ba.v_cmd == bb.v_cmd).all()) << kind;
+    EXPECT_TRUE((ba.w_cmd == bb.w_cmd).all()) << kind;
+    EXPECT_GE(ba.v_cmd.minCoeff(), -0.2f) << kind;
+    EXPECT_LE(ba.v_cmd.maxCoeff(), 1.5f) << kind;
+    EXPECT_LE(ba.w_cmd.abs().maxCoeff(), 2.0f) << kind;
+  }
+}
+
+// z exp(mu + sigma z') has standard deviation exp(mu + sigma^2) (LogNormalFactor::effective_std).
+TEST(StepNoise, NormalLogNormalSpreadIsTheEffectiveStd) {
+  const LogNormalFactor f = LogNormalFactor::from_normal_std(0.2, 0.5);
+  NormalLogNormalNoise noise(f);
+  constexpr int n = 40000;
+  noise.allocate(n);
+  NormalSampler rng(17);
+  const auto schedule = FidelitySchedule::uniform(0.1, 5, 8);
+  std::vector<float> v(n), w(n);
+  noise.draw(rng, schedule, 0, v.data(), w.data(), n);
+  for (const auto& x : {v, w}) EXPECT_NEAR(moments(x.data(), n).std / f.effective_std(1.0), 1.0, 0.08);
+}
+
+// Every component draws into the storage allocate() sized: nothing allocates in the control cycle.
+TEST(SamplingDistributions, NoAllocationOnceAllocated) {
+  WindowFixture f;
+  f.p.switch_fraction = 0.5;
+  std::vector<std::unique_ptr<SamplingDistribution>> all;
+  for (int kind = 0; kind < 3; ++kind) all.push_back(perturbation(kind));
+  all.push_back(std::make_unique<DynamicWindowGrid>(5, 9, 0.4, 0.8));
+  all.push_back(std::make_unique<NominalJitterSampling>(make_ddp_nominal_source(f.p), 0.05, 0.05, 0.3));
+  std::vector<float> mean_v(20, 0.7f), mean_w(20, 0.2f);
+  f.r.mean_v = mean_v.data();
+  f.r.mean_w = mean_w.data();
+  NormalSampler rng(2);
+  for (auto& d : all) d->allocate(200, 20);
+  for (auto& d : all) d->sample(f.r, rng, f.b, 200);  // warm
+  test::AllocationCounter counter;
+  for (int i = 0; i < 3; ++i)
+    for (auto& d : all) d->sample(f.r, rng, f.b, 200);
+  EXPECT_EQ(counter.count(), 0);
 }
 
 }  // namespace
