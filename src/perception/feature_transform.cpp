@@ -226,8 +226,15 @@ void propagate_features(const GridFrame& g, const LocalFeature* features, std::v
     if (tiles == nullptr) f(0, nx);
     else tiles->for_each_span(nx, iy, f);
   };
-  // Forward: rows bottom to top; backward: rows top to bottom (the 8SSEDT mask).
-  for (int iy = 0; iy < ny; ++iy) {
+  // Forward: rows bottom to top; backward: rows top to bottom (the 8SSEDT mask). The forward
+  // pass starts at the lowest row holding a feature: below it every offer comes from an empty
+  // cell (left, or the rows beneath), so those rows would come out as they went in. Looking for
+  // that row costs a load a cell; the pass costs about 30.
+  const std::int32_t* cells = nearest_v.data();
+  const auto first_nonempty = std::find_if(cells, cells + static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny),
+                                           [](std::int32_t f) { return f >= 0; });
+  const int first_row = static_cast<int>(static_cast<std::size_t>(first_nonempty - cells) / row);
+  for (int iy = first_row; iy < ny; ++iy) {
     const float cy = centres[iy];
     const std::size_t base = static_cast<std::size_t>(iy) * row;
     spans(iy, [&](int first, int end) { forward_span(r, base, row, iy, nx, first, end, cy); });
