@@ -23,16 +23,21 @@ mkdir -p "$OUT"
 ddpnav=${DDPNAV:-./build/ddpnav}  # DDPNAV: another build of the same commit
 [ -x "$ddpnav" ] || ./scripts/build.sh
 
+# Table I's sweep: table1 OUT_FILE TRIALS [global ddpnav options, e.g. --plant NAME]
+table1() {
+  local out=$1 trials=$2
+  shift 2
+  "$ddpnav" "$@" bench --barn-dir "$BARN_DIR" --worlds "$WORLDS" --skip-missing-worlds --trials "$trials" --jobs "$JOBS" \
+    --planners dwa,dwa-ddp,mppi,mppi-ddp,log-mppi,log-mppi-ddp,ddp --speeds 1.0,1.5,2.0 --out "$out"
+}
+
 start=$(date +%s)
-"$ddpnav" bench --barn-dir "$BARN_DIR" --worlds "$WORLDS" --skip-missing-worlds --trials "$TRIALS" --jobs "$JOBS" \
-  --planners dwa,dwa-ddp,mppi,mppi-ddp,log-mppi,log-mppi-ddp,ddp --speeds 1.0,1.5,2.0 --out "$OUT/table1.jsonl"
+table1 "$OUT/table1.jsonl" "$TRIALS"
 table1_end=$(date +%s)
 declare -A plant_wall
 for plant in $PLANTS; do
   plant_start=$(date +%s)
-  "$ddpnav" --plant "$plant" bench --barn-dir "$BARN_DIR" --worlds "$WORLDS" --skip-missing-worlds \
-    --trials "$PLANT_TRIALS" --jobs "$JOBS" --planners dwa,dwa-ddp,mppi,mppi-ddp,log-mppi,log-mppi-ddp,ddp \
-    --speeds 1.0,1.5,2.0 --out "$OUT/table1_$plant.jsonl"
+  table1 "$OUT/table1_$plant.jsonl" "$PLANT_TRIALS" --plant "$plant"
   plant_wall[$plant]=$(( $(date +%s) - plant_start ))
 done
 p_files=()
