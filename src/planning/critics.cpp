@@ -6,6 +6,10 @@
 #include <numbers>
 #include <stdexcept>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace ddpnav {
 
 // ---------------------------------------------------------------------------------------------
@@ -16,10 +20,12 @@ LocalPath::LocalPath(int max_points, double spacing) : spacing_(spacing) {
   x_.setZero(max_points);
   y_.setZero(max_points);
   s_.setZero(max_points);
+  for (auto* a : {&seg_ax_, &seg_ay_, &seg_abx_, &seg_aby_, &seg_inv_, &seg_s0_, &seg_len_}) a->setZero(max_points);
 }
 
 void LocalPath::update(const std::vector<Vec2>* path, Vec2 robot, double length) {
   size_ = 0;
+  segments_ = 0;
   if (path == nullptr || path->empty()) return;
   const auto& p = *path;
   std::size_t nearest = 0;
@@ -50,10 +56,32 @@ void LocalPath::update(const std::vector<Vec2>* path, Vec2 robot, double length)
       next_emit += spacing_;
     }
     travelled += seg;
-    if (travelled >= length || size_ >= cap) return;
+    if (travelled >= length || size_ >= cap) {
+      prepare_segments();
+      return;
+    }
   }
   const Vec2 last{x_[size_ - 1], y_[size_ - 1]};
   if (size_ < cap && distance(last, p.back()) > 1e-3) push(p.back());
+  prepare_segments();
+}
+
+void LocalPath::prepare_segments() {
+  segments_ = 0;
+  for (int j = 0; j + 1 < size_; ++j) {
+    const float ax = x_[j], ay = y_[j];
+    const float abx = x_[j + 1] - ax, aby = y_[j + 1] - ay;
+    const float len2 = abx * abx + aby * aby;
+    if (len2 <= 0.0f) continue;  // as project_scalar: NaN lengths stay in
+    seg_ax_[segments_] = ax;
+    seg_ay_[segments_] = ay;
+    seg_abx_[segments_] = abx;
+    seg_aby_[segments_] = aby;
+    seg_inv_[segments_] = 1.0f / len2;
+    seg_s0_[segments_] = s_[j];
+    seg_len_[segments_] = s_[j + 1] - s_[j];
+    ++segments_;
+  }
 }
 
 Vec2 LocalPath::point_at(double s) const {
@@ -69,7 +97,57 @@ Vec2 LocalPath::point_at(double s) const {
   return {x_[j] + u * (x_[j + 1] - x_[j]), y_[j] + u * (y_[j + 1] - y_[j])};
 }
 
+#if defined(__AVX2__)
+namespace {
+/// a * b rounded on its own: GCC contracts a product and a following subtraction of intrinsics into
+/// one FMA (-ffp-contract=fast), which project_scalar's compiled code does not do for dx - u abx.
+inline __m256 unfused_mul(__m256 a, __m256 b) {
+  __m256 p = _mm256_mul_ps(a, b);
+  asm("" : "+x"(p));
+  return p;
+}
+}  // namespace
+#endif
+
+bool LocalPath::has_vector_projection() {
+#if defined(__AVX2__)
+  return true;
+#else
+  return false;
+#endif
+}
+
+// Points outer (8 in registers), segments inner: each point still meets the segments in path
+// order, and every lane does project_scalar's operations in its order. That loop as written does
+// not vectorise (GCC keeps its clamps and selects as branches under -ftrapping-math), and it was
+// 10 % of MPPI at Nav2's size (docs/PERFORMANCE.md).
 void LocalPath::project(const float* px, const float* py, int n, float* arc, float* best) const {
+  int i = 0;
+#if defined(__AVX2__)
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+  for (; i + 8 <= n; i += 8) {
+    const __m256 x = _mm256_loadu_ps(px + i), y = _mm256_loadu_ps(py + i);
+    __m256 b = _mm256_set1_ps(std::numeric_limits<float>::max()), a = zero;
+    for (int j = 0; j < segments_; ++j) {
+      const __m256 abx = _mm256_set1_ps(seg_abx_[j]), aby = _mm256_set1_ps(seg_aby_[j]);
+      const __m256 dx = _mm256_sub_ps(x, _mm256_set1_ps(seg_ax_[j])), dy = _mm256_sub_ps(y, _mm256_set1_ps(seg_ay_[j]));
+      __m256 u = _mm256_mul_ps(_mm256_fmadd_ps(dx, abx, unfused_mul(dy, aby)), _mm256_set1_ps(seg_inv_[j]));
+      // max(0, u) then min(1, u) in this operand order keep a NaN u, as the scalar clamp does.
+      u = _mm256_min_ps(one, _mm256_max_ps(zero, u));
+      const __m256 ex = _mm256_sub_ps(dx, unfused_mul(u, abx)), ey = _mm256_sub_ps(dy, unfused_mul(u, aby));
+      const __m256 d2 = _mm256_fmadd_ps(ex, ex, unfused_mul(ey, ey));
+      const __m256 closer = _mm256_cmp_ps(d2, b, _CMP_LT_OQ);
+      b = _mm256_blendv_ps(b, d2, closer);
+      a = _mm256_blendv_ps(a, _mm256_fmadd_ps(u, _mm256_set1_ps(seg_len_[j]), _mm256_set1_ps(seg_s0_[j])), closer);
+    }
+    _mm256_storeu_ps(best + i, b);
+    _mm256_storeu_ps(arc + i, a);
+  }
+#endif
+  project_scalar(px + i, py + i, n - i, arc + i, best + i);
+}
+
+void LocalPath::project_scalar(const float* px, const float* py, int n, float* arc, float* best) const {
   for (int s = 0; s < n; ++s) {
     best[s] = std::numeric_limits<float>::max();
     arc[s] = 0.0f;
@@ -80,7 +158,8 @@ void LocalPath::project(const float* px, const float* py, int n, float* arc, flo
     const float len2 = abx * abx + aby * aby;
     if (len2 <= 0.0f) continue;
     const float inv = 1.0f / len2, s0 = s_[j], len = s_[j + 1] - s_[j];
-    // Plain loop with selects: the compiler vectorises it over the points.
+    // GCC compiles this loop to scalar code with branches; the FMAs it forms (dot, d2, arc) are
+    // the ones project()'s vector path writes out.
     for (int s = 0; s < n; ++s) {
       const float dx = px[s] - ax, dy = py[s] - ay;
       float u = (dx * abx + dy * aby) * inv;

@@ -33,17 +33,31 @@ class LocalPath {
   const Eigen::ArrayXf& arc() const { return s_; }
   /// The point at arc length s (clamped to the path); empty path: (0, 0).
   Vec2 point_at(double s) const;
-  /// For each of n points (px, py), the arc length of its projection on the path (nearest segment)
-  /// into arc; best is scratch of n floats. Vectorised over the points.
+  /// For each of n points (px, py), the arc length of its projection on the path (nearest segment;
+  /// the first of equally near ones) into arc; best receives the squared distance to it. Built for
+  /// AVX2 (x86-64-v3) it runs 8 points at a time over the segment table that update() prepares,
+  /// with the same float operations, FMAs and order as project_scalar (equal to the bit; the
+  /// remainder of n mod 8 points goes through project_scalar).
   void project(const float* px, const float* py, int n, float* arc, float* best) const;
+  /// The scalar path of project(), always compiled (tests compare the two).
+  void project_scalar(const float* px, const float* py, int n, float* arc, float* best) const;
+  /// Whether project() has a vector path in this build.
+  static bool has_vector_projection();
   /// Arc length of the whole local path (m).
   double length() const { return size_ > 0 ? s_[size_ - 1] : 0.0; }
   double spacing() const { return spacing_; }
 
  private:
+  /// Fills the segment table from x_, y_, s_ (the end of every update()).
+  void prepare_segments();
+
   int size_ = 0;
   double spacing_;
   Eigen::ArrayXf x_, y_, s_;
+  // The segments of non-zero length, for project()'s vector path: start, direction, 1 / length^2,
+  // arc length at the start and length of arc, as project_scalar computes them per segment.
+  int segments_ = 0;
+  Eigen::ArrayXf seg_ax_, seg_ay_, seg_abx_, seg_aby_, seg_inv_, seg_s0_, seg_len_;
 };
 
 /// What every critic may read in one cycle.

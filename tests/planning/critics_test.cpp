@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
+#include <random>
 
 #include "planning_test_util.hpp"
 
@@ -98,6 +102,50 @@ TEST(Critics, LocalPathStartsAtTheNearestPointAndStopsAtTheLength) {
   EXPECT_NEAR(lp.xs()[0], 2.0, 1e-6);
   EXPECT_NEAR(lp.xs()[lp.size() - 1], 3.0, 1e-5);
   for (int i = 1; i < lp.size(); ++i) EXPECT_NEAR(lp.xs()[i] - lp.xs()[i - 1], 0.1, 1e-5);
+}
+
+// project()'s vector path against project_scalar, to the bit, on random polylines (repeated
+// vertices, so zero-length segments too) and random points (far away, on vertices, NaN, infinite).
+TEST(Critics, LocalPathProjectionVectorPathEqualsScalarPathBitForBit) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> coord(-6.0, 6.0), step(0.0, 0.4), unit(0.0, 1.0);
+  const float specials[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                            -std::numeric_limits<float>::infinity(), 1e30f, -0.0f};
+  std::int64_t compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    LocalPath lp(trial % 3 == 0 ? 16 : 256, trial % 2 == 0 ? 0.1 : 0.37);
+    std::vector<Vec2> path{{coord(rng), coord(rng)}};
+    const int vertices = 1 + static_cast<int>(unit(rng) * 40);
+    for (int v = 0; v < vertices; ++v) {
+      const Vec2 last = path.back();
+      path.push_back(unit(rng) < 0.15 ? last : Vec2{last.x + step(rng) - 0.2, last.y + step(rng) - 0.2});
+    }
+    lp.update(&path, path[0], 1.0 + 20.0 * unit(rng));
+    const int n = static_cast<int>(unit(rng) * 300);
+    std::vector<float> px(n), py(n), arc_v(n), best_v(n), arc_s(n), best_s(n);
+    for (int i = 0; i < n; ++i) {
+      const double r = unit(rng);
+      if (r < 0.1 && lp.size() > 0) {  // exactly on a path point: ties between its two segments
+        const int j = static_cast<int>(unit(rng) * lp.size()) % lp.size();
+        px[i] = lp.xs()[j];
+        py[i] = lp.ys()[j];
+      } else if (r < 0.13) {
+        px[i] = specials[i % 5];
+        py[i] = static_cast<float>(coord(rng));
+      } else {
+        px[i] = static_cast<float>(coord(rng) * (r < 0.2 ? 100.0 : 1.0));
+        py[i] = static_cast<float>(coord(rng));
+      }
+    }
+    lp.project(px.data(), py.data(), n, arc_v.data(), best_v.data());
+    lp.project_scalar(px.data(), py.data(), n, arc_s.data(), best_s.data());
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(arc_v[i]), std::bit_cast<std::uint32_t>(arc_s[i])) << "trial " << trial << " point " << i;
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(best_v[i]), std::bit_cast<std::uint32_t>(best_s[i])) << "trial " << trial << " point " << i;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 20000);
 }
 
 TEST(Critics, ProgressIsPathLeftBeyondTheEnd) {
