@@ -109,6 +109,27 @@ PoseClearance FootprintCollisionChecker::pose_clearance(const DistanceField& fie
                            static_cast<float>(std::sin(yaw)), k);
 }
 
+namespace {
+
+// refine_many's block: point positions and clearances of up to kBlockLookups lookups, on the stack.
+constexpr int kBlockLookups = 1024;
+
+// The world position of footprint point (px, py) at a state, for refine_with_points and
+// refine_many alike. With FMA the contractions are written out: GCC fuses x + c px - s py as
+// below in the scalar code but differently where it vectorises a loop of them, and both paths
+// must give the same bits (and the scalar one those it gave before).
+inline void place(float x, float y, float c, float s, float px, float py, float& qx, float& qy) {
+#if defined(__FMA__)
+  qx = std::fma(-s, py, std::fma(c, px, x));
+  qy = std::fma(c, py, std::fma(s, px, y));
+#else
+  qx = x + c * px - s * py;
+  qy = y + s * px + c * py;
+#endif
+}
+
+}  // namespace
+
 double FootprintCollisionChecker::bound_from_points(const double* c, int k, double circle) const {
   double bound = c[0];
   for (int i = 1; i < k; ++i) bound = std::min(bound, c[i]);
@@ -129,8 +150,9 @@ void FootprintCollisionChecker::refine_with_points(const DistanceField& field, f
   double c[kMaxPoints];
   const auto query = [&](int first, int end) {
     for (int i = first; i < end; ++i) {
-      const float px = points_x_[static_cast<std::size_t>(i)], py = points_y_[static_cast<std::size_t>(i)];
-      c[i] = field.clearance(x + cos_yaw * px - sin_yaw * py, y + sin_yaw * px + cos_yaw * py);
+      float qx, qy;
+      place(x, y, cos_yaw, sin_yaw, points_x_[static_cast<std::size_t>(i)], points_y_[static_cast<std::size_t>(i)], qx, qy);
+      c[i] = field.clearance(qx, qy);
     }
     r.queries += end - first;
   };
@@ -146,6 +168,61 @@ void FootprintCollisionChecker::refine_with_points(const DistanceField& field, f
   query(kCorners, k);
   // Both are lower bounds on the same clearance; neither always dominates the other.
   r.body = std::max(by_corners, bound_from_points(c, k, r.body));
+}
+
+
+void FootprintCollisionChecker::refine_many(const DistanceField& field, const float* xs, const float* ys,
+                                            const float* cs, const float* ss, const float* centre, const int* idx,
+                                            int m, int k, float* body, std::int64_t& queries) const {
+  if (k < kCorners) k = config_.circle_refinement_points;
+  k = std::min(k, footprint_points());
+  if (k < kCorners) {  // the circle alone, rounded as refine's callers store it
+    for (int j = 0; j < m; ++j) body[idx[j]] = static_cast<float>(centre[idx[j]] - circumscribed_radius_);
+    return;
+  }
+  constexpr int kMaxStates = kBlockLookups / kCorners;
+  float qx[kBlockLookups], qy[kBlockLookups], corner[kBlockLookups], other[kBlockLookups];
+  double by_corners[kMaxStates];
+  int open[kMaxStates];
+  const int per_block = std::max(1, std::min(kMaxStates, kBlockLookups / k));
+  const int extra = k - kCorners;
+  double c[kMaxPoints];
+  for (int first = 0; first < m; first += per_block) {
+    const int count = std::min(per_block, m - first);
+    const int* block = idx + first;
+    // The corners of every state of the block, looked up together.
+    for (int j = 0; j < count; ++j)
+      for (int i = 0; i < kCorners; ++i)
+        place(xs[block[j]], ys[block[j]], cs[block[j]], ss[block[j]], points_x_[static_cast<std::size_t>(i)],
+              points_y_[static_cast<std::size_t>(i)], qx[j * kCorners + i], qy[j * kCorners + i]);
+    field.clearances(qx, qy, count * kCorners, corner);
+    int pending = 0;
+    for (int j = 0; j < count; ++j) {
+      const int s = block[j];
+      for (int i = 0; i < kCorners; ++i) c[i] = corner[j * kCorners + i];
+      by_corners[j] = bound_from_points(c, kCorners, centre[s] - circumscribed_radius_);
+      queries += kCorners;
+      if (k == kCorners || by_corners[j] >= config_.exact_check_distance)
+        body[s] = static_cast<float>(by_corners[j]);
+      else
+        open[pending++] = j;
+    }
+    // Then the other points of the states the corners left open.
+    for (int p = 0; p < pending; ++p) {
+      const int s = block[open[p]];
+      for (int i = 0; i < extra; ++i)
+        place(xs[s], ys[s], cs[s], ss[s], points_x_[static_cast<std::size_t>(kCorners + i)],
+              points_y_[static_cast<std::size_t>(kCorners + i)], qx[p * extra + i], qy[p * extra + i]);
+    }
+    field.clearances(qx, qy, pending * extra, other);
+    for (int p = 0; p < pending; ++p) {
+      const int j = open[p], s = block[j];
+      for (int i = 0; i < kCorners; ++i) c[i] = corner[j * kCorners + i];
+      for (int i = 0; i < extra; ++i) c[kCorners + i] = other[p * extra + i];
+      body[s] = static_cast<float>(std::max(by_corners[j], bound_from_points(c, k, centre[s] - circumscribed_radius_)));
+      queries += extra;
+    }
+  }
 }
 
 PoseClearance FootprintCollisionChecker::exact_pose_clearance(const DistanceField& field, const Pose2& pose) const {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "config/config.hpp"
@@ -88,6 +89,17 @@ class FootprintCollisionChecker {
     if (k < 4) k = config_.circle_refinement_points;
     if (k >= 4) refine_with_points(field, x, y, cos_yaw, sin_yaw, k, r);
   }
+
+  /// refine() for m states of a rollout column at once: state idx[j] has position (xs, ys),
+  /// heading (cs, ss) and centre clearance centre[], and its circle bound cannot prove
+  /// exact_check_distance (the caller culled the others). Writes each state's body bound (as float;
+  /// the circle bound centre - radius in double where no points are checked) to body[idx[j]] and
+  /// adds the lookups to queries. Equal to refine() one state at a time, bit
+  /// for bit: the same point positions and bounds, with the lookups of up to 64 states gathered
+  /// into one DistanceField::clearances call (corners first, then the other points of the states
+  /// whose corners could not prove exact_check_distance).
+  void refine_many(const DistanceField& field, const float* xs, const float* ys, const float* cs, const float* ss,
+                   const float* centre, const int* idx, int m, int k, float* body, std::int64_t& queries) const;
 
   /// Lower bound on the body's clearance during the motion from pose a to pose b, where the centre
   /// moves `translation` (m) and the heading turns `rotation` (rad). Every boundary point travels at

@@ -1,8 +1,14 @@
 #include "planning/rollout.hpp"
 
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 namespace ddpnav {
 
@@ -12,6 +18,7 @@ void RolloutBatch::allocate(int capacity, int steps) {
   for (auto* a : {&v_cmd, &w_cmd, &x, &y, &yaw, &v, &w, &cos_yaw, &sin_yaw, &clearance}) a->setZero(capacity, steps);
   min_clearance.setZero(capacity);
   first_invalid.setConstant(capacity, -1);
+  scratch_index.setZero(capacity);
   for (auto* a : {&scratch_centre, &scratch_body, &scratch_translation, &scratch_rotation, &scratch_here_centre,
                   &scratch_here_body, &scratch_segment})
     a->setZero(capacity);
@@ -49,7 +56,31 @@ void path_bound_column(const A& ca, const B& cb, const D& travel, Out out) {
   out = (ca - out).max(cb - (travel - out));
 }
 
+/// The smallest float f with double(f) - offset >= bound, so that for every float c (NaN
+/// included) "double(c) - offset >= bound" is "c >= f" and "double(c) - offset < bound" is
+/// "c < f": the double decisions of the scalar passes, made on float lanes. double(f) - offset
+/// rounds monotonically in f, so the floats that reach the bound are those from f up. Empty when
+/// the bound is not finite (the callers then take the scalar path).
+std::optional<float> float_threshold(double offset, double bound) {
+  if (!std::isfinite(bound) || !std::isfinite(offset)) return std::nullopt;
+  const auto reaches = [&](float f) { return static_cast<double>(f) - offset >= bound; };
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  float f = static_cast<float>(bound + offset);
+  for (int i = 0; i < 64 && !reaches(f); ++i) f = std::nextafter(f, kInf);
+  for (int i = 0; i < 64 && reaches(std::nextafter(f, -kInf)); ++i) f = std::nextafter(f, -kInf);
+  if (!reaches(f) || reaches(std::nextafter(f, -kInf))) return std::nullopt;
+  return f;
+}
+
 }  // namespace
+
+bool RolloutEngine::has_vector_lanes() {
+#if defined(__AVX2__)
+  return true;
+#else
+  return false;
+#endif
+}
 
 // Column by column (step t over all samples at once): the centre lookups gathered for the whole
 // column (DistanceField::clearances), the footprint points only for the live states that the
@@ -90,26 +121,15 @@ CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChec
       tr = ((b.x.col(t).head(n) - b.x.col(t - 1).head(n)).square() + (b.y.col(t).head(n) - b.y.col(t - 1).head(n)).square()).sqrt();
       rot = (b.yaw.col(t).head(n) - b.yaw.col(t - 1).head(n)).abs();
     }
-    const float* xs = &b.x(0, t);
-    const float* ys = &b.y(0, t);
-    const float* cs = &b.cos_yaw(0, t);
-    const float* ss = &b.sin_yaw(0, t);
     // Centre clearances of the whole column (dead samples too: cheaper than compacting), then the
     // whole-body circle bound.
     auto centre = b.scratch_here_centre.head(n);
     auto body = b.scratch_here_body.head(n);
-    field.clearances(xs, ys, n, centre.data());
+    field.clearances(&b.x(0, t), &b.y(0, t), n, centre.data());
     body = centre - radius_f;
     stats.field_queries += alive;
     stats.states_checked += alive;
-    for (int s = 0; s < n; ++s) {
-      if (b.first_invalid[s] >= 0) continue;
-      PoseClearance here{centre[s], centre[s] - radius, 0};
-      if (here.body >= checker.config().exact_check_distance) continue;
-      checker.refine(field, xs[s], ys[s], cs[s], ss[s], k, here);
-      body[s] = static_cast<float>(here.body);
-      stats.field_queries += here.queries;
-    }
+    refine_column(checker, field, t, k, stats, b);
     // segment_clearance over the column: the larger of the points' and the circle's path bound.
     auto seg = b.scratch_segment.head(n);
     path_bound_column(prev_body.head(n), body, tr + radius_f * rot, seg);
@@ -122,34 +142,117 @@ CollisionStatistics RolloutEngine::check_collisions(const FootprintCollisionChec
   return stats;
 }
 
+void RolloutEngine::refine_column(const FootprintCollisionChecker& checker, const DistanceField& field, int t, int k,
+                                  CollisionStatistics& stats, RolloutBatch& b) const {
+  const int n = b.samples();
+  const double radius = checker.circumscribed_radius();
+  const double exact = checker.config().exact_check_distance;
+  const float* xs = &b.x(0, t);
+  const float* ys = &b.y(0, t);
+  const float* cs = &b.cos_yaw(0, t);
+  const float* ss = &b.sin_yaw(0, t);
+  const float* centre = b.scratch_here_centre.data();
+  float* body = b.scratch_here_body.data();
+  if (!vector_lanes_) {  // one state at a time: the reference the gathered path is tested against
+    for (int s = 0; s < n; ++s) {
+      if (b.first_invalid[s] >= 0) continue;
+      PoseClearance here{centre[s], centre[s] - radius, 0};
+      if (here.body >= exact) continue;
+      checker.refine(field, xs[s], ys[s], cs[s], ss[s], k, here);
+      body[s] = static_cast<float>(here.body);
+      stats.field_queries += here.queries;
+    }
+    return;
+  }
+  // The live states whose circle cannot prove exact_check_distance, then their footprint points
+  // in gathered blocks.
+  int* need = b.scratch_index.data();
+  int m = 0, s = 0;
+#if defined(__AVX2__)
+  // 8 samples a step: live (first_invalid < 0, its sign bit) and not cleared by the circle
+  // (centre >= the float threshold of "centre - radius >= exact_check_distance" in double).
+  if (const auto clear = float_threshold(radius, exact)) {
+    const __m256 threshold = _mm256_set1_ps(*clear);
+    for (; s + 8 <= n; s += 8) {
+      const int live = _mm256_movemask_ps(_mm256_loadu_ps(reinterpret_cast<const float*>(&b.first_invalid[s])));
+      const int cleared = _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(centre + s), threshold, _CMP_GE_OQ));
+      for (unsigned bits = static_cast<unsigned>(live & ~cleared); bits != 0; bits &= bits - 1)
+        need[m++] = s + std::countr_zero(bits);
+    }
+  }
+#endif
+  for (; s < n; ++s)
+    if (b.first_invalid[s] < 0 && !(centre[s] - radius >= exact)) need[m++] = s;
+  checker.refine_many(field, xs, ys, cs, ss, centre, need, m, k, body, stats.field_queries);
+}
+
+bool RolloutEngine::apply_sample(const FootprintCollisionChecker& checker, const DistanceField& field,
+                                 const RolloutStart& start, int s, int t, int k, double required,
+                                 CollisionStatistics& stats, RolloutBatch& b) const {
+  double seg = b.scratch_segment[s];
+  const PoseClearance before{b.scratch_centre[s], b.scratch_body[s], 0};
+  const PoseClearance here{b.scratch_here_centre[s], b.scratch_here_body[s], 0};
+  if (seg < required && checker.config().sweep_subdivisions > 0 && before.body >= required && here.body >= required) {
+    // Both states are clear but the sweep bound is not: look at the motion between them.
+    const Pose2 pa = t == 0 ? Pose2{start.x, start.y, start.yaw} : Pose2{b.x(s, t - 1), b.y(s, t - 1), b.yaw(s, t - 1)};
+    int queries = 0;
+    seg = checker.swept_clearance(field, pa, before, {b.x(s, t), b.y(s, t), b.yaw(s, t)}, here, std::max(k, 4), required, queries);
+    stats.field_queries += queries;
+  }
+  b.clearance(s, t) = static_cast<float>(seg);
+  b.min_clearance[s] = std::min(b.min_clearance[s], static_cast<float>(seg));
+  b.scratch_centre[s] = b.scratch_here_centre[s];
+  b.scratch_body[s] = b.scratch_here_body[s];
+  if (seg < required) {
+    b.first_invalid[s] = t;
+    return true;
+  }
+  return false;
+}
+
 void RolloutEngine::apply_column(const FootprintCollisionChecker& checker, const DistanceField& field,
                                  const RolloutStart& start, int t, int k, double required, CollisionStatistics& stats,
                                  RolloutBatch& b) const {
   const int n = b.samples();
-  const bool bisect = checker.config().sweep_subdivisions > 0;
-  float* clear = &b.clearance(0, t);
   int alive = b.valid_count_;
-  for (int s = 0; s < n; ++s) {
-    if (b.first_invalid[s] >= 0) continue;
-    double seg = b.scratch_segment[s];
-    const PoseClearance before{b.scratch_centre[s], b.scratch_body[s], 0};
-    const PoseClearance here{b.scratch_here_centre[s], b.scratch_here_body[s], 0};
-    if (seg < required && bisect && before.body >= required && here.body >= required) {
-      // Both states are clear but the sweep bound is not: look at the motion between them.
-      const Pose2 pa = t == 0 ? Pose2{start.x, start.y, start.yaw} : Pose2{b.x(s, t - 1), b.y(s, t - 1), b.yaw(s, t - 1)};
-      int queries = 0;
-      seg = checker.swept_clearance(field, pa, before, {b.x(s, t), b.y(s, t), b.yaw(s, t)}, here, std::max(k, 4), required, queries);
-      stats.field_queries += queries;
-    }
-    clear[s] = static_cast<float>(seg);
-    b.min_clearance[s] = std::min(b.min_clearance[s], static_cast<float>(seg));
-    b.scratch_centre[s] = b.scratch_here_centre[s];
-    b.scratch_body[s] = b.scratch_here_body[s];
-    if (seg < required) {
-      b.first_invalid[s] = t;
-      --alive;
+  int s = 0;
+#if defined(__AVX2__)
+  // 8 samples a step for the live samples that need no bisection: the sweep bound is stored and
+  // decides as in apply_sample (float lanes against the float threshold of `required`); the
+  // samples to bisect go through apply_sample one by one.
+  if (const auto req = float_threshold(0.0, required); req && vector_lanes_) {
+    const __m256 threshold = _mm256_set1_ps(*req);
+    const bool bisect = checker.config().sweep_subdivisions > 0;
+    float* clear = &b.clearance(0, t);
+    for (; s + 8 <= n; s += 8) {
+      const __m256i fi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&b.first_invalid[s]));
+      const __m256 live = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_setzero_si256(), fi));
+      if (_mm256_movemask_ps(live) == 0) continue;
+      const __m256 seg = _mm256_loadu_ps(&b.scratch_segment[s]);
+      const __m256 here_body = _mm256_loadu_ps(&b.scratch_here_body[s]);
+      const __m256 short_of = _mm256_cmp_ps(seg, threshold, _CMP_LT_OQ);
+      __m256 to_bisect = _mm256_setzero_ps();
+      if (bisect)
+        to_bisect = _mm256_and_ps(_mm256_and_ps(live, short_of),
+                                  _mm256_and_ps(_mm256_cmp_ps(_mm256_loadu_ps(&b.scratch_body[s]), threshold, _CMP_GE_OQ),
+                                                _mm256_cmp_ps(here_body, threshold, _CMP_GE_OQ)));
+      const __m256 plain = _mm256_andnot_ps(to_bisect, live);
+      const auto put = [&](float* at, __m256 value) { _mm256_storeu_ps(at, _mm256_blendv_ps(_mm256_loadu_ps(at), value, plain)); };
+      put(clear + s, seg);
+      put(&b.min_clearance[s], _mm256_min_ps(seg, _mm256_loadu_ps(&b.min_clearance[s])));  // (seg < m) ? seg : m
+      put(&b.scratch_centre[s], _mm256_loadu_ps(&b.scratch_here_centre[s]));
+      put(&b.scratch_body[s], here_body);
+      const __m256 dies = _mm256_and_ps(plain, short_of);
+      const __m256i now = _mm256_blendv_epi8(fi, _mm256_set1_epi32(t), _mm256_castps_si256(dies));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(&b.first_invalid[s]), now);
+      alive -= std::popcount(static_cast<unsigned>(_mm256_movemask_ps(dies)));
+      for (unsigned m = static_cast<unsigned>(_mm256_movemask_ps(to_bisect)); m != 0; m &= m - 1)
+        alive -= apply_sample(checker, field, start, s + std::countr_zero(m), t, k, required, stats, b);
     }
   }
+#endif
+  for (; s < n; ++s)
+    if (b.first_invalid[s] < 0) alive -= apply_sample(checker, field, start, s, t, k, required, stats, b);
   b.valid_count_ = alive;
 }
 

@@ -39,6 +39,8 @@ struct RolloutBatch : MotionBatch {
   Eigen::ArrayXf scratch_centre, scratch_body, scratch_translation, scratch_rotation;
   // The column being checked: centre and body clearance at step t's states, and the sweep bound.
   Eigen::ArrayXf scratch_here_centre, scratch_here_body, scratch_segment;
+  // The column's states that need footprint points (sample indices).
+  Eigen::ArrayXi scratch_index;
 
   int samples_ = 0;
   int valid_count_ = 0;
@@ -84,16 +86,34 @@ class RolloutEngine {
   /// Intervals as floats, indexed by step.
   const Eigen::ArrayXf& intervals() const { return intervals_; }
 
+  /// Whether check_collisions runs its per-sample passes (which states need the footprint points,
+  /// applying the sweep bound) 8 samples at a time (AVX2 builds) and the footprint points of a
+  /// column's states in gathered blocks (FootprintCollisionChecker::refine_many), or one sample at
+  /// a time (true by default). The two give the same bits (tests/planning/rollout_batch_test.cpp
+  /// compares them).
+  void set_vector_lanes(bool on) { vector_lanes_ = on; }
+  static bool has_vector_lanes();
+
  private:
+  /// check_collisions' footprint-point pass over step t's column: every live state whose
+  /// whole-body circle cannot prove exact_check_distance gets checker.refine; body is updated.
+  void refine_column(const FootprintCollisionChecker& checker, const DistanceField& field, int t, int k,
+                     CollisionStatistics& stats, RolloutBatch& batch) const;
   /// check_collisions' last pass over step t's column: the sweep bound (scratch_segment) applied to
   /// every live sample (bisected where both ends are clear but the bound is not), invalidations
   /// counted into batch.valid_count_.
   void apply_column(const FootprintCollisionChecker& checker, const DistanceField& field, const RolloutStart& start,
                     int t, int k, double required, CollisionStatistics& stats, RolloutBatch& batch) const;
 
+  /// One sample of apply_column (the scalar path, and the vector path's samples to bisect);
+  /// returns whether it became invalid.
+  bool apply_sample(const FootprintCollisionChecker& checker, const DistanceField& field, const RolloutStart& start,
+                    int s, int t, int k, double required, CollisionStatistics& stats, RolloutBatch& batch) const;
+
   const MotionModel* model_;
   FidelitySchedule schedule_;
   Eigen::ArrayXf intervals_;
+  bool vector_lanes_ = true;
 };
 
 }  // namespace ddpnav

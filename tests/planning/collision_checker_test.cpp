@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "model/fidelity_schedule.hpp"
@@ -259,6 +261,56 @@ TEST(CollisionChecker, RejectsBadArguments) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("collision.margin"), std::string::npos) << e.what();
   }
+}
+
+// refine_many (the rollout column's gathered footprint lookups) against refine one state at a
+// time, to the bit: random poses near and among obstacles, every prefix length, circle-only steps
+// with and without circle refinement, 1 to 300 states a call (one block and several).
+TEST(CollisionChecker, RefineManyEqualsRefineOneAtATimeBitForBit) {
+  std::mt19937 rng(11);
+  test::Scene scene;
+  std::uniform_real_distribution<double> pos(-3.0, 3.0), radius(0.05, 0.3), unit(0.0, 1.0);
+  for (int i = 0; i < 25; ++i) scene.add_circle({pos(rng), pos(rng)}, radius(rng));
+  scene.build();
+  std::uniform_real_distribution<float> coord(-3.5f, 3.5f), yaw(-3.2f, 3.2f);
+  std::int64_t compared = 0, with_points = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    CollisionCheckConfig cfg = test::test_collision_config();
+    cfg.exact_check_distance = trial % 3 == 0 ? 0.15 : trial % 3 == 1 ? 0.5 : 10.0;
+    cfg.circle_refinement_points = trial % 4 == 0 ? 0 : 4;
+    const int points = trial % 5 == 0 ? 32 : 16;
+    const FootprintCollisionChecker checker(kJackal, points, cfg);
+    const int k = static_cast<int>(unit(rng) * (points + 3));  // 0 .. points + 2: circle, prefixes, capped
+    const int m = 1 + static_cast<int>(unit(rng) * 300);
+    std::vector<float> xs(m), ys(m), cs(m), ss(m), centre(m), body(m);
+    std::vector<int> idx;
+    for (int s = 0; s < m; ++s) {
+      const float a = yaw(rng);
+      xs[s] = coord(rng);
+      ys[s] = coord(rng);
+      cs[s] = std::cos(a);
+      ss[s] = std::sin(a);
+      centre[s] = scene.field.clearance(xs[s], ys[s]);
+      body[s] = centre[s] - static_cast<float>(checker.circumscribed_radius());  // as the rollout column sets it
+      if (centre[s] - checker.circumscribed_radius() < cfg.exact_check_distance && unit(rng) < 0.9) idx.push_back(s);
+    }
+    std::vector<float> many = body;
+    std::int64_t queries = 0, want_queries = 0;
+    checker.refine_many(scene.field, xs.data(), ys.data(), cs.data(), ss.data(), centre.data(), idx.data(),
+                        static_cast<int>(idx.size()), k, many.data(), queries);
+    for (const int s : idx) {
+      PoseClearance one{centre[s], centre[s] - checker.circumscribed_radius(), 0};
+      checker.refine(scene.field, xs[s], ys[s], cs[s], ss[s], k, one);
+      want_queries += one.queries;
+      with_points += one.queries > 0;
+      body[s] = static_cast<float>(one.body);
+    }
+    for (int s = 0; s < m; ++s, ++compared)
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(many[s]), std::bit_cast<std::uint32_t>(body[s])) << "trial " << trial << " state " << s;
+    EXPECT_EQ(queries, want_queries) << "trial " << trial;
+  }
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(with_points, 3000);
 }
 
 }  // namespace

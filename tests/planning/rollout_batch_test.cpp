@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
@@ -143,6 +145,63 @@ TEST(BatchedCollisionCheck, MatchesOneSampleAtATimeOnRandomBatches) {
   }
   EXPECT_GT(compared, 10000);
   EXPECT_GT(invalid, 100);  // the scenes make collisions, so both outcomes are compared
+}
+
+// The per-sample passes 8 lanes at a time and the gathered footprint lookups (what
+// set_vector_lanes(true) selects) against one sample at a time: the same bits in every checked
+// clearance, the same first invalid steps, minimum clearances and lookup counts, on random scenes
+// (starts near obstacles too, so the required clearance is the start's clearance minus the
+// tolerance), schedules (circle-only steps included), checker settings and batch sizes.
+TEST(BatchedCollisionCheck, VectorLanesEqualScalarLanesBitForBit) {
+  std::mt19937 rng(29);
+  const DiffDriveModel model(test::jackal_limits());
+  std::int64_t compared = 0, invalid = 0;
+  for (int scene_index = 0; scene_index < 4; ++scene_index) {
+    const test::Scene scene = random_scene(rng);
+    for (const auto& sched : {FidelitySchedule::uniform(0.05, 40, 16), FidelitySchedule::decremental(2.0, 20, 1.7, 16)}) {
+      for (int variant = 0; variant < 4; ++variant) {
+        CollisionCheckConfig cfg = test::test_collision_config();
+        cfg.exact_check_distance = variant == 0 ? 0.15 : variant == 1 ? 10.0 : variant == 2 ? 0.5 : 0.0;
+        cfg.circle_refinement_points = variant == 2 ? 0 : 4;
+        cfg.sweep_subdivisions = variant == 1 ? 0 : 3;
+        const FootprintCollisionChecker checker({0.508, 0.430}, 16, cfg);
+        RolloutEngine engine(model, sched);
+        const int n = 197 + 8 * variant;  // 197 = 24 x 8 + 5: the scalar tail runs too
+        RolloutBatch vec, one;
+        vec.allocate(n, engine.steps());
+        vec.set_samples(n);
+        std::normal_distribution<float> v(1.0f, 0.6f), w(0.0f, 1.2f);
+        for (int s = 0; s < n; ++s)
+          for (int t = 0; t < engine.steps(); ++t) {
+            vec.v_cmd(s, t) = v(rng);
+            vec.w_cmd(s, t) = w(rng);
+          }
+        std::uniform_real_distribution<double> pos(-1.0, 4.0), side(-2.0, 2.0), yaw(-3.0, 3.0);
+        const RolloutStart start = scene_index % 2 == 0 ? RolloutStart{0.0, 0.0, yaw(rng), 0.8, 0.0}
+                                                        : RolloutStart{pos(rng), side(rng), yaw(rng), 0.5, 0.3};
+        engine.propagate(start, vec);
+        one = vec;
+        engine.set_vector_lanes(true);
+        const CollisionStatistics sv = engine.check_collisions(checker, scene.field, start, vec);
+        engine.set_vector_lanes(false);
+        const CollisionStatistics so = engine.check_collisions(checker, scene.field, start, one);
+        ASSERT_EQ(sv.field_queries, so.field_queries);
+        ASSERT_EQ(sv.states_checked, so.states_checked);
+        ASSERT_EQ(vec.valid_count(), one.valid_count());
+        for (int s = 0; s < n; ++s) {
+          ASSERT_EQ(vec.first_invalid[s], one.first_invalid[s]) << "sample " << s;
+          ASSERT_EQ(std::bit_cast<std::uint32_t>(vec.min_clearance[s]), std::bit_cast<std::uint32_t>(one.min_clearance[s]));
+          invalid += one.first_invalid[s] >= 0;
+          const int last = one.first_invalid[s] < 0 ? engine.steps() - 1 : one.first_invalid[s];
+          for (int t = 0; t <= last; ++t, ++compared)
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(vec.clearance(s, t)), std::bit_cast<std::uint32_t>(one.clearance(s, t)))
+                << "sample " << s << " step " << t << ", variant " << variant;
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 20000);
+  EXPECT_GT(invalid, 200);
 }
 
 }  // namespace
