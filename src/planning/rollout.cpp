@@ -61,7 +61,7 @@ void path_bound_column(const A& ca, const B& cb, const D& travel, Out out) {
 /// "c < f": the double decisions of the scalar passes, made on float lanes. double(f) - offset
 /// rounds monotonically in f, so the floats that reach the bound are those from f up. Empty when
 /// the bound is not finite (the callers then take the scalar path).
-std::optional<float> float_threshold(double offset, double bound) {
+[[maybe_unused]] std::optional<float> float_threshold(double offset, double bound) {
   if (!std::isfinite(bound) || !std::isfinite(offset)) return std::nullopt;
   const auto reaches = [&](float f) { return static_cast<double>(f) - offset >= bound; };
   constexpr float kInf = std::numeric_limits<float>::infinity();
