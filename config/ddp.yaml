@@ -31,6 +31,9 @@ sampling:
   switch_time_min: 0.2      # s, [0, 60]
   switch_time_max: 1.2      # s, [0, 60]
   straighten_fraction: 0.5  # [0, 1]
+  # Ours: this share of the switching samples also slows at the switch, to a speed uniform in
+  # [0, v] ("fast now, slower at the clutter ahead"); 0 = off.
+  slow_fraction: 0.0        # [0, 1]
 
 selection:
   best_count: 10       # N, paper code; [1, 1000]
@@ -134,6 +137,11 @@ transitions:
   low_to_high_gain: 0.8      # low -> high when |v| >= 0.8 v_low + 0.1 (capped at 0.95 v_low) ...  [0, 1]
   low_to_high_offset: 0.1    # m/s, [-1, 2]
   low_to_high_time: 0.5      # ... for 0.5 s, [0, 10]
+  # Ours: low -> high also when |v| >= 0.95 x the last low-speed command for low_to_high_time while
+  # that command is >= 0.85 v_low (low speed drives the best-N mean of its window, under the fixed
+  # threshold above; docs/DDP.md "Why the DDP system is slower than MPPI at 1.0 m/s"). Gain 0 = off.
+  low_to_high_command_gain: 0.0   # [0, 1]
+  low_to_high_saturation: 0.85    # of v_low, [0, 2]
   low_to_brake_speed: 0.15   # low -> brake when |v| < 0.15 m/s ...  [0, 2]
   low_to_brake_time: 0.5     # ... for 0.5 s, [0, 10]
   brake_stopped_speed: 0.05  # brake -> recovery once |v| < this (paper code 0.1), [0.001, 1]

@@ -32,7 +32,8 @@ DdpParamTables make_tables() {
                 {"switch_fraction", &Sampling::switch_fraction, 0.0, 1.0},
                 {"switch_time_min", &Sampling::switch_time_min, 0.0, 60.0},
                 {"switch_time_max", &Sampling::switch_time_max, 0.0, 60.0},
-                {"straighten_fraction", &Sampling::straighten_fraction, 0.0, 1.0}};
+                {"straighten_fraction", &Sampling::straighten_fraction, 0.0, 1.0},
+                {"slow_fraction", &Sampling::slow_fraction, 0.0, 1.0}};
   t.selection = {{"best_count", &DdpSelectionParameters::best_count, 1, 1000},
                  {"temperature", &DdpSelectionParameters::temperature, 1e-6, 1e6},
                  {"rank_factor", &DdpSelectionParameters::rank_factor},
@@ -56,6 +57,8 @@ DdpParamTables make_tables() {
                    {"low_to_high_gain", &Transitions::low_to_high_gain, 0.0, 1.0},
                    {"low_to_high_offset", &Transitions::low_to_high_offset, -1.0, 2.0},
                    {"low_to_high_time", &Transitions::low_to_high_time, 0.0, 10.0},
+                   {"low_to_high_command_gain", &Transitions::low_to_high_command_gain, 0.0, 1.0},
+                   {"low_to_high_saturation", &Transitions::low_to_high_saturation, 0.0, 2.0},
                    {"low_to_brake_speed", &Transitions::low_to_brake_speed, 0.0, 2.0},
                    {"low_to_brake_time", &Transitions::low_to_brake_time, 0.0, 10.0},
                    {"brake_stopped_speed", &Transitions::brake_stopped_speed, 0.001, 1.0},

@@ -52,6 +52,7 @@ struct DdpSamplingParameters {
   double switch_time_min{};   // s
   double switch_time_max{};   // s
   double straighten_fraction{};  // share of switching samples that go straight after the switch
+  double slow_fraction{};     // share of switching samples that also slow down at the switch
 };
 
 struct DdpCostParameters {
@@ -65,6 +66,9 @@ struct DdpCostParameters {
 struct DdpTransitionParameters {
   double high_to_low_gain{}, high_to_low_offset{}, high_to_low_time{};
   double low_to_high_gain{}, low_to_high_offset{}, low_to_high_time{};
+  // The second way up: |v| >= low_to_high_command_gain x the low mode's own last command while that
+  // command is at least low_to_high_saturation x v_low (low speed is not holding the robot back).
+  double low_to_high_command_gain{}, low_to_high_saturation{};
   double low_to_brake_speed{}, low_to_brake_time{};
   double brake_stopped_speed{}, brake_max_time{};
 };

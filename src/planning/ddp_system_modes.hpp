@@ -13,6 +13,7 @@ const char* to_string(DdpMode mode);
 struct DdpModeThresholds {
   double high_to_low = 0.0;  // m/s: below it for high_to_low_time -> low speed
   double low_to_high = 0.0;  // m/s: at or above it for low_to_high_time -> high speed
+  double low_saturated = 0.0;  // m/s: a low-speed command at or above it is not slowed by clutter
   double low_to_brake = 0.0; // m/s: below it for low_to_brake_time -> brake
   double stopped = 0.0;      // m/s: brake ends below it
   static DdpModeThresholds resolve(const DdpTransitionParameters& p, double v_max, double v_low);
@@ -24,9 +25,9 @@ class DdpModeMachine {
                  double recovery_max_time);
 
   void reset();
-  /// Advances the timers by dt (s) with the measured speed |v| (m/s) and applies the timed switches.
-  /// Returns the mode for this cycle.
-  DdpMode update(double measured_speed, double dt);
+  /// Advances the timers by dt (s) with the measured speed |v| (m/s) and the planner's last command
+  /// |v| (m/s), and applies the timed switches. Returns the mode for this cycle.
+  DdpMode update(double measured_speed, double dt, double last_command_speed);
   /// Planner-driven switch (no valid sample, recovery finished); restarts the timers.
   void force(DdpMode mode);
 

@@ -701,7 +701,7 @@ VelocityCommand DdpSystemPlanner::plan(const PlanningRequest& request, PlanDiagn
   if (!finite(local_goal.x) || !finite(local_goal.y)) local_goal = request.global_goal;
   if (!finite(local_goal.x) || !finite(local_goal.y)) return finish({0.0, 0.0}, diagnostics, true);
 
-  const DdpMode mode = modes_.update(start.v, dt);
+  const DdpMode mode = modes_.update(start.v, dt, last_command_.linear);
   if (mode == DdpMode::recovery && last_mode_ != DdpMode::recovery) recovery_state_ = {};
   auto goal_for = [&](const ModeSetup& m) {
     return m.params.lookahead > 0.0 ? path_point_at(m.params.lookahead, local_goal) : local_goal;

@@ -174,6 +174,7 @@ NominalCommand DynamicWindowNominal::draw(const SamplingRequest& r, NormalSample
   m.w_bound = a_lat > 0.0 ? std::min(r.w_max, a_lat / std::max(std::abs(m.v), 1e-3)) : r.w_max;
   m.w = std::clamp(m.w, -m.w_bound, m.w_bound);
   m.w_second = m.w;
+  m.v_second = m.v;
   return m;
 }
 
@@ -187,6 +188,12 @@ NominalCommand TwoSegmentNominal::draw(const SamplingRequest& r, NormalSampler& 
   if (m.fixed || !(params_.switch_fraction > 0.0) || !(rng.uniform() < params_.switch_fraction)) return m;
   m.t_switch = params_.switch_time_min + (params_.switch_time_max - params_.switch_time_min) * rng.uniform();
   m.w_second = rng.uniform() < params_.straighten_fraction ? 0.0 : m.w_bound * (2.0 * rng.uniform() - 1.0);
+  m.v_second = m.v;
+  // Drawn only when enabled, so that slow_fraction 0 keeps every seed's samples as they were.
+  if (params_.slow_fraction > 0.0 && rng.uniform() < params_.slow_fraction) {
+    const double v_floor = std::min(std::max(r.v_min, 0.0), m.v);
+    m.v_second = v_floor + (m.v - v_floor) * rng.uniform();
+  }
   return m;
 }
 
@@ -214,9 +221,10 @@ void NominalJitterSampling::fill_sample(const SamplingRequest& r, const NominalC
   for (int t = 0; t < steps_; ++t) {
     const StepFidelity& step = r.schedule->step(t);
     const double w_nominal = m.turn_rate_at(step.start_time);
-    double vt = m.v, wt = w_nominal;
+    const double v_nominal = m.speed_at(step.start_time);
+    double vt = v_nominal, wt = w_nominal;
     if (!m.fixed) {
-      vt = std::clamp(m.v + linear_std_ * nz[2 * t], r.v_min, r.v_max);
+      vt = std::clamp(v_nominal + linear_std_ * nz[2 * t], r.v_min, r.v_max);
       wt = std::clamp(w_nominal + angular_std_ * nz[2 * t + 1], -m.w_bound, m.w_bound);
     }
     batch.v_cmd(s, t) = static_cast<float>(vt);

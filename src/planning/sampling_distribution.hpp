@@ -146,9 +146,11 @@ struct NominalCommand {
   double v = 0.0, w = 0.0;  // m/s, rad/s
   double w_bound = 0.0;     // rad/s: this sample's |w| limit (the lateral acceleration at v)
   double w_second = 0.0;    // rad/s: the turn rate from t_switch on
+  double v_second = 0.0;    // m/s: the speed from t_switch on
   double t_switch = std::numeric_limits<double>::infinity();  // s: never, unless a component splits the horizon
   bool fixed = false;  // a warm-start sample: sent as drawn, with no jitter and no switch
   double turn_rate_at(double time) const { return time >= t_switch ? w_second : w; }
+  double speed_at(double time) const { return time >= t_switch ? v_second : v; }
 };
 
 /// Where NominalJitterSampling takes each sample's nominal command from. Drawn one sample at a time
@@ -181,7 +183,10 @@ class DynamicWindowNominal final : public NominalCommandSource {
 /// Two-segment samples: switch_fraction of another source's samples (not the fixed ones) change to a
 /// second turn rate at a time uniform in [switch_time_min, switch_time_max]; straighten_fraction of
 /// those go straight, the others turn at a rate uniform in +-w_bound. "Turn, then go straight
-/// through the gap", which one arc cannot express.
+/// through the gap", which one arc cannot express. slow_fraction of the switching samples also slow
+/// at the switch to a speed uniform in [v_min, v]: "fast now, slower at the clutter ahead", without
+/// which a fast sample's open-loop arc runs into what the robot would slow for, so that over a
+/// horizon of 2 s in clutter only slow samples survive and the robot sags below its top speed.
 class TwoSegmentNominal final : public NominalCommandSource {
  public:
   TwoSegmentNominal(std::unique_ptr<NominalCommandSource> first, const DdpSamplingParameters& params);

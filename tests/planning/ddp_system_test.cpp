@@ -165,7 +165,7 @@ TEST(DdpSystemConfig, EachDeclaredKeyFillsItsMember) {
   n += expect_each_key_fills_its_member("slowdown", t.slowdown, [](const DdpSystemConfig& c) { return c.slowdown; });
   n += expect_each_key_fills_its_member("collision", t.collision, [](const DdpSystemConfig& c) { return c; });
   n += expect_each_key_fills_its_member("", t.top_level, [](const DdpSystemConfig& c) { return c; });
-  EXPECT_EQ(n, 70);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
+  EXPECT_EQ(n, 73);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
 }
 
 TEST(DdpSystemConfig, BadValueNamesFileKeyAndRange) {
@@ -197,23 +197,23 @@ TEST(DdpModeMachine, SwitchesOnTheTimedSpeedThresholdsOfThePaper) {
   EXPECT_NEAR(th.low_to_high, 0.70, 1e-12);
   DdpModeMachine m(p, th, 6.0);
   // 0.45 s under the threshold is not enough; a fast cycle resets the timer.
-  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.8, 0.05), DdpMode::high_speed);
-  EXPECT_EQ(m.update(1.2, 0.05), DdpMode::high_speed);
-  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.8, 0.05), DdpMode::high_speed);
-  EXPECT_EQ(m.update(0.8, 0.05), DdpMode::low_speed);  // the 10th cycle: 0.5 s
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.8, 0.05, 0.0), DdpMode::high_speed);
+  EXPECT_EQ(m.update(1.2, 0.05, 0.0), DdpMode::high_speed);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.8, 0.05, 0.0), DdpMode::high_speed);
+  EXPECT_EQ(m.update(0.8, 0.05, 0.0), DdpMode::low_speed);  // the 10th cycle: 0.5 s
   // Low -> high after 0.5 s at >= 0.7 m/s.
-  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.72, 0.05), DdpMode::low_speed);
-  EXPECT_EQ(m.update(0.72, 0.05), DdpMode::high_speed);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.72, 0.05, 0.0), DdpMode::low_speed);
+  EXPECT_EQ(m.update(0.72, 0.05, 0.0), DdpMode::high_speed);
   // Back to low, then stuck under 0.15 m/s for 0.5 s -> brake; stopped -> recovery.
-  for (int i = 0; i < 10; ++i) m.update(0.3, 0.05);
+  for (int i = 0; i < 10; ++i) m.update(0.3, 0.05, 0.0);
   ASSERT_EQ(m.mode(), DdpMode::low_speed);
-  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.1, 0.05), DdpMode::low_speed);
-  EXPECT_EQ(m.update(0.1, 0.05), DdpMode::brake);
-  EXPECT_EQ(m.update(0.08, 0.05), DdpMode::brake);
-  EXPECT_EQ(m.update(0.01, 0.05), DdpMode::recovery);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.1, 0.05, 0.0), DdpMode::low_speed);
+  EXPECT_EQ(m.update(0.1, 0.05, 0.0), DdpMode::brake);
+  EXPECT_EQ(m.update(0.08, 0.05, 0.0), DdpMode::brake);
+  EXPECT_EQ(m.update(0.01, 0.05, 0.0), DdpMode::recovery);
   // Recovery always ends: after max_time (6 s) the machine hands back to low speed.
   int cycles = 0;
-  while (m.update(0.0, 0.05) == DdpMode::recovery) ++cycles;
+  while (m.update(0.0, 0.05, 0.0) == DdpMode::recovery) ++cycles;
   EXPECT_EQ(cycles, 119);
   EXPECT_EQ(m.mode(), DdpMode::low_speed);
 }
@@ -223,9 +223,35 @@ TEST(DdpModeMachine, BrakeEndsAfterItsMaximumTimeEvenIfTheRobotKeepsMoving) {
   DdpModeMachine m(p, DdpModeThresholds::resolve(p, 1.0, 0.5), 6.0);
   m.force(DdpMode::brake);
   int cycles = 0;
-  while (m.update(0.5, 0.05) == DdpMode::brake) ++cycles;
+  while (m.update(0.5, 0.05, 0.0) == DdpMode::brake) ++cycles;
   EXPECT_EQ(cycles, 19);  // 1.0 s
   EXPECT_EQ(m.mode(), DdpMode::recovery);
+}
+
+TEST(DdpModeMachine, LowSpeedLeavesWhenTheRobotDrivesItsOwnNearCapCommand) {
+  DdpTransitionParameters p = default_config().transitions;
+  p.low_to_high_command_gain = 0.95;
+  p.low_to_high_saturation = 0.85;
+  // v_max = 1.0, v_low = 0.5: the fixed way up is 0.475 m/s, above the 0.46 m/s low speed commands.
+  const DdpModeThresholds th = DdpModeThresholds::resolve(p, 1.0, 0.5);
+  EXPECT_NEAR(th.low_saturated, 0.425, 1e-12);
+  DdpModeMachine m(p, th, 6.0);
+  m.force(DdpMode::low_speed);
+  // Low speed slowed by clutter (command 0.30 m/s, driven exactly): stays low.
+  for (int i = 0; i < 40; ++i) EXPECT_EQ(m.update(0.30, 0.05, 0.30), DdpMode::low_speed);
+  // A near-cap command the robot has not reached yet (0.40 < 0.95 x 0.46): stays low.
+  for (int i = 0; i < 40; ++i) EXPECT_EQ(m.update(0.40, 0.05, 0.46), DdpMode::low_speed);
+  // Driving it for 0.5 s: high speed, under the fixed threshold.
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(m.update(0.45, 0.05, 0.46), DdpMode::low_speed);
+  EXPECT_EQ(m.update(0.45, 0.05, 0.46), DdpMode::high_speed);
+  // A non-finite command never counts.
+  m.force(DdpMode::low_speed);
+  for (int i = 0; i < 40; ++i) EXPECT_EQ(m.update(0.45, 0.05, std::nan("")), DdpMode::low_speed);
+  // Gain 0 switches the rule off: the paper's fixed threshold alone.
+  p.low_to_high_command_gain = 0.0;
+  DdpModeMachine off(p, th, 6.0);
+  off.force(DdpMode::low_speed);
+  for (int i = 0; i < 40; ++i) EXPECT_EQ(off.update(0.46, 0.05, 0.46), DdpMode::low_speed);
 }
 
 TEST(DdpModeMachine, LowToHighStaysReachableAtOneMetrePerSecond) {

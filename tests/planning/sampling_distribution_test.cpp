@@ -235,6 +235,7 @@ struct WindowFixture {
     p.switch_time_min = 0.2;
     p.switch_time_max = 1.2;
     p.straighten_fraction = 0.5;
+    p.slow_fraction = 0.0;
     b.v_cmd.setZero(200, 20);
     b.w_cmd.setZero(200, 20);
     r.schedule = &schedule;
@@ -424,6 +425,57 @@ TEST(DdpSampling, TwoSegmentSamplesStraightenAfterTheSwitch) {
       const double expected = f.schedule.step(t).start_time >= 0.5 ? 0.0 : dist.nominal_w()[static_cast<std::size_t>(s)];
       EXPECT_NEAR(f.b.w_cmd(s, t), expected, 1e-6);
     }
+}
+
+TEST(DdpSampling, SlowingSamplesDriveTheirSecondSpeedAfterTheSwitch) {
+  WindowFixture f;
+  f.p.switch_fraction = 1.0;
+  f.p.slow_fraction = 0.5;
+  f.p.switch_time_min = 0.5;
+  f.p.switch_time_max = 0.5;
+  f.p.linear_stddev = 0.0;
+  f.p.warm_start = false;
+  NominalJitterSampling dist = ddp_sampling(f.p, 2.0);
+  dist.allocate(200, 20);
+  NormalSampler rng(5);
+  dist.sample(f.r, rng, f.b, 200);
+  int slowed = 0;
+  for (int s = 0; s < 200; ++s) {
+    const double v = dist.nominal_v()[static_cast<std::size_t>(s)];
+    const double late = f.b.v_cmd(s, 19);
+    for (int t = 0; t < 20; ++t) {
+      const double expected = f.schedule.step(t).start_time >= 0.5 ? late : v;
+      EXPECT_NEAR(f.b.v_cmd(s, t), expected, 1e-6);
+    }
+    // The second speed lies in [v_min, v]: a slowing sample never speeds up.
+    EXPECT_GE(late, std::max(f.r.v_min, 0.0) - 1e-6);
+    EXPECT_LE(late, v + 1e-6);
+    if (late < v - 1e-6) ++slowed;
+  }
+  EXPECT_NEAR(slowed / 200.0, 0.5, 0.1);
+}
+
+TEST(DdpSampling, SlowFractionZeroKeepsTheSpeedOverTheHorizon) {
+  WindowFixture f;
+  f.p.switch_fraction = 1.0;
+  f.p.slow_fraction = 0.0;
+  f.p.linear_stddev = 0.0;
+  f.p.warm_start = false;
+  NominalJitterSampling a = ddp_sampling(f.p, 2.0);
+  a.allocate(200, 20);
+  NormalSampler ra(9);
+  a.sample(f.r, ra, f.b, 200);
+  for (int s = 0; s < 200; ++s)
+    for (int t = 1; t < 20; ++t) EXPECT_EQ(f.b.v_cmd(s, t), f.b.v_cmd(s, 0));
+  // Enabled, it adds a draw after each switching sample's own: the first sample is unchanged.
+  f.p.slow_fraction = 1.0;
+  NominalJitterSampling b = ddp_sampling(f.p, 2.0);
+  b.allocate(200, 20);
+  NormalSampler rb(9);
+  MotionBatch other = f.b;
+  b.sample(f.r, rb, other, 200);
+  EXPECT_EQ(a.nominal_v()[0], b.nominal_v()[0]);
+  EXPECT_FALSE((f.b.v_cmd == other.v_cmd).all());
 }
 
 TEST(DdpSampling, SameSeedSameSamples) {
