@@ -32,8 +32,9 @@ sampling:
   switch_time_max: 1.2      # s, [0, 60]
   straighten_fraction: 0.5  # [0, 1]
   # Ours: this share of the switching samples also slows at the switch, to a speed uniform in
-  # [0, v] ("fast now, slower at the clutter ahead"); 0 = off.
-  slow_fraction: 0.0        # [0, 1]
+  # [0, v] ("fast now, slower at the clutter ahead"); 0 = off. With the exit rule above, on
+  # gen:1001-1060 under gazebo: mean time at 2.0 m/s 8.28 -> 7.91 s (docs/DDP.md).
+  slow_fraction: 0.5        # [0, 1]
 
 selection:
   best_count: 10       # N, paper code; [1, 1000]
@@ -140,7 +141,8 @@ transitions:
   # Ours: low -> high also when |v| >= 0.95 x the last low-speed command for low_to_high_time while
   # that command is >= 0.85 v_low (low speed drives the best-N mean of its window, under the fixed
   # threshold above; docs/DDP.md "Why the DDP system is slower than MPPI at 1.0 m/s"). Gain 0 = off.
-  low_to_high_command_gain: 0.0   # [0, 1]
+  # Chosen on gen:1001-1060 (gazebo score 0.489 -> 0.493 at 1.0 m/s), confirmed on BARN (docs/DDP.md).
+  low_to_high_command_gain: 0.95  # [0, 1]
   low_to_high_saturation: 0.85    # of v_low, [0, 2]
   low_to_brake_speed: 0.15   # low -> brake when |v| < 0.15 m/s ...  [0, 2]
   low_to_brake_time: 0.5     # ... for 0.5 s, [0, 10]

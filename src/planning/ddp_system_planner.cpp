@@ -23,6 +23,13 @@ constexpr double kRotationLookahead = 0.6;  // rad of rotation that must be clea
 constexpr double kReverseStep = 0.05;     // m between checked poses of a back-up
 constexpr double kRotationProgress = 0.05;  // rad: a turn in place that closes this much is progressing
 constexpr int kMaxRotationFlips = 2;      // sense changes without progress before backing up
+// The last resort of recovery, when no turn, back-up or sample is clear: a short creep (m, rad) in
+// whichever of four directions keeps the most clearance, as long as it keeps more than this (m).
+constexpr double kEscapeDistance = 0.1;
+constexpr double kEscapeAngle = 0.2;
+constexpr double kEscapeContact = 0.005;
+constexpr int kEscapePoses = 4;
+constexpr int kEscapePerimeterPoints = 16;  // per side of the rectangle
 constexpr int kMinBudgetSamples = 32;     // a compute budget never cuts sampling below this
 constexpr double kPathSearchSlack = 1.0;  // m beyond a checkpoint's travel bound searched on the path
 
@@ -302,6 +309,45 @@ bool DdpSystemPlanner::reverse_clear(const DistanceField& field, const Start& st
   for (int i = 0; i < n; ++i) poses[i] = {start.x - c * kReverseStep * i, start.y - s * kReverseStep * i, start.yaw};
   const auto& checker = *recovery_.checker;
   return poses_clear(field, checker, poses, n, checker.required_clearance(start.body_clearance));
+}
+
+double DdpSystemPlanner::perimeter_clearance(const DistanceField& field, const Pose2& pose) const {
+  // Dense samples of the rectangle's outline: the checker's body bound subtracts the gap between
+  // its footprint points, which at a few centimetres from a cylinder reads as contact for every
+  // small move and cannot rank them.
+  const RectangleFootprint& rect = options_.robot.footprint;
+  const double hl = rect.half_length(), hw = rect.half_width();
+  double best = memory_clearance(pose);
+  for (int i = 0; i < kEscapePerimeterPoints; ++i) {
+    const double u = (i + 0.5) / kEscapePerimeterPoints * 2.0 - 1.0;  // (-1, 1) along each side
+    const Vec2 local[4] = {{hl, u * hw}, {-hl, u * hw}, {u * hl, hw}, {u * hl, -hw}};
+    for (const Vec2& p : local) best = std::min(best, field.clearance(pose.transform(p)));
+  }
+  return best;
+}
+
+VelocityCommand DdpSystemPlanner::escape_command(const DistanceField& field, const Start& start) const {
+  // Pinned within the escape tolerance of obstacles on several sides (the turn and back-up checks
+  // ask for 0.6 rad and 0.3 m), the robot used to stay put until the episode timed out.
+  const auto& rp = config_.recovery;
+  const VelocityCommand moves[4] = {{rp.reverse_speed, 0.0}, {-rp.reverse_speed, 0.0}, {0.0, rp.rotate_speed}, {0.0, -rp.rotate_speed}};
+  const double c = std::cos(start.yaw), s = std::sin(start.yaw);
+  double best_clearance = kEscapeContact;
+  VelocityCommand best{0.0, 0.0};
+  for (int m = 0; m < 4; ++m) {
+    double worst = std::numeric_limits<double>::max();
+    for (int i = 1; i <= kEscapePoses; ++i) {
+      const double f = static_cast<double>(i) / kEscapePoses;
+      const double d = m < 2 ? (m == 0 ? 1.0 : -1.0) * kEscapeDistance * f : 0.0;
+      const double turn = m < 2 ? 0.0 : (m == 2 ? 1.0 : -1.0) * kEscapeAngle * f;
+      worst = std::min(worst, perimeter_clearance(field, {start.x + c * d, start.y + s * d, start.yaw + turn}));
+    }
+    if (worst > best_clearance) {
+      best_clearance = worst;
+      best = moves[m];
+    }
+  }
+  return best;
 }
 
 double DdpSystemPlanner::front_clearance(const DistanceField& field, const Start& start) const {
@@ -608,7 +654,7 @@ VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, co
   if (start_reverse(field, start)) return {-rp.reverse_speed, 0.0};
   if (rotate_toward(heading_error, field, start, dt)) return {0.0, rs.direction * rp.rotate_speed};
   diagnostics.fallback = true;
-  return {0.0, 0.0};
+  return escape_command(field, start);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -118,6 +118,11 @@ class DdpSystemPlanner final : public Planner {
   bool rotation_clear(const DistanceField& field, const Start& start, int direction) const;
   bool reverse_clear(const DistanceField& field, const Start& start) const;
   double front_clearance(const DistanceField& field, const Start& start) const;
+  /// Recovery's last resort: a short creep forward, back or turning, whichever keeps the most
+  /// clearance; a stop when every one would touch.
+  VelocityCommand escape_command(const DistanceField& field, const Start& start) const;
+  /// Clearance of the rectangle's outline (dense samples) and of the remembered points, at pose.
+  double perimeter_clearance(const DistanceField& field, const Pose2& pose) const;
   double speed_cap(const ModeSetup& mode, double body_clearance) const;
   void record(const SampleOutcome& outcome, PlanDiagnostics& diagnostics) const;
   VelocityCommand finish(VelocityCommand command, PlanDiagnostics& diagnostics, bool fallback);

@@ -366,6 +366,32 @@ TEST(DdpSystemPlanner, NoValidSampleGivesASafeStopThenOnlySafeMoves) {
   EXPECT_TRUE(saw_recovery);
 }
 
+TEST(DdpSystemPlanner, RecoveryCreepsOutWhenPinnedOnEverySide) {
+  const PlannerOptions o = options(1.0);
+  DdpSystemPlanner planner(default_config(), o);
+  // A box 4.5 cm wider than the body on each side: turning in place swings a corner into a side
+  // wall, a wall 9 cm ahead leaves no sample its minimum length, one 20 cm behind blocks the
+  // 0.3 m back-up. Only a short creep back is clear; the goal is ahead, past the front wall.
+  const double hl = o.robot.footprint.half_length(), side = o.robot.footprint.half_width() + 0.045;
+  std::vector<Vec2> pts;
+  for (double x = -hl - 0.2; x <= hl + 0.09 + 1e-9; x += 0.02) {
+    pts.push_back({x, side});
+    pts.push_back({x, -side});
+  }
+  for (double y = -side; y <= side + 1e-9; y += 0.02) {
+    pts.push_back({hl + 0.09, y});
+    pts.push_back({-hl - 0.2, y});
+  }
+  Loop loop(pts, {0.0, 0.0, 0.0}, {5.0, 0.0}, o.robot, 1.0);
+  double moved = 0.0;
+  for (int i = 0; i < 300; ++i) {
+    loop.apply(planner.plan(loop.sense(), loop.diagnostics));
+    ASSERT_GT(body_clearance(pts, loop.state.pose(), o.robot.footprint), 0.0) << "cycle " << i;
+    moved = std::max(moved, distance(loop.state.pose().position(), {0.0, 0.0}));
+  }
+  EXPECT_GT(moved, 0.03);  // it used to stand still until the episode timed out
+}
+
 TEST(DdpSystemPlanner, RecoveryTurnsTowardAPathBehindTheRobot) {
   const PlannerOptions o = options(1.0);
   DdpSystemPlanner planner(default_config(), o);
