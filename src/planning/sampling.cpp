@@ -74,7 +74,32 @@ double NormalSampler::normal() {
   return outside_box(i, u);
 }
 
+// The generator runs on a local copy, which the compiler keeps in registers: the member's 128-bit
+// state stored and reloaded every draw put a store-to-load round trip into the LCG's dependency
+// chain (fill_normal was 12 % of BM_MppiNav2Size). The rare wedge and tail cases draw from the
+// member, so the copy is handed over around them: the same draws in the same order.
 void NormalSampler::fill_normal(float* out, std::size_t n) {
+  pcg64 engine = engine_;
+  std::size_t k = 0;
+  while (k < n) {
+    const std::uint64_t bits = engine();
+    for (int half = 0; half < 2 && k < n; ++half) {
+      const auto h = static_cast<std::uint32_t>(half == 0 ? bits : bits >> 32);
+      const float u = static_cast<float>(h >> 8) * kTwoPow23Inv + (0.5f * kTwoPow23Inv - 1.0f);
+      const int i = static_cast<int>(h & 0x7F);
+      if (std::abs(u) < kZig.ratiof[i]) {
+        out[k++] = u * kZig.xf[i];
+        continue;
+      }
+      engine_ = engine;
+      out[k++] = static_cast<float>(outside_box(i, u));
+      engine = engine_;
+    }
+  }
+  engine_ = engine;
+}
+
+void NormalSampler::fill_normal_reference(float* out, std::size_t n) {
   std::size_t k = 0;
   while (k < n) {
     const std::uint64_t bits = engine_();

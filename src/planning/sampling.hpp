@@ -22,6 +22,9 @@ class NormalSampler {
   /// Fills out[0..n) with standard normals as floats: two per 64-bit draw (24-bit value + 7 layer
   /// bits each), which halves the generator cost and is plenty for float perturbations.
   void fill_normal(float* out, std::size_t n);
+  /// fill_normal as first written (the generator used in place); the same numbers, kept for the
+  /// tests that show it.
+  void fill_normal_reference(float* out, std::size_t n);
 
  private:
   double normal_tail(bool negative);

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <vector>
 
 #include "planning/mppi_planner.hpp"
@@ -77,6 +80,34 @@ TEST(NormalSampler, SameSeedSameSequence) {
   std::vector<float> again(1000);
   a.fill_normal(again.data(), again.size());
   EXPECT_EQ(fa, again);
+}
+
+// fill_normal (generator in registers) against fill_normal_reference (the loop as first written):
+// the same floats and the same generator state afterwards, over random lengths mixed with
+// normal() and uniform() draws, on enough numbers that the wedge and tail paths run many times.
+TEST(NormalSampler, FillNormalEqualsTheReferenceLoop) {
+  NormalSampler fast(77), ref(77);
+  std::mt19937 lengths(5);
+  std::int64_t compared = 0, outside = 0;
+  for (int round = 0; round < 400; ++round) {
+    const std::size_t n = lengths() % 3000;
+    std::vector<float> a(n), b(n);
+    fast.fill_normal(a.data(), n);
+    ref.fill_normal_reference(b.data(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(a[i]), std::bit_cast<std::uint32_t>(b[i])) << "round " << round << " i " << i;
+      outside += std::abs(a[i]) > 3.3f;
+    }
+    compared += static_cast<std::int64_t>(n);
+    if (round % 3 == 0) {
+      ASSERT_EQ(fast.normal(), ref.normal());
+    }
+    if (round % 5 == 0) {
+      ASSERT_EQ(fast.uniform(), ref.uniform());
+    }
+  }
+  EXPECT_GT(compared, 500000);
+  EXPECT_GT(outside, 100);  // the tail (beyond R = 3.44) and wedges ran
 }
 
 TEST(NormalSampler, FixedOutputForSeedOne) {
