@@ -5,6 +5,10 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 #include "model/footprint_points.hpp"
 
 namespace ddpnav {
@@ -128,6 +132,58 @@ inline void place(float x, float y, float c, float s, float px, float py, float&
 #endif
 }
 
+#if defined(__AVX2__)
+// bound_from_points (with edge_bound inlined) for 4 states at once, one per double lane: every
+// lane does the scalar code's operations in its order, with the FMAs GCC forms there written out
+// and the products it leaves unfused pinned (the empty asm), and the branches made selects in
+// their priority order. A lane computes all of an edge's cases (division and square root too),
+// which costs less than the scalar code's unpredictable branches. get(j, i) is state j's
+// clearance at point i; circle[j] its circle bound; out[j] receives its bound.
+inline __m256d unfused_mul(__m256d a, __m256d b) {
+  __m256d p = _mm256_mul_pd(a, b);
+  asm("" : "+x"(p));
+  return p;
+}
+
+template <class Edges, class Get>
+void bounds_in_lanes(const Edges& edges, int k, int count, Get get, const double* circle, double* out) {
+  if (k < kCorners) return;  // never: the callers pass a prefix with its edge table
+  const __m256d half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd();
+  const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFFLL));
+  for (int j0 = 0; j0 < count; j0 += 4) {
+    const int lanes[4] = {j0, std::min(j0 + 1, count - 1), std::min(j0 + 2, count - 1), std::min(j0 + 3, count - 1)};
+    double c[kMaxPoints][4];
+    for (int i = 0; i < k; ++i)
+      for (int l = 0; l < 4; ++l) c[i][l] = get(lanes[l], i);
+    __m256d bound = _mm256_loadu_pd(c[0]);
+    for (int i = 1; i < k; ++i) bound = _mm256_min_pd(_mm256_loadu_pd(c[i]), bound);  // (c < b) ? c : b
+    for (const auto& e : edges) {
+      const __m256d ci = _mm256_loadu_pd(c[e.a]), cj = _mm256_loadu_pd(c[e.b]), s = _mm256_set1_pd(e.length);
+      const __m256d sum = _mm256_add_pd(ci, cj);
+      const __m256d lower = _mm256_mul_pd(_mm256_sub_pd(sum, s), half);
+      const __m256d smaller = _mm256_min_pd(cj, ci);  // std::min(ci, cj)
+      __m256d r = smaller;
+      if (!(e.length <= 0.0)) {
+        const __m256d ci2 = unfused_mul(ci, ci);
+        const __m256d x = _mm256_div_pd(_mm256_fnmadd_pd(cj, cj, _mm256_fmadd_pd(s, s, ci2)), _mm256_add_pd(s, s));
+        const __m256d h2 = _mm256_fnmadd_pd(x, x, ci2);
+        const __m256d h = _mm256_and_pd(_mm256_sqrt_pd(h2), _mm256_cmp_pd(h2, zero, _CMP_GT_OQ));  // std::max(0, h2) first
+        r = _mm256_min_pd(cj, _mm256_min_pd(ci, h));
+        r = _mm256_blendv_pd(r, cj, _mm256_cmp_pd(x, s, _CMP_GE_OQ));
+        r = _mm256_blendv_pd(r, ci, _mm256_cmp_pd(x, zero, _CMP_LE_OQ));
+        r = _mm256_blendv_pd(r, smaller, _mm256_cmp_pd(_mm256_and_pd(_mm256_sub_pd(ci, cj), abs_mask), s, _CMP_GE_OQ));
+        r = _mm256_blendv_pd(r, lower, _mm256_cmp_pd(sum, s, _CMP_LE_OQ));
+      }
+      // Edges whose cheap lower value cannot beat the running minimum leave it as it is.
+      bound = _mm256_blendv_pd(_mm256_min_pd(r, bound), bound, _mm256_cmp_pd(lower, bound, _CMP_GE_OQ));
+    }
+    double res[4];
+    _mm256_storeu_pd(res, bound);
+    for (int l = 0; l < 4 && j0 + l < count; ++l) out[j0 + l] = std::max(circle[j0 + l], res[l]);
+  }
+}
+#endif
+
 }  // namespace
 
 double FootprintCollisionChecker::bound_from_points(const double* c, int k, double circle) const {
@@ -182,11 +238,22 @@ void FootprintCollisionChecker::refine_many(const DistanceField& field, const fl
   }
   constexpr int kMaxStates = kBlockLookups / kCorners;
   float qx[kBlockLookups], qy[kBlockLookups], corner[kBlockLookups], other[kBlockLookups];
-  double by_corners[kMaxStates];
+  double by_corners[kMaxStates], by_points[kMaxStates], circle[kMaxStates], open_circle[kMaxStates];
   int open[kMaxStates];
   const int per_block = std::max(1, std::min(kMaxStates, kBlockLookups / k));
   const int extra = k - kCorners;
-  double c[kMaxPoints];
+  // bound_from_points for count states (4 at a time in AVX2 lanes; one at a time otherwise).
+  const auto bounds = [&](int points, int count, const auto& get, const double* circles, double* out) {
+#if defined(__AVX2__)
+    bounds_in_lanes(edges_[static_cast<std::size_t>(points)], points, count, get, circles, out);
+#else
+    double c[kMaxPoints];
+    for (int j = 0; j < count; ++j) {
+      for (int i = 0; i < points; ++i) c[i] = get(j, i);
+      out[j] = bound_from_points(c, points, circles[j]);
+    }
+#endif
+  };
   for (int first = 0; first < m; first += per_block) {
     const int count = std::min(per_block, m - first);
     const int* block = idx + first;
@@ -196,11 +263,12 @@ void FootprintCollisionChecker::refine_many(const DistanceField& field, const fl
         place(xs[block[j]], ys[block[j]], cs[block[j]], ss[block[j]], points_x_[static_cast<std::size_t>(i)],
               points_y_[static_cast<std::size_t>(i)], qx[j * kCorners + i], qy[j * kCorners + i]);
     field.clearances(qx, qy, count * kCorners, corner);
+    for (int j = 0; j < count; ++j) circle[j] = centre[block[j]] - circumscribed_radius_;
+    const auto corner_at = [&](int j, int i) { return static_cast<double>(corner[j * kCorners + i]); };
+    bounds(kCorners, count, corner_at, circle, by_corners);
     int pending = 0;
     for (int j = 0; j < count; ++j) {
       const int s = block[j];
-      for (int i = 0; i < kCorners; ++i) c[i] = corner[j * kCorners + i];
-      by_corners[j] = bound_from_points(c, kCorners, centre[s] - circumscribed_radius_);
       queries += kCorners;
       if (k == kCorners || by_corners[j] >= config_.exact_check_distance)
         body[s] = static_cast<float>(by_corners[j]);
@@ -215,14 +283,27 @@ void FootprintCollisionChecker::refine_many(const DistanceField& field, const fl
               points_y_[static_cast<std::size_t>(kCorners + i)], qx[p * extra + i], qy[p * extra + i]);
     }
     field.clearances(qx, qy, pending * extra, other);
+    for (int p = 0; p < pending; ++p) open_circle[p] = circle[open[p]];
+    const auto point_at = [&](int p, int i) {
+      return static_cast<double>(i < kCorners ? corner[open[p] * kCorners + i] : other[p * extra + i - kCorners]);
+    };
+    bounds(k, pending, point_at, open_circle, by_points);
     for (int p = 0; p < pending; ++p) {
-      const int j = open[p], s = block[j];
-      for (int i = 0; i < kCorners; ++i) c[i] = corner[j * kCorners + i];
-      for (int i = 0; i < extra; ++i) c[kCorners + i] = other[p * extra + i];
-      body[s] = static_cast<float>(std::max(by_corners[j], bound_from_points(c, k, centre[s] - circumscribed_radius_)));
+      const int j = open[p];
+      body[block[j]] = static_cast<float>(std::max(by_corners[j], by_points[p]));
       queries += extra;
     }
   }
+}
+
+void FootprintCollisionChecker::points_bounds(const double* c, int k, int count, const double* circle, double* out) const {
+  k = std::clamp(k, kCorners, footprint_points());
+  const auto at = [&](int j, int i) { return c[static_cast<std::ptrdiff_t>(j) * k + i]; };
+#if defined(__AVX2__)
+  bounds_in_lanes(edges_[static_cast<std::size_t>(k)], k, count, at, circle, out);
+#else
+  for (int j = 0; j < count; ++j) out[j] = bound_from_points(c + static_cast<std::ptrdiff_t>(j) * k, k, circle[j]);
+#endif
 }
 
 PoseClearance FootprintCollisionChecker::exact_pose_clearance(const DistanceField& field, const Pose2& pose) const {

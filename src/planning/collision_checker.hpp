@@ -101,6 +101,12 @@ class FootprintCollisionChecker {
   void refine_many(const DistanceField& field, const float* xs, const float* ys, const float* cs, const float* ss,
                    const float* centre, const int* idx, int m, int k, float* body, std::int64_t& queries) const;
 
+  /// The body bound from the clearances of the first k points (k >= 4, state-major: c[j * k + i])
+  /// and the circle bound of each of `count` states, as refine_many computes it (AVX2: 4 states
+  /// in double lanes), and one state as refine computes it: public for the tests that compare them.
+  void points_bounds(const double* c, int k, int count, const double* circle, double* out) const;
+  double points_bound(const double* c, int k, double circle) const { return bound_from_points(c, k, circle); }
+
   /// Lower bound on the body's clearance during the motion from pose a to pose b, where the centre
   /// moves `translation` (m) and the heading turns `rotation` (rad). Every boundary point travels at
   /// most D = translation + R |rotation| (R the circumscribed radius), so a point of the path at arc

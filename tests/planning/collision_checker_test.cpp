@@ -265,7 +265,9 @@ TEST(CollisionChecker, RejectsBadArguments) {
 
 // refine_many (the rollout column's gathered footprint lookups) against refine one state at a
 // time, to the bit: random poses near and among obstacles, every prefix length, circle-only steps
-// with and without circle refinement, 1 to 300 states a call (one block and several).
+// with and without circle refinement, 1 to 300 states a call (one block and several); half of the
+// states beside an obstacle point, so that the two-disk edge bounds decide often (swapping one FMA
+// in the lanes' edge bound makes it fail).
 TEST(CollisionChecker, RefineManyEqualsRefineOneAtATimeBitForBit) {
   std::mt19937 rng(11);
   test::Scene scene;
@@ -274,7 +276,7 @@ TEST(CollisionChecker, RefineManyEqualsRefineOneAtATimeBitForBit) {
   scene.build();
   std::uniform_real_distribution<float> coord(-3.5f, 3.5f), yaw(-3.2f, 3.2f);
   std::int64_t compared = 0, with_points = 0;
-  for (int trial = 0; trial < 120; ++trial) {
+  for (int trial = 0; trial < 300; ++trial) {
     CollisionCheckConfig cfg = test::test_collision_config();
     cfg.exact_check_distance = trial % 3 == 0 ? 0.15 : trial % 3 == 1 ? 0.5 : 10.0;
     cfg.circle_refinement_points = trial % 4 == 0 ? 0 : 4;
@@ -288,6 +290,12 @@ TEST(CollisionChecker, RefineManyEqualsRefineOneAtATimeBitForBit) {
       const float a = yaw(rng);
       xs[s] = coord(rng);
       ys[s] = coord(rng);
+      if (s % 2 == 0) {  // beside an obstacle point, where the edges between footprint points decide
+        const Vec2 p = scene.points[static_cast<std::size_t>(unit(rng) * static_cast<double>(scene.points.size())) % scene.points.size()];
+        const double r = 0.2 + 0.25 * unit(rng), b = 6.3 * unit(rng);
+        xs[s] = static_cast<float>(p.x + r * std::cos(b));
+        ys[s] = static_cast<float>(p.y + r * std::sin(b));
+      }
       cs[s] = std::cos(a);
       ss[s] = std::sin(a);
       centre[s] = scene.field.clearance(xs[s], ys[s]);
@@ -311,6 +319,35 @@ TEST(CollisionChecker, RefineManyEqualsRefineOneAtATimeBitForBit) {
   }
   EXPECT_GT(compared, 10000);
   EXPECT_GT(with_points, 3000);
+}
+
+// The lanes' body bound (points_bounds, what refine_many uses) against the one-state bound, in
+// double bits: random clearances for every prefix length (ties, zeros, the 3 m cap, pairs whose
+// disks overlap, hold one another or leave a gap), 1 to 37 states a call (padded lanes).
+TEST(CollisionChecker, PointsBoundsInLanesEqualOneStateBitForBit) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::int64_t compared = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int points = trial % 7 == 0 ? 32 : 16;
+    const FootprintCollisionChecker checker(kJackal, points, test::test_collision_config());
+    const int k = 4 + static_cast<int>(unit(rng) * (points - 3));
+    const int count = 1 + static_cast<int>(unit(rng) * 37);
+    const double scale = trial % 3 == 0 ? 0.05 : trial % 3 == 1 ? 0.3 : 3.0;
+    std::vector<double> c(static_cast<std::size_t>(count * k)), circle(static_cast<std::size_t>(count)), out(circle.size());
+    for (auto& v : c) {
+      const double r = unit(rng);
+      v = r < 0.05 ? 0.0 : r < 0.1 ? 3.0 : r < 0.15 ? 0.125 : scale * unit(rng);
+    }
+    for (auto& v : circle) v = unit(rng) < 0.5 ? -0.3 : scale * (unit(rng) - 0.5);
+    checker.points_bounds(c.data(), k, count, circle.data(), out.data());
+    for (int j = 0; j < count; ++j, ++compared) {
+      const double one = checker.points_bound(c.data() + j * k, k, circle[static_cast<std::size_t>(j)]);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(out[static_cast<std::size_t>(j)]), std::bit_cast<std::uint64_t>(one))
+          << "trial " << trial << " state " << j << " k " << k;
+    }
+  }
+  EXPECT_GT(compared, 30000);
 }
 
 }  // namespace
