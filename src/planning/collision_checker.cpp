@@ -298,8 +298,8 @@ void FootprintCollisionChecker::refine_many(const DistanceField& field, const fl
 
 void FootprintCollisionChecker::points_bounds(const double* c, int k, int count, const double* circle, double* out) const {
   k = std::clamp(k, kCorners, footprint_points());
-  const auto at = [&](int j, int i) { return c[static_cast<std::ptrdiff_t>(j) * k + i]; };
 #if defined(__AVX2__)
+  const auto at = [&](int j, int i) { return c[static_cast<std::ptrdiff_t>(j) * k + i]; };
   bounds_in_lanes(edges_[static_cast<std::size_t>(k)], k, count, at, circle, out);
 #else
   for (int j = 0; j < count; ++j) out[j] = bound_from_points(c + static_cast<std::ptrdiff_t>(j) * k, k, circle[j]);
