@@ -50,7 +50,12 @@ class LockstepRobot {
     scan_.range_max = 30.0f;
     scan_.ranges.assign(720, std::numeric_limits<float>::infinity());
     const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(20.0);
-    while ((cmd_sub_.getNumPublishers() == 0 || clock_pub_.getNumSubscribers() == 0) && ros::WallTime::now() < until)
+    // Every connection up before the first cycle: on a loaded machine the node's scan and odometry
+    // subscriptions can connect after its /clock one, and the first inputs (hence the first answer)
+    // were lost (GoalInUnknownFrameIsRejectedWithAReason timed out at t 1.05 at load 7).
+    while ((cmd_sub_.getNumPublishers() == 0 || clock_pub_.getNumSubscribers() == 0 ||
+            scan_pub_.getNumSubscribers() == 0 || odom_pub_.getNumSubscribers() == 0) &&
+           ros::WallTime::now() < until)
       ros::WallDuration(0.05).sleep();
     rosgraph_msgs::Clock c;  // a valid time before anything waits for one (actionlib does)
     c.clock = ros::Time(t_);
