@@ -66,7 +66,7 @@ target_link_libraries(ddpnav_node PRIVATE ddpnav_ros)
 add_executable(ddpnav_sim_node src/ddpnav_sim_node.cpp)
 target_link_libraries(ddpnav_sim_node PRIVATE ddpnav_ros ddpnav_bench)
 target_compile_definitions(ddpnav_sim_node PRIVATE DDPNAV_BARN_DIR="${DDPNAV_BARN_DIR}")
-add_executable(ddpnav_ros_graph_test test/graph_test.cpp)
+add_executable(ddpnav_ros_graph_test test/graph_test.cpp test/node_replica.cpp)
 target_link_libraries(ddpnav_ros_graph_test PRIVATE ddpnav_ros ddpnav_bench GTest::gtest)
 target_compile_definitions(ddpnav_ros_graph_test PRIVATE DDPNAV_BARN_DIR="${DDPNAV_BARN_DIR}")  # ddpnav run, in-process
 set_target_properties(ddpnav_node ddpnav_sim_node ddpnav_ros_graph_test PROPERTIES

@@ -18,6 +18,7 @@
 
 #include "bench/episode_job.hpp"
 #include "conversions.hpp"
+#include "node_replica.hpp"
 #include "parameters.hpp"
 
 namespace ddpnav::ros1 {
@@ -212,19 +213,40 @@ std::string param_text(const std::string& name, const std::string& fallback) {
   return fallback;
 }
 
-/// What `ddpnav run` gives for the episode the graph runs: the same world, planner, speed, seed,
-/// trial and plant profile, read from the nodes' parameters, run in this process.
-nlohmann::json ddpnav_run_of_the_graph() {
+/// The episode the graph runs, as the nodes' parameters name it: world, seed, trial, speed, planner.
+EpisodeJob job_of_the_graph() {
   EpisodeJob job;
   job.world = param_text("/ddpnav_sim/world", "barn:0");
   job.planner = param_text("/ddpnav_node/planner", "ddp");
   job.max_speed = std::stod(param_text("/ddpnav_node/max_speed", "1.5"));
   job.seed = std::stoull(param_text("/ddpnav_sim/seed", "1"));
   job.trial = std::stoi(param_text("/ddpnav_sim/trial", "0"));
-  NodeParameters config;
+  return job;
+}
+
+/// The simulator node's configuration overrides: its ~config/... and its ~plant.
+std::vector<std::string> simulator_overrides() {
+  ros::NodeHandle sim("/ddpnav_sim");
+  std::vector<std::string> overrides = read_config_overrides(sim);
   const std::string plant = param_text("/ddpnav_sim/plant", "default");
-  if (plant != "default" && !plant.empty()) config.overrides.push_back("plant.profile=" + plant);
-  return run_episode_job(job, make_config(config), DDPNAV_BARN_DIR);
+  if (plant != "default" && !plant.empty()) overrides.push_back("plant.profile=" + plant);
+  return overrides;
+}
+
+/// The graph's episode in this process with what the nodes exchange (node_replica.hpp): the
+/// controller node's own parameters, the simulator's conversions. The graph must give it bit for bit.
+nlohmann::json nodes_in_process() {
+  ros::NodeHandle node("/ddpnav_node");
+  const NodeParameters params = read_node_parameters(node);
+  const double time_origin = std::stod(param_text("/ddpnav_sim/time_origin", "1.0"));
+  return run_through_nodes(job_of_the_graph(), params, simulator_overrides(), DDPNAV_BARN_DIR, time_origin);
+}
+
+/// What `ddpnav run` gives for the same world, planner, speed, seed, trial and plant profile.
+nlohmann::json ddpnav_run_of_the_graph() {
+  NodeParameters config;
+  config.overrides = simulator_overrides();
+  return run_episode_job(job_of_the_graph(), make_config(config), DDPNAV_BARN_DIR);
 }
 
 /// What ddpnav_node shows of its work during a run: action feedback, the global path, the rollout
@@ -279,20 +301,30 @@ TEST(WorldGraph, BarnWorldThroughTheActionInterfaceAsDdpnavRun) {
     while (sub.getNumPublishers() == 0 && ros::WallTime::now() < connect_until) ros::WallDuration(0.01).sleep();
   c.sendGoal(goal_at(goal[0], goal[1], "odom"), Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
              [&seen](const move_base_msgs::MoveBaseFeedbackConstPtr& f) { seen.on_feedback(f); });
-  const nlohmann::json expected = ddpnav_run_of_the_graph();
+  const nlohmann::json expected = nodes_in_process();
+  const nlohmann::json cli = ddpnav_run_of_the_graph();
   // Sim time runs as fast as the node answers; wait on the wall clock.
   const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(300.0);
   while (!c.getState().isDone() && ros::WallTime::now() < until) ros::WallDuration(0.05).sleep();
   XmlRpc::XmlRpcValue result;
   for (int i = 0; i < 100 && !ros::param::get("/ddpnav_sim/result", result); ++i) ros::WallDuration(0.05).sleep();
   ASSERT_EQ(result.getType(), XmlRpc::XmlRpcValue::TypeStruct) << "the simulator set no ~result";
-  SCOPED_TRACE("ddpnav run: " + expected.dump());
+  SCOPED_TRACE("the nodes in process: " + expected.dump());
+  // Transport, lock-step and the node's callbacks must add nothing: the same episode, bit for bit.
   EXPECT_EQ(static_cast<std::string>(result["status"]), expected["status"].get<std::string>());
   EXPECT_EQ(static_cast<int>(result["cycles"]), expected["cycles"].get<int>());
-  EXPECT_NEAR(static_cast<double>(result["time"]), expected["time"].get<double>(), 1e-9);
-  // Odometry shifted to the start and yaw through a quaternion differ from `ddpnav run` in the
-  // last bits; the DDP system and DWA carry that on at the micrometre level.
-  EXPECT_NEAR(static_cast<double>(result["distance"]), expected["distance"].get<double>(), 1e-3);
+  EXPECT_EQ(static_cast<double>(result["time"]), expected["time"].get<double>());
+  EXPECT_EQ(static_cast<double>(result["distance"]), expected["distance"].get<double>());
+  EXPECT_EQ(static_cast<double>(result["final_pose"][0]), expected["x"].get<double>());
+  EXPECT_EQ(static_cast<double>(result["final_pose"][1]), expected["y"].get<double>());
+  EXPECT_EQ(static_cast<double>(result["final_pose"][2]), expected["yaw"].get<double>());
+  // `ddpnav run` sees the world frame in doubles; the nodes see odometry shifted to the start, yaw
+  // through a quaternion, float32 scan geometry and nanosecond stamps. A planner may carry those
+  // last bits on to a slightly different episode (centimetres), never to another verdict here.
+  SCOPED_TRACE("ddpnav run: " + cli.dump());
+  EXPECT_EQ(static_cast<std::string>(result["status"]), cli["status"].get<std::string>());
+  RecordProperty("distance_minus_ddpnav_run", std::to_string(static_cast<double>(result["distance"]) -
+                                                              cli["distance"].get<double>()));
   if (expected["status"] == "success") {
     EXPECT_EQ(c.getState(), actionlib::SimpleClientGoalState::SUCCEEDED) << c.getState().getText();
   }
