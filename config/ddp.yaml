@@ -33,10 +33,9 @@ sampling:
   straighten_fraction: 0.5  # [0, 1]
   # Ours: this share of the switching samples also slows at the switch, to a speed uniform in
   # [0, v] ("fast now, slower at the clutter ahead"); 0 = off. With the exit rule above, on
-  # gen:1001-1060 under gazebo: mean time at 2.0 m/s 8.28 -> 7.91 s (docs/DDP.md), and Table I
-  # at 3680f46 was made with 0.5; shipped off because with it the ROS graph test world_match
-  # (barn:12, ddp, ideal) ends 2.5 cm of distance away from `ddpnav run` (not yet diagnosed).
-  slow_fraction: 0.0        # [0, 1]
+  # gen:1001-1060 under gazebo: mean time at 2.0 m/s 8.28 -> 7.91 s (docs/DDP.md); Table I
+  # (docs/RESULTS.md) is made with 0.5.
+  slow_fraction: 0.5        # [0, 1]
 
 selection:
   best_count: 10       # N, paper code; [1, 1000]
