@@ -109,3 +109,31 @@ occupancy_grid:
   max_log_odds: 3.5             # [0, 50]
   # Occupied when more likely occupied than free; unknown cells (0) are free for A*.
   occupied_threshold: 0.0       # [min_log_odds, max_log_odds)
+
+recovery:
+  # The navigator's back-up recovery, the same for every planner (src/navigation/backup_recovery.hpp;
+  # docs/DDP.md "A back-up recovery for every planner"). Nav2's progress checker gives the robot
+  # movement_time_allowance (10 s) to move required_movement_radius (0.5 m) before its behaviour
+  # tree backs up (BackUp: backup_dist 0.30 m at backup_speed 0.05 m/s, time_allowance 10 s),
+  # spins and waits; move_base's recoveries only clear costmaps and rotate. Ours: a robot that has
+  # stayed within stall_distance of one spot for stall_time while commanded to stop or creep backs
+  # up along its own recent path (or straight back when that path is not behind it), its footprint
+  # checked against the scan's points and the remembered ones behind the laser, then the planner
+  # drives again. Cycles in which the planner runs its own recovery (the DDP system) restart the
+  # timer. stall_time 0 = off.
+  stall_time: 0.0          # s, [0, 1000]: off until measured; 3 s is our choice for on (Nav2 waits 10 s)
+  stall_distance: 0.15     # m, [0, 10]: our choice: less than a footprint width; odometry noise stays well inside
+  stall_heading: 0.5       # rad, [0, 10]: our choice: a robot turning in place this far is making progress
+                           #   (Nav2's PoseProgressChecker counts rotation too); a pinned DWA's heading wanders less
+  creep_speed: 0.1         # m/s, [0, 2]: our choice: a planner commanding more is driving, not stalled
+  backup_distance: 0.4     # m, [0, 5]: our choice: room to turn the 0.66 m footprint diagonal; below
+                           #   the stuck handling's stuck_distance (0.5 m), so a robot that drives back
+                           #   into the same pocket still gets its keep-out zone
+  min_distance: 0.1        # m, [0, backup_distance]: our choice: a shorter clear way back is not worth it
+  backup_speed: 0.2        # m/s, [0, 2]: the DDP system's recovery.reverse_speed (paper code 0.1 .. 0.5)
+  margin: 0.02             # m, [0, 1]: DWA's and the DDP system's collision margin (dwa.yaml, ddp.yaml)
+  check_distance: 0.3      # m, [0, 5]: our choice: checked ahead each cycle, several times the stop distance at 0.2 m/s
+  time_limit: 5.0          # s, [0, 100]: our choice: twice backup_distance / backup_speed plus the plant's lag
+  lookahead: 0.25          # m, [0, 5]: our choice: pure pursuit along the recorded path (5 path points)
+  trail_length: 3.0        # m, [0, 20]: our choice: the recent path kept (60 points, 5 cm apart)
+  memory_radius: 1.5       # m, [0, 10]: the DDP system's recovery.memory_radius

@@ -92,6 +92,7 @@ nlohmann::json cycle_trace_json(int cycle, double sim_time, const Odometry& odom
       {"global_path_found", c.global_path_found},
       {"replan", to_string(c.replan_reason)},
       {"keep_outs", c.keep_outs},
+      {"backing_up", c.backing_up},
       {"samples", c.diagnostics.samples_evaluated},
       {"valid_samples", c.diagnostics.samples_valid},
       {"best_cost", c.diagnostics.best_cost},
@@ -181,6 +182,7 @@ nlohmann::json run_episode_job(const EpisodeJob& job, const ConfigStore& config,
 
   EpisodeResult result = run_episode(world, navigator, simulation, seed, observer);
   nlohmann::json out = episode_json(job, simulation, result);
+  out["backups"] = navigator.last_cycle().backups;  // the navigator's back-up recoveries (navigation.yaml `recovery`)
 
   if (artifacts) {
     if (!artifacts->render_path.empty() &&

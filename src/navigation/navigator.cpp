@@ -37,10 +37,14 @@ NavigatorConfig NavigatorConfig::from_config(const ConfigNode& yaml) {
   c.costmap = policy == "always" ? CostmapPolicy::always : policy == "never" ? CostmapPolicy::never : CostmapPolicy::automatic;
   c.global_planner = GlobalPlannerConfig::from_config(yaml.child("global_planner"));
   c.global_inflation_radius = c.global_planner.inflation_radius;
+  c.recovery = BackupRecoveryConfig::from_config(yaml.child("recovery"));
   return c;
 }
 
-void NavigatorConfig::validate() const { check_params(navigator_params(), *this, "NavigatorConfig"); }
+void NavigatorConfig::validate() const {
+  check_params(navigator_params(), *this, "NavigatorConfig");
+  recovery.validate();
+}
 
 const char* to_string(ReplanReason reason) {
   switch (reason) {
@@ -91,7 +95,8 @@ struct Navigator::Impl {
   Impl(const RobotSpec& r, const NavigatorConfig& c, const ConfigNode& yaml, double reach_time, double speed)
       : robot(r), config(c), max_speed(speed), field(field_config(yaml, c, reach_time, speed)),
         costmap(costmap_config(yaml, c, reach_time, speed)),
-        grid(grid_config(yaml)), global(global_config(c)) {
+        grid(grid_config(yaml)), global(global_config(c)),
+        recovery(c.recovery, r.footprint, r.limits.max_angular_velocity) {
     points.reserve(4096);
     path.reserve(static_cast<std::size_t>(grid.width_cells() + grid.height_cells()) * 4);
     keep_outs.reserve(static_cast<std::size_t>(c.max_keep_outs));
@@ -274,6 +279,7 @@ struct Navigator::Impl {
   RollingCostmap costmap;
   OccupancyGrid grid;
   GlobalPlanner global;
+  BackupRecovery recovery;
   std::vector<Vec2> points;
   std::vector<Vec2> path;
   std::vector<TrajectorySample> rollouts;
@@ -326,6 +332,7 @@ void Navigator::reset(Vec2 goal_in_odom) {
   impl_->cycle = 0;
   impl_->have_anchor = false;
   impl_->clear_keep_outs();
+  impl_->recovery.reset();
   trace_ = CycleTrace{};
   planner_->reset();
 }
@@ -346,6 +353,7 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   trace_.replanned = false;
   trace_.replan_reason = ReplanReason::none;
   trace_.command_sanitized = false;
+  trace_.backing_up = false;
   PlanDiagnostics& diag = trace_.diagnostics;
   diag.clear();
   diag.rollouts = m.capture ? &m.rollouts : nullptr;
@@ -361,6 +369,7 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   const Vec2 position = pose.position();
   m.place_grid(position);
   trace_.scan = m.perceive(scan, pose);
+  m.recovery.observe(odom, scan, m.points);
   const ReplanReason reason = m.update_global_path(position, odom.stamp);
   if (reason != ReplanReason::none) {
     trace_.replanned = true;
@@ -373,10 +382,32 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
 
   const Vec2 local_goal = m.local_goal(position);
   trace_.local_goal = local_goal;
-  const VelocityCommand cmd = planner_->plan(m.request(odom, local_goal), diag);
-  trace_.command = m.limit_command(cmd, planner_->speed_limit(), trace_.command_sanitized);
+  trace_.command = drive(odom, local_goal);
+  trace_.backups = m.recovery.backups_started();
   ++m.cycle;
   return trace_.command;
+}
+
+VelocityCommand Navigator::drive(const Odometry& odom, Vec2 local_goal) {
+  // The back-up recovery, when one is under way, drives instead of the planner; when it ends (done,
+  // timed out or blocked) the planner drives again in the same cycle.
+  Impl& m = *impl_;
+  const double limit = planner_->speed_limit();
+  if (m.recovery.active()) {
+    const VelocityCommand backup = m.recovery.command(odom.pose, odom.stamp, m.points);
+    if (m.recovery.active()) {
+      trace_.backing_up = true;
+      return m.limit_command(backup, limit, trace_.command_sanitized);
+    }
+  }
+  const VelocityCommand cmd = planner_->plan(m.request(odom, local_goal), trace_.diagnostics);
+  const VelocityCommand sent = m.limit_command(cmd, limit, trace_.command_sanitized);
+  if (!m.recovery.watch(odom.pose, odom.stamp, sent, trace_.diagnostics.mode, m.points)) return sent;
+  const VelocityCommand backup = m.recovery.command(odom.pose, odom.stamp, m.points);
+  if (!m.recovery.active()) return sent;
+  trace_.backing_up = true;
+  bool ignored = false;  // the back-up replaces the planner's command; whether that was sanitized stays as it was
+  return m.limit_command(backup, limit, ignored);
 }
 
 }  // namespace ddpnav

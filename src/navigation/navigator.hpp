@@ -10,6 +10,7 @@
 #include "config/param_table.hpp"
 #include "model/robot_spec.hpp"
 #include "msgs/messages.hpp"
+#include "navigation/backup_recovery.hpp"
 #include "navigation/global_planner.hpp"
 #include "perception/costmap.hpp"
 #include "perception/distance_field.hpp"
@@ -62,11 +63,12 @@ struct NavigatorConfig {
   double local_reach_margin{};     // m (the footprint's half diagonal and some slack)
   CostmapPolicy costmap{};         // navigator.costmap: auto | always | never
   GlobalPlannerConfig global_planner;  // A* costs; its inflation_radius is global_inflation_radius
-  /// Reads navigation.yaml: the `navigator` and `global_planner` sections. Perception grids take
+  BackupRecoveryConfig recovery;       // navigation.yaml's `recovery`: the back-up for every planner
+  /// Reads navigation.yaml: the `navigator`, `global_planner` and `recovery` sections. Perception grids take
   /// their own sections of the same file (distance_field, costmap, occupancy_grid).
   static NavigatorConfig from_config(const ConfigNode& navigation_yaml);
-  /// Throws std::invalid_argument naming the first `navigator` value of a hand-built config outside
-  /// the range navigation.yaml is held to (the same declarations).
+  /// Throws std::invalid_argument naming the first `navigator` (or `recovery`) value of a hand-built
+  /// config outside the range navigation.yaml is held to (the same declarations).
   void validate() const;
 };
 
@@ -86,6 +88,8 @@ struct CycleTrace {
   int global_expansions = 0;        // A* expansions of the last plan
   int keep_outs = 0;                // keep-out zones the global planner honours (stuck handling)
   bool command_sanitized = false;   // the planner's command was non-finite or outside the limits
+  bool backing_up = false;          // the command is the navigator's back-up recovery, not the planner's
+  int backups = 0;                  // back-ups started this episode
   ScanStatistics scan;
   PlanDiagnostics diagnostics;  // diagnostics.rollouts points into the navigator when capture is on
 };
@@ -122,6 +126,8 @@ class Navigator final : public Controller {
   const std::vector<Vec2>& obstacle_points() const;
 
  private:
+  /// The cycle's command: the back-up recovery's while one runs, else the planner's (limited).
+  VelocityCommand drive(const Odometry& odom, Vec2 local_goal);
   struct Impl;
   std::unique_ptr<Planner> planner_;
   std::unique_ptr<Impl> impl_;

@@ -90,5 +90,47 @@ TEST(NavigatorAllocation, NoHeapAllocationAfterWarmUp) {
   EXPECT_GT(odom.pose.y, 3.5) << "the robot moved, so the cycles did real work";
 }
 
+/// Drives ahead for a second, then stops for good: the navigator's back-up recovery takes over.
+class StopPlanner final : public Planner {
+ public:
+  const std::string& name() const override { return name_; }
+  void reset() override {}
+  VelocityCommand plan(const PlanningRequest& r, PlanDiagnostics&) override {
+    return r.odometry->stamp < 1.0 ? VelocityCommand{0.5, 0.0} : VelocityCommand{};
+  }
+
+ private:
+  std::string name_ = "stop";
+};
+
+TEST(NavigatorAllocation, NoHeapAllocationWhileBackingUp) {
+  DDPNAV_REQUIRE_BARN();
+  const ConfigNode yaml = ConfigNode::load_file(std::string(DDPNAV_SOURCE_DIR) + "/config/navigation.yaml");
+  NavigatorConfig config = NavigatorConfig::from_config(yaml);
+  config.recovery.stall_time = 1.0;  // on (whatever navigation.yaml ships), and soon
+  Navigator nav(std::make_unique<StopPlanner>(), test::shipped_robot(), config, yaml, 1.0);
+  const auto cylinders = testing::load_barn_cylinders(0);
+  LaserScan scan = testing::make_jackal_scan();
+  Odometry odom;
+  odom.pose = {-2.25, 3.0, 1.57};
+  nav.reset({-2.25, 13.0});
+  int backing_up = 0;
+  auto cycle = [&] {
+    testing::render_scan(cylinders, odom.pose, scan);
+    const VelocityCommand c = nav.compute_command(scan, odom);
+    backing_up += nav.last_cycle().backing_up ? 1 : 0;
+    odom.pose.yaw += c.angular * 0.05;
+    odom.pose.x += c.linear * std::cos(odom.pose.yaw) * 0.05;
+    odom.pose.y += c.linear * std::sin(odom.pose.yaw) * 0.05;
+    odom.stamp += 0.05;
+  };
+  for (int i = 0; i < 10; ++i) cycle();
+  const long before = g_allocations.load();
+  for (int i = 0; i < 120; ++i) cycle();
+  EXPECT_EQ(g_allocations.load() - before, 0) << "heap allocations while stalling and backing up";
+  EXPECT_GE(nav.last_cycle().backups, 1);
+  EXPECT_GT(backing_up, 10) << "the back-up drove for several cycles";
+}
+
 }  // namespace
 }  // namespace ddpnav

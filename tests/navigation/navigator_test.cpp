@@ -60,22 +60,7 @@ Navigator make_navigator(std::unique_ptr<Planner> planner, double max_speed, int
   return Navigator(std::move(planner), test::shipped_robot(), config, yaml, max_speed);
 }
 
-/// Exact unicycle motion over one control period.
-void drive(Odometry& odom, const VelocityCommand& c, double dt) {
-  Pose2& p = odom.pose;
-  if (std::abs(c.angular) < 1e-9) {
-    p.x += c.linear * std::cos(p.yaw) * dt;
-    p.y += c.linear * std::sin(p.yaw) * dt;
-  } else {
-    const double r = c.linear / c.angular, yaw2 = p.yaw + c.angular * dt;
-    p.x += r * (std::sin(yaw2) - std::sin(p.yaw));
-    p.y -= r * (std::cos(yaw2) - std::cos(p.yaw));
-    p.yaw = wrap_angle(yaw2);
-  }
-  odom.linear_velocity = c.linear;
-  odom.angular_velocity = c.angular;
-  odom.stamp += dt;
-}
+using testing::drive;
 
 TEST(NavigatorConfig, ShippedFileIsReadCompletely) {
   const ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);

@@ -74,4 +74,21 @@ inline void render_scan(const std::vector<Circle>& cylinders, const Pose2& base,
   }
 }
 
+/// Exact unicycle motion over one control period.
+inline void drive(Odometry& odom, const VelocityCommand& c, double dt) {
+  Pose2& p = odom.pose;
+  if (std::abs(c.angular) < 1e-9) {
+    p.x += c.linear * std::cos(p.yaw) * dt;
+    p.y += c.linear * std::sin(p.yaw) * dt;
+  } else {
+    const double r = c.linear / c.angular, yaw2 = p.yaw + c.angular * dt;
+    p.x += r * (std::sin(yaw2) - std::sin(p.yaw));
+    p.y -= r * (std::cos(yaw2) - std::cos(p.yaw));
+    p.yaw = wrap_angle(yaw2);
+  }
+  odom.linear_velocity = c.linear;
+  odom.angular_velocity = c.angular;
+  odom.stamp += dt;
+}
+
 }  // namespace ddpnav::testing
