@@ -103,8 +103,13 @@ TEST(DdpSystemEndToEnd, ClosesATooNarrowGapAndBacksUpToTurnInBarnWorlds) {
   DDPNAV_REQUIRE_BARN();
   const DdpEpisode narrow = run_ddp(load_world("barn:282", test::barn_data_dir()), 1.5);
   EXPECT_EQ(narrow.result.status, EpisodeStatus::success) << to_string(narrow.result.status);
-  EXPECT_GE(narrow.max_keep_outs, 1);
   EXPECT_EQ(narrow.bad_commands, 0);
+  // Closing the gap: at 1.5 m/s the DDP system has passed this world without a zone since its
+  // distance field has two layers (0.1 m cells beyond 2 m); at 2.0 m/s it still needs one.
+  const DdpEpisode fast = run_ddp(load_world("barn:282", test::barn_data_dir()), 2.0);
+  EXPECT_EQ(fast.result.status, EpisodeStatus::success) << to_string(fast.result.status);
+  EXPECT_GE(fast.max_keep_outs, 1);
+  EXPECT_EQ(fast.bad_commands, 0);
   const DdpEpisode pocket = run_ddp(load_world("barn:294", test::barn_data_dir()), 1.5);
   EXPECT_EQ(pocket.result.status, EpisodeStatus::success) << to_string(pocket.result.status);
   // Under the former default plant the robot stopped in the pocket and had to back up (recovery);
