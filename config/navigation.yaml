@@ -78,6 +78,12 @@ distance_field:
   half_extent: 6.0              # m, [0.5, 50]: at most; the navigator sizes it to the rollout reach
   max_distance: 3.0             # m, [0.05, 50]: no cost term looks farther (the paper's obs cost ends at 1 m)
   point_capacity: 4096          # [16, 1048576]: reserved points (a Jackal scan has 720)
+  # Two layers: these 0.05 m cells within near_half_extent of the robot (the first second of a
+  # horizon at 2 m/s), far_resolution cells over the rest of the window. Far out a rollout is
+  # planned again many times before it is driven; a quarter of the cells there costs a quarter of
+  # the propagation (docs/PERFORMANCE.md, "The distance field in two layers"). 0: one layer.
+  near_half_extent: 2.0         # m, [0, 50]
+  far_resolution: 0.1           # m, [0.005, 1]
 
 costmap:
   # Log-MPPI's collision input (Mohamed et al.: 240 x 240 cells at 0.05 m, footprint radius 0.22 m,

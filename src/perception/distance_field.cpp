@@ -1,5 +1,6 @@
 #include "perception/distance_field.hpp"
 
+#include <algorithm>
 #include <cmath>
 #if defined(__AVX2__)
 #include <immintrin.h>
@@ -14,6 +15,18 @@ namespace {
 // Cells around each point that it competes for (see seed_feature_block): with 2, the nearest point
 // is found for all but ~7 % of cell centres near cylinder faces, and those are off by < 3 mm.
 constexpr int kSeedRadius = 2;
+// The block's reach in metres that radius gives at 0.05 m cells: coarser cells (the far layer's
+// 0.1 m) need fewer of them to cover a cylinder face, so their radius is this reach in cells (at
+// least 1). At 0.05 m and finer the radius stays kSeedRadius.
+constexpr double kSeedReach = 0.1;
+int seed_radius(double resolution) {
+  return std::clamp(static_cast<int>(std::lround(kSeedReach / resolution)), 1, kSeedRadius);
+}
+// Two layers only when their cells are at most this share of one layer's: each layer seeds every
+// point and has fixed costs, so a window barely larger than the near part (the 1 s planners' 2.7 m
+// at 2 m/s against 2 m: 80 % of the cells) builds faster in one layer.
+constexpr double kTwoLayerCellShare = 0.6;
+double cells_a_side(double half_extent, double resolution) { return std::ceil(2.0 * half_extent / resolution - 1e-9); }
 // Propagation chains toward a cell run through cells no farther from the feature than the cell
 // itself, give or take the seed block: a tile reach of max_distance plus this many cells loses
 // nothing within max_distance.
@@ -28,6 +41,9 @@ const ParamTable<DistanceFieldConfig>& distance_field_params() {
       {"max_distance", &C::max_distance, 0.05, 50.0},
       // Optional: points reserved up front (a Jackal scan has 720); more still fit, with an allocation.
       {"point_capacity", &C::point_capacity, 16, 1 << 20, {}, {}, true, 4096},
+      // Optional: 0 (or >= half_extent) keeps one layer of `resolution` cells.
+      {"near_half_extent", &C::near_half_extent, 0.0, 50.0, {}, {}, true, 0.0},
+      {"far_resolution", &C::far_resolution, 0.005, 1.0, {}, {}, true, 0.1},
   };
   return table;
 }
@@ -40,9 +56,28 @@ DistanceField::DistanceField(const DistanceFieldConfig& config) : config_(config
   if (!(config.resolution > 0.0) || !std::isfinite(config.resolution) || !(config.half_extent >= config.resolution) ||
       !std::isfinite(config.half_extent) || !(config.max_distance > 0.0) || !std::isfinite(config.max_distance))
     throw std::invalid_argument("DistanceField: need finite resolution > 0, half_extent >= resolution, max_distance > 0");
-  size_ = static_cast<int>(std::ceil(2.0 * config.half_extent / config.resolution - 1e-9));
+  // Two layers when the near part is smaller than the window: this field's own cells cover the
+  // near part, a one-layer field of far_resolution cells the whole window.
+  double layer_half = config.half_extent;
+  const auto share = [&] {
+    const double one = cells_a_side(config.half_extent, config.resolution), near = cells_a_side(config.near_half_extent, config.resolution),
+                 far = cells_a_side(config.half_extent, config.far_resolution);
+    return (near * near + far * far) / (one * one);
+  };
+  if (config.near_half_extent > 0.0 && config.near_half_extent < config.half_extent && share() <= kTwoLayerCellShare) {
+    if (!(config.far_resolution >= config.resolution) || !std::isfinite(config.far_resolution) ||
+        !(config.near_half_extent >= config.resolution) || !(config.half_extent >= config.far_resolution))
+      throw std::invalid_argument("DistanceField: two layers need far_resolution >= resolution, near_half_extent >= resolution and half_extent >= far_resolution");
+    layer_half = config.near_half_extent;
+    DistanceFieldConfig far = config;
+    far.resolution = config.far_resolution;
+    far.near_half_extent = 0.0;
+    far_.emplace_back(far);
+  }
+  size_ = static_cast<int>(std::ceil(2.0 * layer_half / config.resolution - 1e-9));
   if (size_ > 8192) throw std::invalid_argument("DistanceField: grid too large (" + std::to_string(size_) + " cells per side)");
   inv_resolution_ = 1.0 / config.resolution;
+  seed_radius_ = seed_radius(config.resolution);
   const std::size_t cells = static_cast<std::size_t>(size_) * static_cast<std::size_t>(size_);
   nearest_index_.assign(cells, -1);
   dist2_.assign(cells, 0.0f);
@@ -58,6 +93,11 @@ DistanceField::DistanceField(const DistanceFieldConfig& config) : config_(config
 }
 
 void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
+  build_layer(points, center);
+  if (!far_.empty()) far_.front().build_layer(points, center);
+}
+
+void DistanceField::build_layer(const std::vector<Vec2>& points, Vec2 center) {
   center_ = center;
   const double h = config_.resolution;
   const double half = 0.5 * size_ * h;
@@ -80,7 +120,7 @@ void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
     g.cell_of(p, ix, iy);
     points_.push_back(p);
     local_.push_back({static_cast<float>(p.x - origin_.x), static_cast<float>(p.y - origin_.y)});
-    detail::seed_feature_block(g, ix, iy, p, static_cast<std::int32_t>(points_.size() - 1), kSeedRadius, nearest_index_, dist2_);
+    detail::seed_feature_block(g, ix, iy, p, static_cast<std::int32_t>(points_.size() - 1), seed_radius_, nearest_index_, dist2_);
   }
   point_count_ = points_.size();
   if (point_count_ == 0) return;
@@ -96,37 +136,54 @@ bool DistanceField::has_vector_lookups() {
 #endif
 }
 
-void DistanceField::clearances(const float* x, const float* y, int n, float* out) const {
-  int i = 0;
 #if defined(__AVX2__)
-  // Lanes across points: the same steps as clearance(float, float), with masks for the two early
-  // returns (outside the grid, or a cell without a feature) and gathers for the two table loads.
-  const __m256 ox = _mm256_set1_ps(origin_xf_), oy = _mm256_set1_ps(origin_yf_);
-  const __m256 inv = _mm256_set1_ps(inv_resolution_f_), side = _mm256_set1_ps(size_f_);
-  const __m256 cap = _mm256_set1_ps(max_distance_f_), zero = _mm256_setzero_ps();
-  const __m256i row = _mm256_set1_epi32(size_), none = _mm256_set1_epi32(-1);
-  const int* cells = nearest_index_.data();
-  const float* features = reinterpret_cast<const float*>(local_.data());  // x, y pairs
-  static_assert(sizeof(detail::LocalFeature) == 2 * sizeof(float));
-  for (; i + 8 <= n; i += 8) {
-    const __m256 lx = _mm256_sub_ps(_mm256_loadu_ps(x + i), ox), ly = _mm256_sub_ps(_mm256_loadu_ps(y + i), oy);
+// clearance(float, float) of 8 points in lanes, for one layer: the same steps, with masks for the
+// two early returns (outside the layer's grid, or a cell without a feature) and gathers for the
+// two table loads. `inside` says which lanes the layer's grid holds.
+struct FieldLanes {
+  static __m256 lookup(const DistanceField& f, __m256 x, __m256 y, __m256& inside) {
+    const __m256 zero = _mm256_setzero_ps(), cap = _mm256_set1_ps(f.max_distance_f_);
+    const __m256i none = _mm256_set1_epi32(-1);
+    const float* features = reinterpret_cast<const float*>(f.local_.data());  // x, y pairs
+    static_assert(sizeof(detail::LocalFeature) == 2 * sizeof(float));
+    const __m256 lx = _mm256_sub_ps(x, _mm256_set1_ps(f.origin_xf_)), ly = _mm256_sub_ps(y, _mm256_set1_ps(f.origin_yf_));
+    const __m256 inv = _mm256_set1_ps(f.inv_resolution_f_), side = _mm256_set1_ps(f.size_f_);
     const __m256 fx = _mm256_mul_ps(lx, inv), fy = _mm256_mul_ps(ly, inv);
     // Ordered compares: NaN fails them, as the scalar !(...) test.
-    const __m256 inside = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(fx, zero, _CMP_GE_OQ), _mm256_cmp_ps(fy, zero, _CMP_GE_OQ)),
-                                        _mm256_and_ps(_mm256_cmp_ps(fx, side, _CMP_LT_OQ), _mm256_cmp_ps(fy, side, _CMP_LT_OQ)));
+    inside = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(fx, zero, _CMP_GE_OQ), _mm256_cmp_ps(fy, zero, _CMP_GE_OQ)),
+                           _mm256_and_ps(_mm256_cmp_ps(fx, side, _CMP_LT_OQ), _mm256_cmp_ps(fy, side, _CMP_LT_OQ)));
     const __m256i in_mask = _mm256_castps_si256(inside);
     // Lanes outside are zeroed before the cast (their values may not fit an int).
     const __m256i ix = _mm256_cvttps_epi32(_mm256_and_ps(fx, inside)), iy = _mm256_cvttps_epi32(_mm256_and_ps(fy, inside));
-    const __m256i cell = _mm256_add_epi32(_mm256_mullo_epi32(iy, row), ix);
-    const __m256i f = _mm256_mask_i32gather_epi32(none, cells, cell, in_mask, 4);
-    const __m256i found = _mm256_and_si256(in_mask, _mm256_cmpgt_epi32(f, none));
-    const __m256i at = _mm256_and_si256(_mm256_slli_epi32(f, 1), found);
+    const __m256i cell = _mm256_add_epi32(_mm256_mullo_epi32(iy, _mm256_set1_epi32(f.size_)), ix);
+    const __m256i feature = _mm256_mask_i32gather_epi32(none, f.nearest_index_.data(), cell, in_mask, 4);
+    const __m256i found = _mm256_and_si256(in_mask, _mm256_cmpgt_epi32(feature, none));
+    const __m256i at = _mm256_and_si256(_mm256_slli_epi32(feature, 1), found);
     const __m256 found_ps = _mm256_castsi256_ps(found);
     const __m256 px = _mm256_mask_i32gather_ps(zero, features, at, found_ps, 4);
     const __m256 py = _mm256_mask_i32gather_ps(zero, features + 1, at, found_ps, 4);
     const __m256 dx = _mm256_sub_ps(lx, px), dy = _mm256_sub_ps(ly, py);
     const __m256 d = _mm256_min_ps(_mm256_sqrt_ps(_mm256_fmadd_ps(dx, dx, _mm256_mul_ps(dy, dy))), cap);
-    _mm256_storeu_ps(out + i, _mm256_blendv_ps(cap, d, found_ps));
+    return _mm256_blendv_ps(cap, d, found_ps);
+  }
+};
+#endif
+
+void DistanceField::clearances(const float* x, const float* y, int n, float* out) const {
+  int i = 0;
+#if defined(__AVX2__)
+  const DistanceField* far = far_layer();
+  for (; i + 8 <= n; i += 8) {
+    const __m256 xs = _mm256_loadu_ps(x + i), ys = _mm256_loadu_ps(y + i);
+    __m256 inside;
+    __m256 d = FieldLanes::lookup(*this, xs, ys, inside);
+    // Lanes the near grid does not hold take the far layer's answer (rollouts mostly stay near:
+    // the far lookups run only for a block with a lane outside).
+    if (far != nullptr && _mm256_movemask_ps(inside) != 0xff) {
+      __m256 far_inside;
+      d = _mm256_blendv_ps(FieldLanes::lookup(*far, xs, ys, far_inside), d, inside);
+    }
+    _mm256_storeu_ps(out + i, d);
   }
 #endif
   clearances_scalar(x + i, y + i, n - i, out + i);
@@ -136,6 +193,7 @@ double DistanceField::clearance_refined(Vec2 p) const {
   // Cells (ix, iy) .. (ix + 1, iy + 1) have the centres around p.
   const double fx = std::floor((p.x - origin_.x) * inv_resolution_ - 0.5);
   const double fy = std::floor((p.y - origin_.y) * inv_resolution_ - 0.5);
+  if (!far_.empty() && !holds(p)) return far_.front().clearance_refined(p);
   if (!(fx >= -1.0 && fy >= -1.0 && fx < size_ && fy < size_)) return config_.max_distance;
   const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
   double best2 = config_.max_distance * config_.max_distance;
@@ -154,7 +212,7 @@ double DistanceField::clearance_refined(Vec2 p) const {
 bool DistanceField::nearest_obstacle(Vec2 p, Vec2& nearest) const {
   const double fx = std::floor((p.x - origin_.x) * inv_resolution_);
   const double fy = std::floor((p.y - origin_.y) * inv_resolution_);
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) return false;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) return !far_.empty() && far_.front().nearest_obstacle(p, nearest);
   const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
   const std::int32_t f = nearest_index_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
   if (f < 0) return false;

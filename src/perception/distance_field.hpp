@@ -22,8 +22,16 @@ struct DistanceFieldConfig {
   double half_extent{};   // m: the field covers center +- half_extent in x and y
   double max_distance{};  // m: clearances are capped here (and outside the field)
   int point_capacity{};   // points reserved at construction (more are accepted, with one allocation)
-  /// Reads a `distance_field` section (resolution, half_extent, max_distance, point_capacity
-  /// (optional)).
+  // Two layers (both optional keys; 0 or near_half_extent >= half_extent: one grid of
+  // `resolution` cells over the whole window): cells of `resolution` within center +-
+  // near_half_extent, cells of far_resolution over the rest of the window, when the two hold at
+  // most 60 % of the cells of one layer (otherwise one layer builds faster). The near cells decide
+  // the collision checks of the first part of a horizon; far out a rollout is planned again many
+  // times before it is driven, and a quarter of the cells there quarters the propagation.
+  double near_half_extent{};  // m
+  double far_resolution{};    // m per cell of the far layer
+  /// Reads a `distance_field` section (resolution, half_extent, max_distance, point_capacity,
+  /// near_half_extent and far_resolution (optional)).
   static DistanceFieldConfig from_config(const ConfigNode& section);
 };
 
@@ -38,6 +46,10 @@ class DistanceField {
   /// Allocation-free after construction.
   void build(const std::vector<Vec2>& points, Vec2 center);
 
+  // Every lookup below answers from the near layer where its grid holds the query point and from
+  // the far layer (when there is one) elsewhere: each layer is a plain field of its own cells, so
+  // an answer is that of a one-layer field of the layer's resolution and extent, bit for bit.
+
   /// Distance (m) from p to the nearest obstacle point, capped at max_distance. Exact to the
   /// nearest point recorded for p's cell (the cell's feature point), not just cell-quantised.
   /// It is the distance to a real obstacle point, so it never falls below the true clearance; it
@@ -47,7 +59,7 @@ class DistanceField {
     const double fx = std::floor((p.x - origin_.x) * inv_resolution_);
     const double fy = std::floor((p.y - origin_.y) * inv_resolution_);
     // Compared as doubles: casting NaN or a huge value to int would be undefined.
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) return config_.max_distance;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_)) return far_.empty() ? config_.max_distance : far_.front().clearance(p);
     const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
     const std::int32_t f = nearest_index_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
     if (f < 0) return config_.max_distance;
@@ -61,7 +73,7 @@ class DistanceField {
     const float lx = x - origin_xf_, ly = y - origin_yf_;
     const float fx = lx * inv_resolution_f_, fy = ly * inv_resolution_f_;
     // Compared as floats before the cast: casting NaN or a huge value to int would be undefined.
-    if (!(fx >= 0.0f && fy >= 0.0f && fx < size_f_ && fy < size_f_)) return max_distance_f_;
+    if (!(fx >= 0.0f && fy >= 0.0f && fx < size_f_ && fy < size_f_)) return far_.empty() ? max_distance_f_ : far_.front().clearance(x, y);
     const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);  // truncation = floor here
     const std::int32_t f = nearest_index_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
     if (f < 0) return max_distance_f_;
@@ -86,24 +98,43 @@ class DistanceField {
 
   const DistanceFieldConfig& config() const { return config_; }
   Vec2 center() const { return center_; }
-  bool empty() const { return point_count_ == 0; }
-  /// Worst-case excess of clearance() over the true distance: one cell diagonal. A strictly
-  /// conservative check subtracts it (or folds it into its margin).
-  double max_overestimate() const { return config_.resolution * std::numbers::sqrt2; }
+  bool empty() const { return outer().point_count_ == 0; }
+  /// Worst-case excess of clearance() over the true distance: one cell diagonal of the coarser
+  /// layer. A strictly conservative check subtracts it (or folds it into its margin).
+  double max_overestimate() const { return outer().config_.resolution * std::numbers::sqrt2; }
+  /// Cells a side of the near layer (of the whole field when it has one layer).
   int cells_per_side() const { return size_; }
-  /// World position of the grid corner (snapped to the resolution, so the field does not alias
-  /// differently from cycle to cycle as the robot moves).
+  /// Whether this layer's grid holds p (as clearance(Vec2) decides between the layers).
+  bool holds(Vec2 p) const {
+    const double fx = std::floor((p.x - origin_.x) * inv_resolution_), fy = std::floor((p.y - origin_.y) * inv_resolution_);
+    return fx >= 0.0 && fy >= 0.0 && fx < size_ && fy < size_;
+  }
+  /// The far layer, or null for a one-layer field.
+  const DistanceField* far_layer() const { return far_.empty() ? nullptr : &far_.front(); }
+  /// Half the side (m) of the square the field covers: its outer layer's cells.
+  double covered_half_extent() const { return 0.5 * outer().size_ * outer().config_.resolution; }
+  /// World position of the near layer's grid corner (snapped to its resolution, so the field does
+  /// not alias differently from cycle to cycle as the robot moves).
   Vec2 origin() const { return origin_; }
   /// The points the last build kept (those inside the field or within max_distance of it).
-  const std::vector<Vec2>& points() const { return points_; }
+  const std::vector<Vec2>& points() const { return outer().points_; }
 
  private:
+  // The layer that covers the whole window: the far one, or this field itself.
+  const DistanceField& outer() const { return far_.empty() ? *this : far_.front(); }
+  // build() for this layer alone.
+  void build_layer(const std::vector<Vec2>& points, Vec2 center);
+#if defined(__AVX2__)
+  friend struct FieldLanes;  // clearances()' 8-lane lookups (distance_field.cpp)
+#endif
+
   DistanceFieldConfig config_;
   int size_ = 0;  // cells per side
   Vec2 origin_;   // world position of cell (0, 0)'s lower-left corner
   Vec2 center_;
   std::size_t point_count_ = 0;
   double inv_resolution_ = 20.0;
+  int seed_radius_ = 2;  // cells around a point that it competes for (seed_feature_block)
   // The same in float, for clearance(float, float); the origin is refreshed by every build.
   float origin_xf_ = 0.0f, origin_yf_ = 0.0f, inv_resolution_f_ = 20.0f, size_f_ = 0.0f, max_distance_f_ = 3.0f;
   std::vector<std::int32_t> nearest_index_;  // per cell: index into points_, -1 none
@@ -111,6 +142,9 @@ class DistanceField {
   std::vector<detail::LocalFeature> local_;  // points_ relative to origin_, for the propagation
   std::vector<float> dist2_;           // per cell: squared distance from its centre to its feature
   detail::ActiveTiles tiles_;          // where the propagation runs: within max_distance of a point
+  // The far layer: none, or one one-layer field of far_resolution cells over the whole window (a
+  // vector so that copying a field copies it).
+  std::vector<DistanceField> far_;
 };
 
 }  // namespace ddpnav

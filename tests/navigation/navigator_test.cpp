@@ -71,12 +71,16 @@ TEST(NavigatorConfig, ShippedFileIsReadCompletely) {
   Navigator nav(std::make_unique<SeekPlanner>(1.0), test::shipped_robot(), c, yaml, 1.5);
   EXPECT_TRUE(yaml.unused_keys().empty()) << yaml.unused_keys().front();
   EXPECT_EQ(nav.occupancy_grid().width_cells(), 240);
-  // The field covers the rollout reach, 2.1 s x 1.5 m/s + 0.5 m = 3.65 m: 146 cells of 0.05 m a
-  // side (not the 240 of its configured 6 m upper bound).
+  // The field covers the rollout reach, 2.1 s x 1.5 m/s + 0.5 m = 3.65 m (not its configured 6 m
+  // upper bound): in two layers, 80 cells of 0.05 m a side within 2 m, 73 of 0.1 m over the rest
+  // (146 of 0.05 m in one layer would hold 1.8 times their cells).
   EXPECT_EQ(c.replan_every_cycles, 10);
   EXPECT_DOUBLE_EQ(c.local_reach_time, 2.1);
   EXPECT_DOUBLE_EQ(c.local_reach_margin, 0.5);
-  EXPECT_EQ(nav.distance_field().cells_per_side(), 146);
+  EXPECT_EQ(nav.distance_field().cells_per_side(), 80);
+  ASSERT_NE(nav.distance_field().far_layer(), nullptr);
+  EXPECT_EQ(nav.distance_field().far_layer()->cells_per_side(), 73);
+  EXPECT_NEAR(nav.distance_field().covered_half_extent(), 3.65, 1e-9);
   EXPECT_FALSE(nav.builds_costmap());  // a seek planner: no costmap
 }
 
@@ -348,7 +352,7 @@ TEST(Navigator, BuildsTheDistanceFieldOnlyForPlannersThatReadItAndSizesItToTheir
   // window follows the planner's rollout reach: a 1 s baseline at 1.5 m/s gets (1.0 + 0.05 delay
   // + 0.05 slack) x 1.5 + 0.5 = 2.15 m, 86 cells a side, and so do the -DDP variants, whose
   // shipped horizon is the baseline's 1 s (docs/DDP.md); the DDP system, which reports no reach,
-  // gets local_reach_time's 146.
+  // gets local_reach_time's 3.65 m, in two layers (80 cells of 0.05 m within 2 m, 73 of 0.1 m).
   const ConfigStore store(std::string(DDPNAV_SOURCE_DIR) + "/config");
   const ConfigNode yaml = store.get("navigation");
   const RobotSpec robot = RobotSpec::from_config(store.get("robot"));
@@ -358,10 +362,11 @@ TEST(Navigator, BuildsTheDistanceFieldOnlyForPlannersThatReadItAndSizesItToTheir
   struct Case {
     const char* name;
     bool field;
-    int cells;  // of the product the planner reads
+    int cells;  // of the product the planner reads (the distance field's near layer)
+    double half;  // m: the half side it covers
   };
-  for (const Case& c : {Case{"dwa", true, 86}, Case{"mppi-ddp", true, 86}, Case{"ddp", true, 146},
-                        Case{"log-mppi", false, 86}, Case{"log-mppi-ddp", false, 86}}) {
+  for (const Case& c : {Case{"dwa", true, 86, 2.15}, Case{"mppi-ddp", true, 86, 2.15}, Case{"ddp", true, 80, 3.65},
+                        Case{"log-mppi", false, 86, 2.15}, Case{"log-mppi-ddp", false, 86, 2.15}}) {
     PlannerOptions options;
     options.max_speed = 1.5;
     options.robot = robot;
@@ -373,6 +378,7 @@ TEST(Navigator, BuildsTheDistanceFieldOnlyForPlannersThatReadItAndSizesItToTheir
     EXPECT_EQ(nav.builds_costmap(), !c.field) << c.name;
     if (c.field) {
       EXPECT_EQ(nav.distance_field().cells_per_side(), c.cells) << c.name;
+      EXPECT_NEAR(nav.distance_field().covered_half_extent(), c.half, 1e-9) << c.name;
       EXPECT_FALSE(nav.distance_field().empty()) << c.name;
     } else {
       EXPECT_EQ(nav.costmap().cells_per_side(), c.cells) << c.name;
@@ -448,9 +454,11 @@ TEST(Navigator, EveryPlannersRolloutsStayInsideTheLocalProducts) {
         // The product the planner reads: the distance field, or the costmap for Log-MPPI.
         const bool field_built = nav.builds_distance_field();
         ASSERT_TRUE(field_built || nav.builds_costmap()) << name;
-        const Vec2 origin = field_built ? nav.distance_field().origin() : nav.costmap().origin();
+        // The field's outer layer: its far one when it has two.
+        const DistanceField& field = nav.distance_field().far_layer() ? *nav.distance_field().far_layer() : nav.distance_field();
+        const Vec2 origin = field_built ? field.origin() : nav.costmap().origin();
         const double x0 = origin.x, y0 = origin.y;
-        const double side = field_built ? nav.distance_field().cells_per_side() * nav.distance_field().config().resolution
+        const double side = field_built ? field.cells_per_side() * field.config().resolution
                                         : nav.costmap().cells_per_side() * nav.costmap().config().resolution;
         const auto* rollouts = nav.last_cycle().diagnostics.rollouts;
         ASSERT_NE(rollouts, nullptr) << name;

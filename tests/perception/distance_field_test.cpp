@@ -274,3 +274,126 @@ TEST(DistanceField, ReusedFieldAnswersExactlyAsAFreshOne) {
 
 }  // namespace
 }  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// Obstacle points as the navigator sees them in BARN: cylinder faces (a dozen returns each) and a
+// few strays, around `centre`.
+std::vector<Vec2> scanned_cylinders(std::mt19937& rng, Vec2 centre, double spread) {
+  std::uniform_real_distribution<double> u(-spread, spread), face(-1.2, 1.2);
+  std::vector<Vec2> pts;
+  for (int c = 0; c < 30; ++c) {
+    const Vec2 m{centre.x + u(rng), centre.y + u(rng)};
+    const double bearing = std::atan2(centre.y - m.y, centre.x - m.x);
+    for (int k = 0; k < 12; ++k) {
+      const double a = bearing + face(rng);
+      pts.push_back({m.x + 0.075 * std::cos(a), m.y + 0.075 * std::sin(a)});
+    }
+  }
+  for (int k = 0; k < 20; ++k) pts.push_back({centre.x + u(rng), centre.y + u(rng)});
+  return pts;
+}
+
+// A two-layer field (near 0.05 m cells, far 0.1 m) must answer every lookup exactly as the
+// one-layer field of the layer that holds the query point: the near one where its grid holds it,
+// the far one elsewhere (both built from the same points, around the same centre).
+TEST(DistanceField, TwoLayersAnswerExactlyAsTheirOneLayerFields) {
+  DistanceFieldConfig two{0.05, 4.7, 3.0, 4096, 2.0, 0.1};
+  DistanceField field(two);
+  DistanceField near({0.05, 2.0, 3.0, 4096}), far({0.1, 4.7, 3.0, 4096});
+  ASSERT_NE(field.far_layer(), nullptr);
+  EXPECT_EQ(field.cells_per_side(), 80);
+  EXPECT_EQ(field.far_layer()->cells_per_side(), 94);
+  EXPECT_DOUBLE_EQ(field.covered_half_extent(), 4.7);
+  EXPECT_DOUBLE_EQ(field.max_overestimate(), 0.1 * std::sqrt(2.0));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-5.5, 5.5), c(-50.0, 50.0);
+  std::vector<float> xs(203), ys(203), lanes(203), one(203);  // 25 blocks of 8 and a tail of 3
+  int near_hits = 0, far_hits = 0;
+  for (int scene = 0; scene < 12; ++scene) {
+    const Vec2 centre{c(rng), c(rng)};
+    const std::vector<Vec2> pts = scene == 3 ? std::vector<Vec2>{} : scanned_cylinders(rng, centre, scene % 2 ? 2.5 : 5.0);
+    field.build(pts, centre);
+    near.build(pts, centre);
+    far.build(pts, centre);
+    EXPECT_EQ(field.empty(), pts.empty());
+    EXPECT_EQ(field.points().size(), far.points().size());
+    for (int i = 0; i < 4000; ++i) {
+      const Vec2 q{centre.x + u(rng), centre.y + u(rng)};
+      const DistanceField& ref = near.holds(q) ? near : far;
+      (near.holds(q) ? near_hits : far_hits) += 1;
+      ASSERT_EQ(field.clearance(q), ref.clearance(q)) << scene << " " << i;
+      ASSERT_EQ(field.clearance_refined(q), ref.clearance_refined(q)) << scene << " " << i;
+      Vec2 a, b;
+      const bool found = field.nearest_obstacle(q, a);
+      ASSERT_EQ(found, ref.nearest_obstacle(q, b));
+      if (found) ASSERT_EQ(a, b);
+      // The float lookup decides between the layers in float (TwoLayersFloatLookups... below
+      // checks which); here: it answers as one of them.
+      const float fx = static_cast<float>(q.x), fy = static_cast<float>(q.y), got = field.clearance(fx, fy);
+      ASSERT_TRUE(got == near.clearance(fx, fy) || got == far.clearance(fx, fy)) << scene << " " << i;
+      if (near.holds(q) && far.clearance(fx, fy) != near.clearance(fx, fy)) ASSERT_EQ(got, near.clearance(fx, fy));
+    }
+    // The 8-lane lookups against the scalar ones, blocks straddling the near grid's border.
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      xs[i] = static_cast<float>(centre.x + u(rng) * (i % 3 == 0 ? 0.3 : 1.0));
+      ys[i] = static_cast<float>(centre.y + u(rng));
+    }
+    field.clearances(xs.data(), ys.data(), static_cast<int>(xs.size()), lanes.data());
+    field.clearances_scalar(xs.data(), ys.data(), static_cast<int>(xs.size()), one.data());
+    for (std::size_t i = 0; i < xs.size(); ++i) ASSERT_NEAR(lanes[i], one[i], 1e-6f * (1.0f + one[i])) << scene << " " << i;
+  }
+  EXPECT_GT(near_hits, 5000);
+  EXPECT_GT(far_hits, 20000);
+}
+
+// The float lookup's choice of layer, checked on its own: inside the near grid (in float) the near
+// layer answers, elsewhere the far one.
+TEST(DistanceField, TwoLayersFloatLookupsTakeTheLayerThatHoldsThePoint) {
+  DistanceField field({0.05, 3.0, 3.0, 4096, 1.5, 0.1});
+  DistanceField near({0.05, 1.5, 3.0, 4096}), far({0.1, 3.0, 3.0, 4096});
+  std::mt19937 rng(8);
+  const Vec2 centre{12.34, -7.89};
+  const std::vector<Vec2> pts = scanned_cylinders(rng, centre, 3.5);
+  field.build(pts, centre);
+  near.build(pts, centre);
+  far.build(pts, centre);
+  std::uniform_real_distribution<float> u(-3.5f, 3.5f);
+  const float ox = static_cast<float>(near.origin().x), oy = static_cast<float>(near.origin().y);
+  const float side = static_cast<float>(near.cells_per_side()), inv = static_cast<float>(1.0 / 0.05);
+  for (int i = 0; i < 20000; ++i) {
+    const float x = static_cast<float>(centre.x) + u(rng), y = static_cast<float>(centre.y) + u(rng);
+    const float fx = (x - ox) * inv, fy = (y - oy) * inv;
+    const bool in_near = fx >= 0.0f && fy >= 0.0f && fx < side && fy < side;
+    ASSERT_EQ(field.clearance(x, y), in_near ? near.clearance(x, y) : far.clearance(x, y)) << i;
+  }
+}
+
+// Accuracy of the two layers near scanned cylinders (the test above, CylinderSurfaces..., for
+// one layer): near the robot as a 0.05 m field, farther as a 0.1 m one.
+TEST(DistanceField, TwoLayersStayConservativeAndAccurateNearObstacles) {
+  DistanceField field({0.05, 4.7, 3.0, 4096, 2.0, 0.1});
+  std::mt19937 rng(9);
+  const std::vector<Vec2> pts = scanned_cylinders(rng, {0.0, 0.0}, 4.5);
+  field.build(pts, {0.0, 0.0});
+  std::uniform_real_distribution<double> u(-4.6, 4.6);
+  std::vector<double> near_errors, far_errors;
+  for (int i = 0; i < 40000; ++i) {
+    const Vec2 q{u(rng), u(rng)};
+    const double truth = brute_force(pts, q, 3.0), got = field.clearance(q);
+    ASSERT_GE(got, truth - 1e-12);  // the distance to a real point
+    ASSERT_LE(got, truth + field.max_overestimate() + 1e-12);
+    if (truth < 1.0) (field.holds(q) ? near_errors : far_errors).push_back(got - truth);
+  }
+  std::sort(near_errors.begin(), near_errors.end());
+  std::sort(far_errors.begin(), far_errors.end());
+  const double p99_near = near_errors[near_errors.size() * 99 / 100], p99_far = far_errors[far_errors.size() * 99 / 100];
+  std::printf("two layers, clearance < 1 m: near p99 %.5f m (%zu), far p99 %.5f m (%zu)\n", p99_near, near_errors.size(),
+              p99_far, far_errors.size());
+  EXPECT_LT(p99_near, 0.02);
+  EXPECT_LT(p99_far, 0.05);
+}
+
+}  // namespace
+}  // namespace ddpnav
