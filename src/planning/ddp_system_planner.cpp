@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "planning/path_projection.hpp"
 #include "planning/selection.hpp"
 
 namespace ddpnav {
@@ -94,6 +95,7 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
   path_measure_.assign(static_cast<std::size_t>(capacity), DdpPathMeasure{});
   selection_weight_.assign(static_cast<std::size_t>(capacity), 0.0);
   valid_index_.reserve(static_cast<std::size_t>(capacity));
+  valid_end_.reserve(static_cast<std::size_t>(capacity));
   dt_.resize(static_cast<std::size_t>(K));
   for (int t = 0; t < K; ++t) dt_[static_cast<std::size_t>(t)] = engine_.schedule().step(t).interval;
   last_quarter_begin_ = std::min(K - 1, (3 * K) / 4);
@@ -211,32 +213,8 @@ Vec2 DdpSystemPlanner::path_point_at(double arc_length, Vec2 fallback) const {
   return path_[i];
 }
 
-void DdpSystemPlanner::project_on_path(Vec2 p, double max_arc, double& dist, double& arc) const {
-  std::size_t best_i = 0;
-  double best = std::numeric_limits<double>::max();
-  const std::size_t n = std::min(path_.size(), static_cast<std::size_t>(max_arc / kPathSpacing) + 2);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d = (path_[i] - p).squared_norm();
-    if (d < best) {
-      best = d;
-      best_i = i;
-    }
-  }
-  dist = std::sqrt(best);
-  arc = static_cast<double>(best_i) * kPathSpacing;
-  // Refine on the neighbouring segments so that progress is not quantised to the spacing.
-  for (int side = -1; side <= 1; side += 2) {
-    const long j = static_cast<long>(best_i) + side;
-    if (j < 0 || j >= static_cast<long>(n)) continue;
-    const Vec2 a = path_[std::min(best_i, static_cast<std::size_t>(j))];
-    const Vec2 b = path_[std::max(best_i, static_cast<std::size_t>(j))];
-    const Vec2 q = closest_point_on_segment(p, a, b);
-    const double d = distance(p, q);
-    if (d < dist) {
-      dist = d;
-      arc = static_cast<double>(std::min(best_i, static_cast<std::size_t>(j))) * kPathSpacing + distance(a, q);
-    }
-  }
+std::size_t DdpSystemPlanner::path_points_within(double max_arc) const {
+  return std::min(path_.size(), static_cast<std::size_t>(max_arc / kPathSpacing) + 2);
 }
 
 void DdpSystemPlanner::update_memory(const PlanningRequest& request, const Pose2& pose) {
@@ -392,18 +370,40 @@ void DdpSystemPlanner::fill_controls(const ModeSetup& mode, const Start& start, 
   sampling_.sample(r, rng_, batch_, S);
 }
 
-void DdpSystemPlanner::measure_path(int s, int end, const CheckpointReach& reach) {
-  DdpPathMeasure& m = path_measure_[static_cast<std::size_t>(s)];
-  m.count = 0;
-  m.end_arc = 0.0;
-  for (int t : checkpoints_) {
-    const int tt = std::min(t, end - 1);
-    double d, arc;
-    project_on_path({batch_.x(s, tt), batch_.y(s, tt)}, reach[static_cast<std::size_t>(m.count)], d, arc);
-    m.distance[static_cast<std::size_t>(m.count++)] = d;
-    if (tt == end - 1) {
-      m.end_arc = arc;
-      break;
+void DdpSystemPlanner::measure_paths(const int* samples, const int* ends, int count, const CheckpointReach& reach) {
+  // Up to four samples side by side, one per vector lane (project_on_points4 gives each lane the
+  // bits of project_on_path); a sample stops at its first checkpoint at or past its end, as
+  // before. Every sample still running has measured the same checkpoints, so they share `reach`.
+  std::array<bool, 4> running{};
+  for (int k = 0; k < count; ++k) {
+    DdpPathMeasure& m = path_measure_[static_cast<std::size_t>(samples[k])];
+    m.count = 0;
+    m.end_arc = 0.0;
+    running[static_cast<std::size_t>(k)] = true;
+  }
+  std::array<Vec2, 4> p{};
+  std::array<PathProjection, 4> r{};
+  for (std::size_t c = 0; c < checkpoints_.size(); ++c) {
+    const int t = checkpoints_[c];
+    std::array<int, 4> tt{};
+    bool any = false;
+    for (int k = 0; k < 4; ++k) {
+      const int lane = running[static_cast<std::size_t>(k)] ? k : 0;  // idle lanes repeat lane 0
+      tt[static_cast<std::size_t>(k)] = std::min(t, ends[lane] - 1);
+      p[static_cast<std::size_t>(k)] = {batch_.x(samples[lane], tt[static_cast<std::size_t>(k)]),
+                                        batch_.y(samples[lane], tt[static_cast<std::size_t>(k)])};
+      any = any || running[static_cast<std::size_t>(k)];
+    }
+    if (!any) return;
+    project_on_points4(path_.data(), path_points_within(reach[c]), kPathSpacing, p.data(), r.data());
+    for (int k = 0; k < count; ++k) {
+      if (!running[static_cast<std::size_t>(k)]) continue;
+      DdpPathMeasure& m = path_measure_[static_cast<std::size_t>(samples[k])];
+      m.distance[static_cast<std::size_t>(m.count++)] = r[static_cast<std::size_t>(k)].distance;
+      if (tt[static_cast<std::size_t>(k)] == ends[k] - 1) {
+        m.end_arc = r[static_cast<std::size_t>(k)].arc;
+        running[static_cast<std::size_t>(k)] = false;
+      }
     }
   }
 }
@@ -433,6 +433,7 @@ void DdpSystemPlanner::score_samples(const ModeSetup& mode, const Start& start, 
   c.path = path_measure_.data();
   c.costs = config_.costs;
   valid_index_.clear();
+  valid_end_.clear();
   for (int s = 0; s < S; ++s) {
     // A collision found at or after the hard horizon truncates the sample instead of rejecting it:
     // there the schedule checks few points and takes long steps, a coarse bound that should guide
@@ -441,9 +442,16 @@ void DdpSystemPlanner::score_samples(const ModeSetup& mode, const Start& start, 
     if (first_invalid >= 0 && first_invalid < mode.hard_steps) continue;
     const int end = first_invalid < 0 ? K : first_invalid;
     if (travelled_length(batch_, dt_.data(), s, end) < mode.params.min_length) continue;
-    if (path_valid_) measure_path(s, end, reach);
-    costs_.score(c, s, end);
     valid_index_.push_back(s);
+    valid_end_.push_back(end);
+  }
+  // Path distances four samples at a time, each group before its samples are scored (in order).
+  const int valid = static_cast<int>(valid_index_.size());
+  for (int k = 0; k < valid; k += 4) {
+    const int count = std::min(4, valid - k);
+    if (path_valid_) measure_paths(valid_index_.data() + k, valid_end_.data() + k, count, reach);
+    for (int i = k; i < k + count; ++i)
+      costs_.score(c, valid_index_[static_cast<std::size_t>(i)], valid_end_[static_cast<std::size_t>(i)]);
   }
   // Min-max normalisation over the valid samples (with a floor on the range per term), weighted sum.
   costs_.normalise(valid_index_, mode.params.weights, config_.costs.normalization_floor);

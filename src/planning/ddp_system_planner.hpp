@@ -86,8 +86,9 @@ class DdpSystemPlanner final : public Planner {
   /// Control sequences of the first S rows of batch_ (sampling_ keeps their nominal commands and
   /// command-window means).
   void fill_controls(const ModeSetup& mode, const Start& start, int S);
-  /// Path distance at the checkpoints and the arc reached, for sample s scored over `end` steps.
-  void measure_path(int s, int end, const CheckpointReach& reach);
+  /// Path distance at the checkpoints and the arc reached, for samples[k] scored over ends[k]
+  /// steps (k < count <= 4).
+  void measure_paths(const int* samples, const int* ends, int count, const CheckpointReach& reach);
   /// valid_index_ = the samples worth scoring; their raw costs, normalised totals in costs_.
   void score_samples(const ModeSetup& mode, const Start& start, Vec2 goal, int S);
   void fill_rollouts(const Start& start, int S, std::vector<TrajectorySample>& rollouts);
@@ -105,9 +106,9 @@ class DdpSystemPlanner final : public Planner {
   bool rotate_toward(double heading_error, const DistanceField& field, const Start& start, double dt);
   void update_local_path(const PlanningRequest& request, Vec2 robot);
   Vec2 path_point_at(double arc_length, Vec2 fallback) const;
-  /// Distance from p to the local path (its first max_arc metres) and the arc coordinate of the
-  /// projection.
-  void project_on_path(Vec2 p, double max_arc, double& distance, double& arc) const;
+  /// How many local-path points a projection within max_arc metres searches: max_arc / spacing
+  /// plus two, at most all.
+  std::size_t path_points_within(double max_arc) const;
   void update_memory(const PlanningRequest& request, const Pose2& pose);
   /// Smallest distance from the body at `pose` to a remembered point (exact rectangle distance).
   double memory_clearance(const Pose2& pose) const;
@@ -146,6 +147,7 @@ class DdpSystemPlanner final : public Planner {
   std::vector<DdpPathMeasure> path_measure_;
   std::vector<double> selection_weight_;  // best-N weights, by rank
   std::vector<int> valid_index_;
+  std::vector<int> valid_end_;      // steps scored, per valid_index_ entry
   std::vector<double> dt_;          // schedule intervals
   int last_quarter_begin_ = 0;
   std::vector<int> checkpoints_;    // steps whose end states measure path distance
