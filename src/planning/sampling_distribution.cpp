@@ -4,6 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#define DDPNAV_JITTER_LANES 1
+#endif
+
 namespace ddpnav {
 
 LogNormalFactor LogNormalFactor::from_normal_std(double linear_std, double angular_std) {
@@ -213,6 +218,7 @@ void NominalJitterSampling::allocate(int capacity, int steps) {
   steps_ = steps;
   noise_.assign(static_cast<std::size_t>(capacity) * static_cast<std::size_t>(steps) * 2, 0.0f);
   for (auto* v : {&nominal_v_, &nominal_w_, &command_v_, &command_w_}) v->assign(static_cast<std::size_t>(capacity), 0.0);
+  nominals_.assign(static_cast<std::size_t>(capacity), NominalCommand{});
 }
 
 void NominalJitterSampling::fill_sample(const SamplingRequest& r, const NominalCommand& m, int s, MotionBatch& batch) {
@@ -241,18 +247,86 @@ void NominalJitterSampling::fill_sample(const SamplingRequest& r, const NominalC
   command_w_[static_cast<std::size_t>(s)] = sum_w / sum_t;
 }
 
+bool NominalJitterSampling::has_vector_lanes() {
+#if defined(DDPNAV_JITTER_LANES)
+  return true;
+#else
+  return false;
+#endif
+}
+
+#if defined(DDPNAV_JITTER_LANES)
+// Each lane does fill_sample's operations in its order, as GCC compiles them there: the jitter
+// nominal + std * noise as one FMA, the clamp as max(lo, x) then min(hi, .) (the same maxsd /
+// minsd operand order, so a NaN goes through alike), the window sums as FMAs. Four samples'
+// controls at one step are four adjacent floats of the column-major batch, so the stores that
+// went one sample at a time down a column (16 % of the scalar loop's time) become one store.
+void NominalJitterSampling::fill_four(const SamplingRequest& r, int s, MotionBatch& batch) {
+  const NominalCommand* m = nominals_.data() + s;
+  const auto lanes = [m](auto field) { return _mm256_setr_pd(field(m[0]), field(m[1]), field(m[2]), field(m[3])); };
+  const __m256d v_first = lanes([](const NominalCommand& c) { return c.v; });
+  const __m256d w_first = lanes([](const NominalCommand& c) { return c.w; });
+  const __m256d v_second = lanes([](const NominalCommand& c) { return c.v_second; });
+  const __m256d w_second = lanes([](const NominalCommand& c) { return c.w_second; });
+  const __m256d t_switch = lanes([](const NominalCommand& c) { return c.t_switch; });
+  const __m256d w_hi = lanes([](const NominalCommand& c) { return c.w_bound; });
+  const __m256d w_lo = lanes([](const NominalCommand& c) { return -c.w_bound; });
+  const __m256d fixed = lanes([](const NominalCommand& c) { return c.fixed ? -1.0 : 0.0; });  // sign bit: blendv's mask
+  const __m256d v_lo = _mm256_set1_pd(r.v_min), v_hi = _mm256_set1_pd(r.v_max);
+  const __m256d linear_std = _mm256_set1_pd(linear_std_), angular_std = _mm256_set1_pd(angular_std_);
+  const std::size_t stride = static_cast<std::size_t>(steps_) * 2;
+  const float* nz = noise_.data() + static_cast<std::size_t>(s) * stride;
+  __m256d sum_v = _mm256_setzero_pd(), sum_w = _mm256_setzero_pd();
+  double sum_t = 0.0;
+  for (int t = 0; t < steps_; ++t) {
+    const StepFidelity& step = r.schedule->step(t);
+    const __m256d second = _mm256_cmp_pd(_mm256_set1_pd(step.start_time), t_switch, _CMP_GE_OQ);
+    const __m256d v_nominal = _mm256_blendv_pd(v_first, v_second, second);
+    const __m256d w_nominal = _mm256_blendv_pd(w_first, w_second, second);
+    const std::size_t k = 2 * static_cast<std::size_t>(t);
+    const __m256d nz_v = _mm256_cvtps_pd(_mm_setr_ps(nz[k], nz[stride + k], nz[2 * stride + k], nz[3 * stride + k]));
+    const __m256d nz_w =
+        _mm256_cvtps_pd(_mm_setr_ps(nz[k + 1], nz[stride + k + 1], nz[2 * stride + k + 1], nz[3 * stride + k + 1]));
+    __m256d vt = _mm256_min_pd(v_hi, _mm256_max_pd(v_lo, _mm256_fmadd_pd(nz_v, linear_std, v_nominal)));
+    __m256d wt = _mm256_min_pd(w_hi, _mm256_max_pd(w_lo, _mm256_fmadd_pd(nz_w, angular_std, w_nominal)));
+    vt = _mm256_blendv_pd(vt, v_nominal, fixed);
+    wt = _mm256_blendv_pd(wt, w_nominal, fixed);
+    _mm_storeu_ps(&batch.v_cmd(s, t), _mm256_cvtpd_ps(vt));
+    _mm_storeu_ps(&batch.w_cmd(s, t), _mm256_cvtpd_ps(wt));
+    if (t == 0 || step.start_time < command_horizon_ - 1e-9) {
+      const __m256d interval = _mm256_set1_pd(step.interval);
+      sum_v = _mm256_fmadd_pd(vt, interval, sum_v);
+      sum_w = _mm256_fmadd_pd(wt, interval, sum_w);
+      sum_t += step.interval;
+    }
+  }
+  const __m256d total = _mm256_set1_pd(sum_t);
+  _mm256_storeu_pd(command_v_.data() + s, _mm256_div_pd(sum_v, total));
+  _mm256_storeu_pd(command_w_.data() + s, _mm256_div_pd(sum_w, total));
+}
+#else
+void NominalJitterSampling::fill_four(const SamplingRequest& r, int s, MotionBatch& batch) {
+  for (int k = 0; k < 4; ++k) fill_sample(r, nominals_[static_cast<std::size_t>(s + k)], s + k, batch);
+}
+#endif
+
 int NominalJitterSampling::sample(const SamplingRequest& r, NormalSampler& rng, MotionBatch& batch, int n) {
   if (r.schedule->steps() != steps_) throw std::invalid_argument("NominalJitterSampling: schedule and allocation differ");
   source_->begin(r);
   // All jitter first, then the nominal commands sample by sample: the order the draws have always
-  // had, so that a seed keeps its samples.
+  // had, so that a seed keeps its samples. Filling the controls draws nothing, so it runs after
+  // all the draws, four samples at a time.
   rng.fill_normal(noise_.data(), static_cast<std::size_t>(n) * static_cast<std::size_t>(steps_) * 2);
   for (int s = 0; s < n; ++s) {
     const NominalCommand m = source_->draw(r, rng, s);
     nominal_v_[static_cast<std::size_t>(s)] = m.v;
     nominal_w_[static_cast<std::size_t>(s)] = m.w;
-    fill_sample(r, m, s, batch);
+    nominals_[static_cast<std::size_t>(s)] = m;
   }
+  int s = 0;
+  if (vector_lanes_ && has_vector_lanes())
+    for (; s + 4 <= n; s += 4) fill_four(r, s, batch);
+  for (; s < n; ++s) fill_sample(r, nominals_[static_cast<std::size_t>(s)], s, batch);
   return n;
 }
 

@@ -216,15 +216,23 @@ class NominalJitterSampling final : public SamplingDistribution {
   const std::vector<double>& nominal_w() const { return nominal_w_; }
   const std::vector<double>& command_v() const { return command_v_; }
   const std::vector<double>& command_w() const { return command_w_; }
+  /// Off: every sample's controls one at a time (fill_sample), the path portable builds take and
+  /// the tests compare the AVX2 lanes with (on by default; the same bits either way).
+  void set_vector_lanes(bool on) { vector_lanes_ = on; }
+  static bool has_vector_lanes();
 
  private:
   void fill_sample(const SamplingRequest& r, const NominalCommand& nominal, int s, MotionBatch& batch);
+  /// fill_sample for samples s .. s + 3 at once, one per double lane (AVX2 builds only).
+  void fill_four(const SamplingRequest& r, int s, MotionBatch& batch);
 
   std::unique_ptr<NominalCommandSource> source_;
   double linear_std_, angular_std_, command_horizon_;
   int steps_ = 0;
   std::vector<float> noise_;
   std::vector<double> nominal_v_, nominal_w_, command_v_, command_w_;
+  std::vector<NominalCommand> nominals_;  // this cycle's draws, one per sample
+  bool vector_lanes_ = true;
 };
 
 }  // namespace ddpnav

@@ -5,6 +5,10 @@
 #include "planning_test_util.hpp"
 
 #include <cmath>
+#include <random>
+#include <cstdio>
+#include <cstdint>
+#include <bit>
 #include <memory>
 #include <vector>
 
@@ -562,6 +566,68 @@ TEST(SamplingDistributions, NoAllocationOnceAllocated) {
   for (int i = 0; i < 3; ++i)
     for (auto& d : all) d->sample(f.r, rng, f.b, 200);
   EXPECT_EQ(counter.count(), 0);
+}
+
+}  // namespace
+}  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// The AVX2 lanes of NominalJitterSampling (four samples at a time) against its one-sample loop:
+// random windows, speeds, bounds, switch and slow-down shares, command windows and sample counts
+// (not multiples of four), fixed warm-start samples included: every control's float bits, the
+// command means' double bits and the generator state afterwards must agree.
+TEST(DdpSampling, FourLanesEqualOneSampleAtATimeBitForBit) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    WindowFixture f;
+    f.p.linear_stddev = 0.3 * u(rng);
+    f.p.angular_stddev = 0.6 * u(rng);
+    f.p.window_linear = 2.0 * u(rng);
+    f.p.window_angular = 2.5 * u(rng);
+    f.p.warm_start = trial % 2 == 0;
+    f.p.switch_fraction = trial % 3 == 0 ? 0.0 : u(rng);
+    f.p.switch_time_min = 0.1 + u(rng);
+    f.p.switch_time_max = f.p.switch_time_min + u(rng);
+    f.p.straighten_fraction = u(rng);
+    f.p.slow_fraction = u(rng);
+    f.r.v_min = trial % 4 == 0 ? -0.5 * u(rng) : 0.0;
+    f.r.v_max = 0.2 + 2.0 * u(rng);
+    f.r.w_max = 0.5 + 2.0 * u(rng);
+    f.r.v = 2.5 * u(rng) - 0.5;
+    f.r.w = 4.0 * u(rng) - 2.0;
+    f.r.previous = {2.0 * u(rng), 2.0 * u(rng) - 1.0};
+    f.r.max_lateral_acceleration = trial % 5 == 0 ? 0.0 : 4.0 * u(rng);
+    const double command_horizon = trial % 6 == 0 ? 0.0 : 3.0 * u(rng);
+    const int n = 1 + static_cast<int>(rng() % 200);
+    NominalJitterSampling lanes = ddp_sampling(f.p, command_horizon), one = ddp_sampling(f.p, command_horizon);
+    one.set_vector_lanes(false);
+    lanes.allocate(200, 20);
+    one.allocate(200, 20);
+    MotionBatch b_one = f.b;
+    NormalSampler rng_lanes(100 + trial), rng_one(100 + trial);
+    ASSERT_EQ(lanes.sample(f.r, rng_lanes, f.b, n), one.sample(f.r, rng_one, b_one, n));
+    for (int s = 0; s < n; ++s) {
+      const auto i = static_cast<std::size_t>(s);
+      for (int t = 0; t < 20; ++t) {
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(f.b.v_cmd(s, t)), std::bit_cast<std::uint32_t>(b_one.v_cmd(s, t)))
+            << "trial " << trial << " sample " << s << " step " << t;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(f.b.w_cmd(s, t)), std::bit_cast<std::uint32_t>(b_one.w_cmd(s, t)))
+            << "trial " << trial << " sample " << s << " step " << t;
+      }
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(lanes.command_v()[i]), std::bit_cast<std::uint64_t>(one.command_v()[i]));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(lanes.command_w()[i]), std::bit_cast<std::uint64_t>(one.command_w()[i]));
+      ASSERT_EQ(lanes.nominal_v()[i], one.nominal_v()[i]);
+      ASSERT_EQ(lanes.nominal_w()[i], one.nominal_w()[i]);
+      ++compared;
+    }
+    ASSERT_EQ(rng_lanes.uniform(), rng_one.uniform()) << "trial " << trial;
+  }
+  EXPECT_GT(compared, 20000);
+  std::printf("nominal jitter sampling: %s\n", NominalJitterSampling::has_vector_lanes() ? "AVX2 lanes" : "scalar (portable)");
 }
 
 }  // namespace
