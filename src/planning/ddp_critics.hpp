@@ -50,6 +50,9 @@ class DdpCritic {
   const char* name() const { return ddp_cost_term_name(term_); }
   /// Raw (unnormalised) cost of sample s scored over its first `end` steps (1 <= end <= steps).
   virtual double score(const DdpCriticContext& c, int s, int end) const = 0;
+  /// score() of samples s[k] over end[k] steps for k < 4 into out[k]; critics with AVX2 lanes
+  /// override it with the bits of score() (tests DdpCritics.*Lanes*).
+  virtual void score4(const DdpCriticContext& c, const int* s, const int* end, double* out) const;
 
  private:
   DdpCostTerm term_;
@@ -61,6 +64,7 @@ class ClosestApproachCritic final : public DdpCritic {
  public:
   ClosestApproachCritic() : DdpCritic(DdpCostTerm::goal) {}
   double score(const DdpCriticContext& c, int s, int end) const override;
+  void score4(const DdpCriticContext& c, const int* s, const int* end, double* out) const override;
 };
 
 /// "obstacle": sum over the scored steps of 1/c - 1/influence for body clearances c under the
@@ -70,6 +74,7 @@ class ObstacleProximityCritic final : public DdpCritic {
  public:
   ObstacleProximityCritic() : DdpCritic(DdpCostTerm::obstacle) {}
   double score(const DdpCriticContext& c, int s, int end) const override;
+  void score4(const DdpCriticContext& c, const int* s, const int* end, double* out) const override;
 };
 
 /// "path": mean distance (m) to the local path at the checkpoints (quarters of the horizon) reached.
@@ -101,6 +106,7 @@ class GoalHeadingCritic final : public DdpCritic {
  public:
   GoalHeadingCritic() : DdpCritic(DdpCostTerm::heading) {}
   double score(const DdpCriticContext& c, int s, int end) const override;
+  void score4(const DdpCriticContext& c, const int* s, const int* end, double* out) const override;
 };
 
 /// "angular": time integral of |w| over the scored steps divided by the horizon (rad/s on average).
@@ -108,6 +114,7 @@ class AngularEffortCritic final : public DdpCritic {
  public:
   AngularEffortCritic() : DdpCritic(DdpCostTerm::angular) {}
   double score(const DdpCriticContext& c, int s, int end) const override;
+  void score4(const DdpCriticContext& c, const int* s, const int* end, double* out) const override;
 };
 
 /// Distance (m) the sample travels over its first `end` steps: rollouts that travel less than a
@@ -124,6 +131,10 @@ class DdpCostFunction {
 
   /// Raw costs of sample s over its first `end` steps.
   void score(const DdpCriticContext& c, int s, int end);
+  /// score() of samples s[k] over end[k] steps for k < 4, the same bits (critics' score4).
+  void score4(const DdpCriticContext& c, const int* s, const int* end);
+  /// Whether the critics' score4 runs in AVX2 lanes in this build (else score() four times).
+  static bool has_vector_lanes();
   /// Per term: lo and range (max(hi - lo, floor)) over `samples`; then each listed sample's total.
   void normalise(const std::vector<int>& samples, const DdpCostVector& weights, const DdpCostVector& range_floor);
   double raw(int s, int i) const { return raw_[static_cast<std::size_t>(s)][static_cast<std::size_t>(i)]; }

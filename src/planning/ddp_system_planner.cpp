@@ -450,6 +450,10 @@ void DdpSystemPlanner::score_samples(const ModeSetup& mode, const Start& start, 
   for (int k = 0; k < valid; k += 4) {
     const int count = std::min(4, valid - k);
     if (path_valid_) measure_paths(valid_index_.data() + k, valid_end_.data() + k, count, reach);
+    if (count == 4) {
+      costs_.score4(c, valid_index_.data() + k, valid_end_.data() + k);
+      continue;
+    }
     for (int i = k; i < k + count; ++i)
       costs_.score(c, valid_index_[static_cast<std::size_t>(i)], valid_end_[static_cast<std::size_t>(i)]);
   }

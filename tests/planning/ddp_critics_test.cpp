@@ -3,6 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
+#include <random>
+#include <limits>
+#include <cstdio>
+#include <cstdint>
+#include <bit>
 #include <numbers>
 #include <string>
 
@@ -174,6 +180,83 @@ TEST(DdpCostFunction, NormalisesEachTermMinMaxWithAFloorAndSumsWeights) {
   EXPECT_DOUBLE_EQ(costs.total(0), sum);
   // A term equal over every sample with no floor contributes nothing (zero range).
   EXPECT_GE(costs.total(1), 0.0);
+}
+
+}  // namespace
+}  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// The critics' AVX2 lanes (DdpCostFunction::score4: four samples at once) against score() one
+// sample at a time: random rollouts (poses near and far from the goal, inside the heading skip
+// radius, clearances below the floor, above the influence, 0, NaN), random ends per lane, every
+// term's double bits.
+TEST(DdpCritics, FourLanesEqualOneSampleAtATimeBitForBit) {
+  constexpr int S = 40, K = 20;
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  RolloutBatch batch;
+  batch.allocate(S, K);
+  batch.set_samples(S);
+  std::vector<double> dt(K), nominal_v(S), nominal_w(S);
+  std::vector<DdpPathMeasure> path(S);
+  int compared = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    for (int t = 0; t < K; ++t) dt[static_cast<std::size_t>(t)] = 0.05 + 0.2 * u(rng);
+    for (int s = 0; s < S; ++s) {
+      nominal_v[static_cast<std::size_t>(s)] = 2.0 * u(rng);
+      nominal_w[static_cast<std::size_t>(s)] = 2.0 * u(rng) - 1.0;
+      for (int t = 0; t < K; ++t) {
+        batch.x(s, t) = static_cast<float>(4.0 * u(rng));
+        batch.y(s, t) = static_cast<float>(4.0 * u(rng));
+        batch.yaw(s, t) = static_cast<float>(7.0 * u(rng) - 3.5);
+        batch.v(s, t) = static_cast<float>(2.0 * u(rng) - 0.5);
+        batch.w(s, t) = static_cast<float>(2.0 * u(rng) - 1.0);
+        const int kind = static_cast<int>(rng() % 12);
+        batch.clearance(s, t) = kind == 0   ? 0.0f
+                                : kind == 1 ? std::numeric_limits<float>::quiet_NaN()
+                                : kind == 2 ? 0.01f
+                                            : static_cast<float>(1.5 * u(rng));
+      }
+    }
+    batch.cos_yaw = batch.yaw.cos();
+    batch.sin_yaw = batch.yaw.sin();
+    DdpCriticContext c;
+    c.batch = &batch;
+    c.intervals = dt.data();
+    c.horizon = 2.0;
+    c.goal = {4.0 * u(rng), 4.0 * u(rng)};
+    c.previous_command = {0.5, 0.1};
+    c.linear_scale = 1.0;
+    c.angular_scale = 0.5;
+    c.nominal_v = nominal_v.data();
+    c.nominal_w = nominal_w.data();
+    c.heading_begin = static_cast<int>(rng() % K);
+    c.path_valid = false;
+    c.path = path.data();
+    c.costs.obstacle_influence = 0.2 + u(rng);
+    c.costs.obstacle_floor = 0.02;
+    c.costs.heading_min_distance = 2.0 * u(rng);
+    DdpCostFunction lanes(S), one(S);
+    for (int g = 0; g + 4 <= S; g += 4) {
+      int s[4], end[4];
+      for (int k = 0; k < 4; ++k) {
+        s[k] = g + k;
+        end[k] = 1 + static_cast<int>(rng() % K);
+      }
+      lanes.score4(c, s, end);
+      for (int k = 0; k < 4; ++k) one.score(c, s[k], end[k]);
+      for (int k = 0; k < 4; ++k)
+        for (int i = 0; i < one.size(); ++i) {
+          ASSERT_EQ(std::bit_cast<std::uint64_t>(lanes.raw(s[k], i)), std::bit_cast<std::uint64_t>(one.raw(s[k], i)))
+              << "trial " << trial << " sample " << s[k] << " end " << end[k] << " term " << one.critic(i).name();
+          ++compared;
+        }
+    }
+  }
+  EXPECT_EQ(compared, 400 * S * 7);
+  std::printf("critic lanes: %s\n", DdpCostFunction::has_vector_lanes() ? "AVX2" : "scalar (portable)");
 }
 
 }  // namespace
