@@ -127,7 +127,8 @@ recovery:
   # checked against the scan's points and the remembered ones behind the laser, then the planner
   # drives again. Cycles in which the planner runs its own recovery (the DDP system) restart the
   # timer. stall_time 0 = off.
-  stall_time: 0.0          # s, [0, 1000]: off until measured; 3 s is our choice for on (Nav2 waits 10 s)
+  stall_time: 8.0          # s, [0, 1000]: our choice, tuned on gen:1001-1060 (3 s helped less): after the
+                           #   stuck handling (stuck_time 6 s) had its chance to reroute; Nav2 waits 10 s
   stall_distance: 0.15     # m, [0, 10]: our choice: less than a footprint width; odometry noise stays well inside
   stall_heading: 0.5       # rad, [0, 10]: our choice: a robot turning in place this far is making progress
                            #   (Nav2's PoseProgressChecker counts rotation too); a pinned DWA's heading wanders less
@@ -143,3 +144,9 @@ recovery:
   lookahead: 0.25          # m, [0, 5]: our choice: pure pursuit along the recorded path (5 path points)
   trail_length: 3.0        # m, [0, 20]: our choice: the recent path kept (60 points, 5 cm apart)
   memory_radius: 1.5       # m, [0, 10]: the DDP system's recovery.memory_radius
+  # At most max_attempts back-ups while the robot stays within attempt_radius of where the first of
+  # them started: a planner that cannot use the room is not helped by more (Nav2's recovery
+  # subtree retries 6 times for the whole task). 0 = no cap.
+  max_attempts: 3          # [0, 1000]: our choice, tuned on gen:1001-1060 (without a cap a robot beside a
+                           #   wall was backed 2 m along it in 25 back-ups and timed out, gen:1046 DWA)
+  attempt_radius: 1.0      # m, [0, 100]: our choice: a little more than two back-ups

@@ -18,6 +18,8 @@ rostest ddpnav node_io.test
 rostest ddpnav world_match.test
 rostest ddpnav world_match.test world:=barn:6 planner:=dwa plant:=field
 rostest ddpnav world_match.test world:=barn:12 planner:=ddp plant:=ideal
+# An episode in which the navigator's back-up recovery drives (two back-ups, then success in 37.4 s).
+rostest ddpnav world_match.test world:=barn:111 planner:=dwa-ddp plant:=field max_speed:=1.0
 # The harness mirrored: the last line is JSON with a status; the client judges the ground truth, so
 # its verdict is the simulator's, its time within 0.15 s (it sees the truth at the 20 Hz cycles).
 line="$(scripts/ros_barn.sh --world barn:0 --planner ddp --max-speed 1.5 | tail -n 1)"

@@ -42,6 +42,8 @@ const ParamTable<BackupRecoveryConfig>& backup_recovery_params() {
       {"lookahead", &C::lookahead, 0.0, 5.0},
       {"trail_length", &C::trail_length, 0.0, 20.0},
       {"memory_radius", &C::memory_radius, 0.0, 10.0},
+      {"max_attempts", &C::max_attempts, 0, 1000},
+      {"attempt_radius", &C::attempt_radius, 0.0, 100.0},
   };
   return table;
 }
@@ -86,6 +88,7 @@ void BackupRecovery::reset() {
   active_ = false;
   use_trail_ = false;
   started_ = 0;
+  attempts_ = 0;
 }
 
 void BackupRecovery::record_trail(Vec2 position) {
@@ -238,6 +241,11 @@ bool BackupRecovery::watch(const Pose2& pose, double stamp, const VelocityComman
   }
   if (stamp - anchor_stamp_ < config_.stall_time) return false;
   anchor_stamp_ = stamp;  // whatever happens now, the next verdict waits another stall_time
+  if (attempts_ == 0 || distance(position, series_start_) > config_.attempt_radius) {
+    attempts_ = 0;  // a new place: a new series
+    series_start_ = position;
+  }
+  if (config_.max_attempts > 0 && attempts_ >= config_.max_attempts) return false;
   bool usable = false;
   const VelocityCommand follow = trail_command(pose, usable);
   use_trail_ = usable && clear_length(pose, follow, std::min(config_.check_distance, config_.backup_distance), points) >=
@@ -248,6 +256,7 @@ bool BackupRecovery::watch(const Pose2& pose, double stamp, const VelocityComman
                  : clear_length(pose, {-config_.backup_speed, 0.0}, config_.backup_distance + overshoot, points) - overshoot;
   if (planned_distance_ < config_.min_distance || planned_distance_ <= kCheckStep) return false;
   active_ = true;
+  ++attempts_;
   start_position_ = position;
   start_stamp_ = stamp;
   ++started_;

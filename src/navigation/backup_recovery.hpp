@@ -35,6 +35,11 @@ struct BackupRecoveryConfig {
   double lookahead{};        // m: pure-pursuit lookahead along the recent path
   double trail_length{};     // m: how much of its recent path the robot remembers
   double memory_radius{};    // m: points that leave the laser's view are remembered this close
+  // At most max_attempts back-ups while the robot stays within attempt_radius of where the first
+  // of them started (a planner that cannot use the room it was given is not helped by more);
+  // max_attempts 0 = no cap.
+  int max_attempts{};
+  double attempt_radius{};   // m
 
   static BackupRecoveryConfig from_config(const ConfigNode& section);
   /// Throws std::invalid_argument naming the first value outside navigation.yaml's range.
@@ -95,6 +100,8 @@ class BackupRecovery {
   double start_stamp_ = 0.0;
   double planned_distance_ = 0.0;
   int started_ = 0;
+  int attempts_ = 0;           // back-ups started near series_start_
+  Vec2 series_start_;
 };
 
 }  // namespace ddpnav

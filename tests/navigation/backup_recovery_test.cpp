@@ -209,6 +209,30 @@ TEST(BackupRecovery, RemembersWhatIsBehindTheLaserAndStopsShortOfIt) {
   EXPECT_LT(clearance, 0.2 - 0.05) << "it did back up";
 }
 
+TEST(BackupRecovery, AtMostMaxAttemptsInOnePlace) {
+  BackupRecoveryConfig config = shipped_recovery();
+  config.stall_time = 1.0;
+  config.max_attempts = 2;
+  config.attempt_radius = 1.0;
+  const RobotSpec robot = test::shipped_robot();
+  BackupRecovery recovery(config, robot.footprint, robot.limits.max_angular_velocity);
+  const LaserScan scan = testing::make_jackal_scan();
+  const std::vector<Vec2> points;
+  Odometry odom;  // the wheels spin, the robot does not move: every back-up times out
+  const auto run = [&](double seconds) {
+    for (const double end = odom.stamp + seconds; odom.stamp < end; odom.stamp += 0.05) {
+      recovery.observe(odom, scan, points);
+      if (recovery.active()) recovery.command(odom.pose, odom.stamp, points);
+      else recovery.watch(odom.pose, odom.stamp, {}, PlanMode::normal, points);
+    }
+  };
+  run(30.0);
+  EXPECT_EQ(recovery.backups_started(), 2);
+  odom.pose.x = 1.5;  // somewhere else: a new series
+  run(10.0);
+  EXPECT_EQ(recovery.backups_started(), 4);
+}
+
 TEST(BackupRecovery, ConfigIsValidatedWithTheKeyNamed) {
   const BackupRecoveryConfig shipped = shipped_recovery();
   shipped.validate();
