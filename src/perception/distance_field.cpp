@@ -5,6 +5,8 @@
 #if defined(__AVX2__)
 #include <immintrin.h>
 #endif
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -31,6 +33,8 @@ double cells_a_side(double half_extent, double resolution) { return std::ceil(2.
 // itself, give or take the seed block: a tile reach of max_distance plus this many cells loses
 // nothing within max_distance.
 constexpr double kReachSlackCells = 3.0;
+// A cell without a feature: the float lookups' distance to it is infinite, so they return the cap.
+constexpr detail::LocalFeature kNoFeature{std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity()};
 }  // namespace
 
 const ParamTable<DistanceFieldConfig>& distance_field_params() {
@@ -81,6 +85,7 @@ DistanceField::DistanceField(const DistanceFieldConfig& config) : config_(config
   const std::size_t cells = static_cast<std::size_t>(size_) * static_cast<std::size_t>(size_);
   nearest_index_.assign(cells, -1);
   dist2_.assign(cells, 0.0f);
+  cell_feature_.assign(cells, kNoFeature);
   points_.reserve(static_cast<std::size_t>(std::max(config.point_capacity, 16)));
   local_.reserve(points_.capacity());
   origin_ = {-config.half_extent, -config.half_extent};
@@ -123,9 +128,35 @@ void DistanceField::build_layer(const std::vector<Vec2>& points, Vec2 center) {
     detail::seed_feature_block(g, ix, iy, p, static_cast<std::int32_t>(points_.size() - 1), seed_radius_, nearest_index_, dist2_);
   }
   point_count_ = points_.size();
-  if (point_count_ == 0) return;
-  tiles_.mark(g, local_.data(), local_.size(), config_.max_distance + kReachSlackCells * h);
-  detail::propagate_features(g, local_.data(), nearest_index_, dist2_, &tiles_);
+  if (point_count_ > 0) {
+    tiles_.mark(g, local_.data(), local_.size(), config_.max_distance + kReachSlackCells * h);
+    detail::propagate_features(g, local_.data(), nearest_index_, dist2_, &tiles_);
+  }
+  fill_cell_features();
+}
+
+// Over the whole grid, not the active tiles: in an obstacle field nearly every tile is active,
+// and the whole grid needs no record of which cells the last build wrote.
+void DistanceField::fill_cell_features() {
+  const std::size_t cells = nearest_index_.size();
+  const std::int32_t* nearest = nearest_index_.data();
+  detail::LocalFeature* out = cell_feature_.data();
+  std::size_t c = 0;
+#if defined(__AVX2__)
+  // 4 cells a step: a feature's (x, y) pair is gathered as one 64-bit element.
+  static_assert(sizeof(detail::LocalFeature) == sizeof(double));
+  const double* pairs = reinterpret_cast<const double*>(local_.data());
+  double none;
+  std::memcpy(&none, &kNoFeature, sizeof none);
+  const __m256d none_v = _mm256_set1_pd(none);
+  for (; c + 4 <= cells; c += 4) {
+    const __m128i f = _mm_loadu_si128(reinterpret_cast<const __m128i*>(nearest + c));
+    const __m128i has = _mm_cmpgt_epi32(f, _mm_set1_epi32(-1));
+    const __m256d found = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(has));
+    _mm256_storeu_pd(reinterpret_cast<double*>(out + c), _mm256_mask_i32gather_pd(none_v, pairs, _mm_and_si128(f, has), found, 8));
+  }
+#endif
+  for (; c < cells; ++c) out[c] = nearest[c] >= 0 ? local_[static_cast<std::size_t>(nearest[c])] : kNoFeature;
 }
 
 bool DistanceField::has_vector_lookups() {
@@ -143,28 +174,28 @@ bool DistanceField::has_vector_lookups() {
 struct FieldLanes {
   static __m256 lookup(const DistanceField& f, __m256 x, __m256 y, __m256& inside) {
     const __m256 zero = _mm256_setzero_ps(), cap = _mm256_set1_ps(f.max_distance_f_);
-    const __m256i none = _mm256_set1_epi32(-1);
-    const float* features = reinterpret_cast<const float*>(f.local_.data());  // x, y pairs
-    static_assert(sizeof(detail::LocalFeature) == 2 * sizeof(float));
     const __m256 lx = _mm256_sub_ps(x, _mm256_set1_ps(f.origin_xf_)), ly = _mm256_sub_ps(y, _mm256_set1_ps(f.origin_yf_));
     const __m256 inv = _mm256_set1_ps(f.inv_resolution_f_), side = _mm256_set1_ps(f.size_f_);
     const __m256 fx = _mm256_mul_ps(lx, inv), fy = _mm256_mul_ps(ly, inv);
     // Ordered compares: NaN fails them, as the scalar !(...) test.
     inside = _mm256_and_ps(_mm256_and_ps(_mm256_cmp_ps(fx, zero, _CMP_GE_OQ), _mm256_cmp_ps(fy, zero, _CMP_GE_OQ)),
                            _mm256_and_ps(_mm256_cmp_ps(fx, side, _CMP_LT_OQ), _mm256_cmp_ps(fy, side, _CMP_LT_OQ)));
-    const __m256i in_mask = _mm256_castps_si256(inside);
     // Lanes outside are zeroed before the cast (their values may not fit an int).
     const __m256i ix = _mm256_cvttps_epi32(_mm256_and_ps(fx, inside)), iy = _mm256_cvttps_epi32(_mm256_and_ps(fy, inside));
     const __m256i cell = _mm256_add_epi32(_mm256_mullo_epi32(iy, _mm256_set1_epi32(f.size_)), ix);
-    const __m256i feature = _mm256_mask_i32gather_epi32(none, f.nearest_index_.data(), cell, in_mask, 4);
-    const __m256i found = _mm256_and_si256(in_mask, _mm256_cmpgt_epi32(feature, none));
-    const __m256i at = _mm256_and_si256(_mm256_slli_epi32(feature, 1), found);
-    const __m256 found_ps = _mm256_castsi256_ps(found);
-    const __m256 px = _mm256_mask_i32gather_ps(zero, features, at, found_ps, 4);
-    const __m256 py = _mm256_mask_i32gather_ps(zero, features + 1, at, found_ps, 4);
+    // The cells' features, each (x, y) pair one 64-bit element (lanes outside read cell 0, and
+    // are replaced below): [x0 y0 x1 y1 | x2 y2 x3 y3] and the same for lanes 4 to 7.
+    const double* pairs = reinterpret_cast<const double*>(f.cell_feature_.data());
+    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), none = _mm256_setzero_pd();
+    const __m256 lo = _mm256_castpd_ps(_mm256_mask_i32gather_pd(none, pairs, _mm256_castsi256_si128(cell), all, 8));
+    const __m256 hi = _mm256_castpd_ps(_mm256_mask_i32gather_pd(none, pairs, _mm256_extracti128_si256(cell, 1), all, 8));
+    // Deinterleaved, then the 64-bit blocks put back in lane order.
+    const __m256 px = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0))), 0xD8));
+    const __m256 py = _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1))), 0xD8));
     const __m256 dx = _mm256_sub_ps(lx, px), dy = _mm256_sub_ps(ly, py);
+    // A cell without a feature holds infinities: its distance is infinite and min() gives the cap.
     const __m256 d = _mm256_min_ps(_mm256_sqrt_ps(_mm256_fmadd_ps(dx, dx, _mm256_mul_ps(dy, dy))), cap);
-    return _mm256_blendv_ps(cap, d, found_ps);
+    return _mm256_blendv_ps(cap, d, inside);
   }
 };
 #endif

@@ -75,6 +75,19 @@ class DistanceField {
     // Compared as floats before the cast: casting NaN or a huge value to int would be undefined.
     if (!(fx >= 0.0f && fy >= 0.0f && fx < size_f_ && fy < size_f_)) return far_.empty() ? max_distance_f_ : far_.front().clearance(x, y);
     const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);  // truncation = floor here
+    // The cell's feature itself (one load, not its index then the feature): a cell without one
+    // holds infinities, whose distance the cap replaces, as the index lookup returned the cap.
+    const detail::LocalFeature q = cell_feature_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
+    const float dx = lx - q.x, dy = ly - q.y;
+    return std::min(std::sqrt(dx * dx + dy * dy), max_distance_f_);
+  }
+  /// clearance(float, float) through the cell's feature index (the lookup before the per-cell
+  /// feature table): the reference the table is tested against.
+  float clearance_by_index(float x, float y) const {
+    const float lx = x - origin_xf_, ly = y - origin_yf_;
+    const float fx = lx * inv_resolution_f_, fy = ly * inv_resolution_f_;
+    if (!(fx >= 0.0f && fy >= 0.0f && fx < size_f_ && fy < size_f_)) return far_.empty() ? max_distance_f_ : far_.front().clearance_by_index(x, y);
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
     const std::int32_t f = nearest_index_[static_cast<std::size_t>(iy) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(ix)];
     if (f < 0) return max_distance_f_;
     const float dx = lx - local_[static_cast<std::size_t>(f)].x, dy = ly - local_[static_cast<std::size_t>(f)].y;
@@ -124,6 +137,8 @@ class DistanceField {
   const DistanceField& outer() const { return far_.empty() ? *this : far_.front(); }
   // build() for this layer alone.
   void build_layer(const std::vector<Vec2>& points, Vec2 center);
+  // Writes every cell's feature (local_[nearest_index_]) into cell_feature_, infinities where none.
+  void fill_cell_features();
 #if defined(__AVX2__)
   friend struct FieldLanes;  // clearances()' 8-lane lookups (distance_field.cpp)
 #endif
@@ -141,6 +156,9 @@ class DistanceField {
   std::vector<Vec2> points_;
   std::vector<detail::LocalFeature> local_;  // points_ relative to origin_, for the propagation
   std::vector<float> dist2_;           // per cell: squared distance from its centre to its feature
+  // Per cell: its feature's local_ entry, or infinities: the float lookups read this table, one
+  // load (one 64-bit gather a lane) where the index needed a second dependent one.
+  std::vector<detail::LocalFeature> cell_feature_;
   detail::ActiveTiles tiles_;          // where the propagation runs: within max_distance of a point
   // The far layer: none, or one one-layer field of far_resolution cells over the whole window (a
   // vector so that copying a field copies it).

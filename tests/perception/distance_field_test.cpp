@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -393,6 +395,63 @@ TEST(DistanceField, TwoLayersStayConservativeAndAccurateNearObstacles) {
               p99_far, far_errors.size());
   EXPECT_LT(p99_near, 0.02);
   EXPECT_LT(p99_far, 0.05);
+}
+
+}  // namespace
+}  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+std::uint32_t float_bits(float v) {
+  std::uint32_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+// The float lookups read each cell's feature from a per-cell table (infinities where a cell has
+// none); they must give the bits the lookup through the cell's feature index gave, in one layer
+// and two, scalar and in 8 lanes, inside and outside the grids and for values no cell holds. The
+// field is rebuilt over moving scenes (some empty) so that cells lose their features too.
+TEST(DistanceField, CellFeatureTableLookupsEqualTheIndexLookupsBitForBit) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> c(-40.0, 40.0), unit(0.0, 1.0);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const std::vector<float> odd{nan, inf, -inf, 1e30f, -1e30f, 0.0f, -0.0f};
+  int compared = 0, capped = 0, near_obstacle = 0;
+  for (const DistanceFieldConfig& config : {DistanceFieldConfig{0.05, 4.7, 3.0, 4096, 2.0, 0.1}, DistanceFieldConfig{0.05, 2.7, 3.0, 4096},
+                                            DistanceFieldConfig{0.05, 3.1, 0.4, 4096}}) {
+    DistanceField field(config);
+    for (int scene = 0; scene < 16; ++scene) {
+      const Vec2 centre{c(rng), c(rng)};
+      const std::vector<Vec2> pts = scene % 5 == 2 ? std::vector<Vec2>{} : scanned_cylinders(rng, centre, scene % 2 ? 2.5 : 5.0);
+      field.build(pts, centre);
+      const int n = 1003;  // 125 blocks of 8 and a tail of 3
+      std::vector<float> xs(n), ys(n), lanes(n), one(n);
+      for (int i = 0; i < n; ++i) {
+        const double spread = i % 4 == 0 ? 7.0 : 3.0;
+        xs[static_cast<std::size_t>(i)] = static_cast<float>(centre.x + spread * (2.0 * unit(rng) - 1.0));
+        ys[static_cast<std::size_t>(i)] = static_cast<float>(centre.y + spread * (2.0 * unit(rng) - 1.0));
+      }
+      for (std::size_t k = 0; k < odd.size(); ++k) {
+        xs[37 * k + 5] = odd[k];
+        ys[41 * k + 11] = odd[k];
+      }
+      field.clearances(xs.data(), ys.data(), n, lanes.data());
+      field.clearances_scalar(xs.data(), ys.data(), n, one.data());
+      for (std::size_t i = 0; i < xs.size(); ++i) {
+        const float ref = field.clearance_by_index(xs[i], ys[i]);
+        ASSERT_EQ(float_bits(one[i]), float_bits(ref)) << scene << " " << i << " (" << xs[i] << ", " << ys[i] << ")";
+        ASSERT_EQ(float_bits(lanes[i]), float_bits(ref)) << scene << " " << i << " (" << xs[i] << ", " << ys[i] << ")";
+        ++compared;
+        capped += ref == static_cast<float>(config.max_distance);
+        near_obstacle += ref < 0.5f;
+      }
+    }
+  }
+  EXPECT_GT(compared, 48000);
+  EXPECT_GT(capped, 1000);         // empty cells, outside points and the empty scenes
+  EXPECT_GT(near_obstacle, 5000);  // and the features' distances themselves
 }
 
 }  // namespace
