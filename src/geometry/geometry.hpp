@@ -51,8 +51,10 @@ struct Pose2 {
     return {x + c * local.x - s * local.y, y + s * local.x + c * local.y};
   }
   /// Maps a point given in the parent frame into this pose's frame.
-  Vec2 inverse_transform(Vec2 world) const {
-    const double c = std::cos(yaw), s = std::sin(yaw);
+  Vec2 inverse_transform(Vec2 world) const { return inverse_transform(world, std::cos(yaw), std::sin(yaw)); }
+  /// inverse_transform with cos(yaw) and sin(yaw) given: for many points in one pose's frame, the
+  /// same arithmetic with the two calls made once.
+  Vec2 inverse_transform(Vec2 world, double c, double s) const {
     const double dx = world.x - x, dy = world.y - y;
     return {c * dx + s * dy, -s * dx + c * dy};
   }

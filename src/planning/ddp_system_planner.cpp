@@ -245,9 +245,11 @@ void DdpSystemPlanner::update_memory(const PlanningRequest& request, const Pose2
 double DdpSystemPlanner::memory_clearance(const Pose2& pose) const {
   double best = std::numeric_limits<double>::max();
   const double reach = options_.robot.footprint.circumscribed_radius() + 1.0;
+  // distance_to_rectangle(p, pose, footprint) with the pose's cos and sin taken once, not per point.
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   for (const Vec2& p : memory_) {
     if ((p - pose.position()).squared_norm() > reach * reach) continue;
-    best = std::min(best, distance_to_rectangle(p, pose, options_.robot.footprint));
+    best = std::min(best, distance_to_rectangle_local(pose.inverse_transform(p, c, s), options_.robot.footprint));
   }
   return best;
 }
