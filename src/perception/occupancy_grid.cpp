@@ -190,6 +190,9 @@ namespace {
 // The cell index along one axis of the point at coordinate v, for a grid whose origin is at
 // `origin` and whose cells are 1 / inv wide; unbounded, since a beam may end outside the grid.
 int scan_cell(double v, double origin, double inv) { return static_cast<int>(std::floor((v - origin) * inv)); }
+// A beam end this close (in cells) to a cell edge is placed by the direct cos and sin: about 500
+// times the worst difference between the two ways within their bounds (under 2e-9 cells at 200 cells a metre).
+constexpr double kEdgeGuard = 1e-6;
 }  // namespace
 
 void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose) {
@@ -217,6 +220,22 @@ void OccupancyGrid::integrate_scan(const LaserScan& scan, const Pose2& base_pose
 void OccupancyGrid::find_beam_ends(const LaserScan& scan, const Pose2& laser, double inv) {
   const double clear_range = std::min(scan.range_max, config_.max_ray_range);
   const std::size_t n = scan.ranges.size();
+  if (beam_cos_.size() != n || !(scan.angle_min == beam_angle_min_) || !(scan.angle_increment == beam_angle_increment_)) {
+    beam_cos_.resize(n);
+    beam_sin_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      beam_cos_[i] = std::cos(scan.angle(i));
+      beam_sin_[i] = std::sin(scan.angle(i));
+    }
+    beam_angle_min_ = scan.angle_min;
+    beam_angle_increment_ = scan.angle_increment;
+  }
+  // Turning the beams is used within the bounds its error bound was made for (cells of 5 mm or more, yaw within 100 rad,
+  // the laser within 10 km of the grid origin, beams up to 100 m); the direct cos and sin elsewhere.
+  const bool turn = turned_beams_ && inv <= 200.0 && std::abs(laser.yaw) <= 100.0 && std::abs(laser.x - config_.origin.x) <= 1e4 &&
+                    std::abs(laser.y - config_.origin.y) <= 1e4 && clear_range <= 100.0 && config_.max_ray_range <= 100.0 &&
+                    std::abs(scan.angle_min) <= 100.0 && std::abs(scan.angle(n == 0 ? 0 : n - 1)) <= 100.0;
+  const double cos_yaw = std::cos(laser.yaw), sin_yaw = std::sin(laser.yaw);
   // The end of beam i and whether it is a hit; false return: the beam carries no information.
   auto beam_end = [&](std::size_t i, int& ex, int& ey, bool& hit) {
     const double r = scan.ranges[i];
@@ -233,6 +252,20 @@ void OccupancyGrid::find_beam_ends(const LaserScan& scan, const Pose2& laser, do
     } else {
       length = r;
       hit = true;
+    }
+    if (turn) {
+      // cos and sin of yaw + angle(i) by the angle sum: they differ from cos(a) and sin(a) below
+      // by less than 1e-13 (a's rounding, at most ulp(100), and a few ulps of arithmetic), so a
+      // beam end moves by far less than the guard; where the cell could still differ (a beam end
+      // within the guard of a cell edge), the direct computation decides.
+      const double c = cos_yaw * beam_cos_[i] - sin_yaw * beam_sin_[i];
+      const double s = sin_yaw * beam_cos_[i] + cos_yaw * beam_sin_[i];
+      const double tx = (laser.x + length * c - config_.origin.x) * inv, ty = (laser.y + length * s - config_.origin.y) * inv;
+      if (std::floor(tx - kEdgeGuard) == std::floor(tx + kEdgeGuard) && std::floor(ty - kEdgeGuard) == std::floor(ty + kEdgeGuard)) {
+        ex = static_cast<int>(std::floor(tx));
+        ey = static_cast<int>(std::floor(ty));
+        return true;
+      }
     }
     const double a = laser.yaw + scan.angle(i);
     ex = scan_cell(laser.x + length * std::cos(a), config_.origin.x, inv);

@@ -88,6 +88,9 @@ class OccupancyGrid {
   /// The smallest cell box holding every cell occupied since the last clear() (a superset of the
   /// cells occupied now); false when there has been none. Obstacle-distance work can stop there.
   bool occupied_bounds(int& x0, int& y0, int& x1, int& y1) const;
+  /// Whether beam ends turn precomputed beam directions by the laser's yaw (the default) or call
+  /// cos and sin per beam; both give the same cells (the tests compare them).
+  void set_turned_beams(bool on) { turned_beams_ = on; }
 
  private:
   std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix); }
@@ -114,6 +117,12 @@ class OccupancyGrid {
     int kind = 0;
   };
   std::vector<BeamCell> beam_cells_;
+  // cos and sin of every beam's scan angle (scan.angle(i)), for the scan geometry below: a scan's
+  // beams keep their angles from scan to scan, so find_beam_ends turns them by the laser's yaw
+  // instead of calling cos and sin per beam.
+  std::vector<double> beam_cos_, beam_sin_;
+  double beam_angle_min_ = 0.0, beam_angle_increment_ = 0.0;
+  bool turned_beams_ = true;
   std::uint32_t scan_id_ = 0;
   std::uint64_t revision_ = 0;
   float threshold_ = 0.0f;  // config_.occupied_threshold as the cells store it

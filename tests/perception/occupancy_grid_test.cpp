@@ -298,3 +298,48 @@ TEST(OccupancyGrid, OccupancyStampChangesExactlyWhenObstaclesDo) {
 
 }  // namespace
 }  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// Beam ends found by turning the beams' precomputed directions by the laser's yaw must be the
+// cells the direct cos and sin give: random poses and cylinders, and beams that end exactly on
+// cell edges (yaw 0 and pi/2, ranges whole multiples of the cell, the laser on a cell corner),
+// where the guard hands the beam to the direct computation.
+TEST(OccupancyGrid, TurnedBeamsGiveTheCellsOfTheDirectCosAndSin) {
+  OccupancyGridConfig c = small_grid();
+  c.max_ray_range = 6.0;
+  OccupancyGrid turned(c), direct(c);
+  direct.set_turned_beams(false);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-4.5, 4.5), yaw(-3.14, 3.14);
+  std::vector<Circle> cylinders;
+  for (int i = 0; i < 60; ++i) cylinders.push_back({{u(rng), u(rng)}, 0.075});
+  for (int k = 0; k < 60; ++k) {
+    const bool on_edges = k % 3 == 2;
+    const Pose2 base = on_edges ? Pose2{0.0, 0.0, (k % 2) * std::numbers::pi / 2} : Pose2{u(rng), u(rng), yaw(rng) + (k % 4 == 1 ? 12.0 : 0.0)};
+    LaserScan s = scan_of_cylinders(base, cylinders);
+    if (on_edges) {
+      s.mount = {};
+      s.angle_min = -std::numbers::pi;
+      s.angle_increment = std::numbers::pi / 2;
+      s.ranges.assign(5, 0.0f);
+      for (std::size_t i = 0; i < s.ranges.size(); ++i) s.ranges[i] = static_cast<float>(0.1 * static_cast<double>(i + k % 7 + 1));
+    }
+    turned.integrate_scan(s, base);
+    direct.integrate_scan(s, base);
+    for (int y = 0; y < turned.height_cells(); ++y)
+      for (int x = 0; x < turned.width_cells(); ++x) ASSERT_EQ(turned.log_odds(x, y), direct.log_odds(x, y)) << "scan " << k << " cell " << x << " " << y;
+    std::vector<std::int32_t> a = turned.changed_cells(), b = direct.changed_cells();
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    ASSERT_EQ(a, b) << "scan " << k;
+  }
+  int seen = 0;
+  for (int y = 0; y < turned.height_cells(); ++y)
+    for (int x = 0; x < turned.width_cells(); ++x) seen += turned.log_odds(x, y) != 0.0f;
+  EXPECT_GT(seen, 500);
+}
+
+}  // namespace
+}  // namespace ddpnav
