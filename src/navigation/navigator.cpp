@@ -135,17 +135,38 @@ struct Navigator::Impl {
   }
 
   /// Stuck handling (see NavigatorConfig::stuck_time): true when a keep-out zone was added this
-  /// cycle, so that the path must be planned again.
-  bool check_stuck(Vec2 position, double stamp) {
+  /// cycle, so that the path must be planned again. A planner that said last cycle the way ahead is
+  /// impassable (`blocked`, PlanDiagnostics::blocked_ahead) gives the verdict without waiting.
+  bool check_stuck(Vec2 position, double stamp, bool blocked, Vec2 blocked_point) {
     if (config.stuck_time <= 0.0 || !std::isfinite(stamp)) return false;
     if (!have_anchor || distance(position, anchor) > config.stuck_distance || stamp < anchor_stamp) {
       anchor = position;
       anchor_stamp = stamp;
       have_anchor = true;
-      return false;
+    } else if (stamp - anchor_stamp >= config.stuck_time && path.size() >= 2 && last_plan.reached_goal) {
+      anchor_stamp = stamp;  // the next verdict waits another stuck_time
+      add_keep_out(narrowest_ahead(position));
+      return true;
     }
-    if (stamp - anchor_stamp < config.stuck_time || path.size() < 2 || !last_plan.reached_goal) return false;
-    anchor_stamp = stamp;  // the next verdict waits another stuck_time
+    if (!blocked || !block_where_planner_failed(blocked_point)) return false;
+    anchor = position;  // the new way gets its full stuck_time before the timed verdict
+    anchor_stamp = stamp;
+    return true;
+  }
+  /// The planner's verdict: the zone goes where it failed to pass, if the path still leads there
+  /// (A* may already have found another way; a zone on that one would send the robot back).
+  bool block_where_planner_failed(Vec2 point) {
+    if (path.size() < 2 || !last_plan.reached_goal || !std::isfinite(point.x) || !std::isfinite(point.y)) return false;
+    if (distance_to_path(path, point) > config.keep_out_radius) return false;
+    add_keep_out(point);
+    return true;
+  }
+  void add_keep_out(Vec2 centre) {
+    if (keep_outs.size() >= static_cast<std::size_t>(config.max_keep_outs)) keep_outs.erase(keep_outs.begin());
+    keep_outs.push_back(centre);
+    apply_keep_outs();
+  }
+  Vec2 narrowest_ahead(Vec2 position) const {
     // The narrowest point of the path ahead (least obstacle distance on the A* map) is where the
     // way is most likely too tight for the robot. Points nearer than the zone's radius are passed
     // over: a zone around the robot itself would not change the path (A* may leave a zone).
@@ -167,10 +188,7 @@ struct Navigator::Impl {
         narrowest = path[i];
       }
     }
-    if (keep_outs.size() >= static_cast<std::size_t>(config.max_keep_outs)) keep_outs.erase(keep_outs.begin());
-    keep_outs.push_back(narrowest);
-    apply_keep_outs();
-    return true;
+    return narrowest;
   }
   void apply_keep_outs() {
     global.clear_keep_outs();
@@ -212,9 +230,9 @@ struct Navigator::Impl {
 
   /// Plans the global path again when it is due (replan_reason) or the robot is stuck; returns why
   /// it did, or ReplanReason::none when the old path stands.
-  ReplanReason update_global_path(Vec2 position, double stamp) {
+  ReplanReason update_global_path(Vec2 position, double stamp, bool blocked, Vec2 blocked_point) {
     ReplanReason reason = replan_reason(position);
-    if (check_stuck(position, stamp)) reason = ReplanReason::stuck;  // always asked: it keeps the anchor
+    if (check_stuck(position, stamp, blocked, blocked_point)) reason = ReplanReason::stuck;  // always asked: it keeps the anchor
     if (reason != ReplanReason::none) {
       last_plan = global.plan(grid, position, goal, path);
       if (!last_plan.reached_goal && !keep_outs.empty()) {
@@ -355,6 +373,8 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   trace_.command_sanitized = false;
   trace_.backing_up = false;
   PlanDiagnostics& diag = trace_.diagnostics;
+  const bool blocked = diag.blocked_ahead;  // the planner's verdict of the last cycle
+  const Vec2 blocked_point = diag.blocked_point;
   diag.clear();
   diag.rollouts = m.capture ? &m.rollouts : nullptr;
 
@@ -370,7 +390,7 @@ VelocityCommand Navigator::compute_command(const LaserScan& scan, const Odometry
   m.place_grid(position);
   trace_.scan = m.perceive(scan, pose);
   m.recovery.observe(odom, scan, m.points);
-  const ReplanReason reason = m.update_global_path(position, odom.stamp);
+  const ReplanReason reason = m.update_global_path(position, odom.stamp, blocked, blocked_point);
   if (reason != ReplanReason::none) {
     trace_.replanned = true;
     trace_.replan_reason = reason;

@@ -74,7 +74,10 @@ DdpParamTables make_tables() {
                 {"reverse_time", &Recovery::reverse_time, 0.05, 10.0},
                 {"reverse_distance", &Recovery::reverse_distance, 0.01, 5.0},
                 {"memory_radius", &Recovery::memory_radius, 0.5, 5.0},
-                {"memory_fov_half_angle", &Recovery::memory_fov_half_angle, 0.0, 3.14159}};
+                {"memory_fov_half_angle", &Recovery::memory_fov_half_angle, 0.0, 3.14159},
+                {"repeat_radius", &Recovery::repeat_radius, 0.0, 5.0},
+                {"repeat_visits", &Recovery::repeat_visits, 1, 3},
+                {"dense_move_check", &Recovery::dense_move_check}};
   t.slowdown = {{"min_speed_clearance", &DdpSlowdownParameters::min_speed_clearance, 0.0, 5.0},
                 {"full_speed_clearance", &DdpSlowdownParameters::full_speed_clearance, 0.0, 10.0},
                 {"min_speed_fraction", &DdpSlowdownParameters::min_speed_fraction, 0.0, 1.0},

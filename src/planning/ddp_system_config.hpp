@@ -86,6 +86,9 @@ struct DdpRecoveryParameters {
   double reverse_distance{};      // m, longest back-up
   double memory_radius{};         // m: scan points remembered around the robot (blind rear)
   double memory_fov_half_angle{}; // rad: remembered points inside this laser bearing are dropped
+  double repeat_radius{};         // m: recovery begun this near repeat_visits earlier beginnings reports the way blocked (0 = off)
+  int repeat_visits{};            // earlier recovery beginnings (of the last four) within repeat_radius that make it blocked
+  bool dense_move_check{};        // back-ups and turns in place checked with a dense outline (64 points), not the footprint's
 };
 
 /// Speed limit from the body clearance: full speed above `full_speed_clearance`, a linear ramp down

@@ -31,6 +31,13 @@ constexpr double kEscapeAngle = 0.2;
 constexpr double kEscapeContact = 0.005;
 constexpr int kEscapePoses = 4;
 constexpr int kEscapePerimeterPoints = 16;  // per side of the rectangle
+// Outline points of recovery.dense_move_check: 64 leave a 1.6 cm coverage gap, so 5 cm from a wall
+// the bound is within 2 mm of the true clearance, where the 16 footprint points (6.4 cm gap) lose
+// up to 6 cm. A turn or back-up checks at most 13 poses: ~1,000 lookups (our choice).
+constexpr int kMoveCheckPoints = 64;
+// m beyond the front of the body: where a recovery that keeps beginning at one spot failed to pass
+// (our choice: about the keep-out radius the navigator closes around it).
+constexpr double kBlockedAhead = 0.2;
 constexpr int kMinBudgetSamples = 32;     // a compute budget never cuts sampling below this
 constexpr double kPathSearchSlack = 1.0;  // m beyond a checkpoint's travel bound searched on the path
 
@@ -84,6 +91,9 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
   setup(high_, config.high_speed);
   setup(low_, config.low_speed);
   setup(recovery_, config.recovery_mode);
+  if (config.recovery.dense_move_check)
+    move_checker_ = std::make_unique<FootprintCollisionChecker>(options.robot.footprint, kMoveCheckPoints,
+                                                                recovery_.checker->config());
   modes_ = DdpModeMachine(config.transitions, DdpModeThresholds::resolve(config.transitions, v_max_, low_.v_max),
                           config.recovery.max_time);
 
@@ -123,6 +133,7 @@ void DdpSystemPlanner::reset() {
   modes_.reset();
   rng_.seed(options_.seed);
   recovery_state_ = {};
+  recovery_spot_count_ = recovery_spot_next_ = 0;
   last_command_ = {};
   have_stamp_ = false;
   last_stamp_ = 0.0;
@@ -156,6 +167,11 @@ DdpSystemPlanner::Start DdpSystemPlanner::predict_start(const Odometry& odom, co
 PoseClearance DdpSystemPlanner::pose_clearance(const DistanceField& field, const Pose2& pose) const {
   const auto& checker = *high_.checker;
   return checker.pose_clearance(field, pose.x, pose.y, pose.yaw, checker.footprint_points());
+}
+
+PoseClearance DdpSystemPlanner::move_clearance(const DistanceField& field, const Pose2& pose) const {
+  if (move_checker_ == nullptr) return pose_clearance(field, pose);
+  return move_checker_->pose_clearance(field, pose.x, pose.y, pose.yaw, move_checker_->footprint_points());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -256,10 +272,10 @@ double DdpSystemPlanner::memory_clearance(const Pose2& pose) const {
 
 bool DdpSystemPlanner::poses_clear(const DistanceField& field, const FootprintCollisionChecker& checker,
                                    const Pose2* poses, int count, double required) const {
-  PoseClearance prev = pose_clearance(field, poses[0]);
+  PoseClearance prev = move_clearance(field, poses[0]);
   prev.body = std::min(prev.body, memory_clearance(poses[0]));
   for (int i = 1; i < count; ++i) {
-    PoseClearance here = pose_clearance(field, poses[i]);
+    PoseClearance here = move_clearance(field, poses[i]);
     const double mem = memory_clearance(poses[i]);
     here.body = std::min(here.body, mem);
     // The circle bound would ignore remembered points; fold them into the centre clearance too.
@@ -276,8 +292,7 @@ bool DdpSystemPlanner::rotation_clear(const DistanceField& field, const Start& s
   constexpr int kPoses = static_cast<int>(kRotationLookahead / kRotationStep) + 1;
   Pose2 poses[kPoses + 1];
   for (int i = 0; i <= kPoses; ++i) poses[i] = {start.x, start.y, start.yaw + direction * kRotationStep * i};
-  const auto& checker = *recovery_.checker;
-  return poses_clear(field, checker, poses, kPoses + 1, checker.required_clearance(start.body_clearance));
+  return poses_clear(field, move_checker(), poses, kPoses + 1, move_required_clearance(field, start));
 }
 
 bool DdpSystemPlanner::reverse_clear(const DistanceField& field, const Start& start) const {
@@ -287,8 +302,14 @@ bool DdpSystemPlanner::reverse_clear(const DistanceField& field, const Start& st
   const int n = std::min(count, kMax);
   const double c = std::cos(start.yaw), s = std::sin(start.yaw);
   for (int i = 0; i < n; ++i) poses[i] = {start.x - c * kReverseStep * i, start.y - s * kReverseStep * i, start.yaw};
-  const auto& checker = *recovery_.checker;
-  return poses_clear(field, checker, poses, n, checker.required_clearance(start.body_clearance));
+  return poses_clear(field, move_checker(), poses, n, move_required_clearance(field, start));
+}
+
+double DdpSystemPlanner::move_required_clearance(const DistanceField& field, const Start& start) const {
+  // The margin, or what the robot has now less the escape tolerance, on the bound the move is checked with.
+  if (move_checker_ == nullptr) return recovery_.checker->required_clearance(start.body_clearance);
+  const double here = std::min(move_clearance(field, {start.x, start.y, start.yaw}).body, start.memory_clearance);
+  return move_checker_->required_clearance(here);
 }
 
 double DdpSystemPlanner::perimeter_clearance(const DistanceField& field, const Pose2& pose) const {
@@ -583,6 +604,26 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
 // ---------------------------------------------------------------------------------------------
 // Recovery
 
+void DdpSystemPlanner::begin_recovery(const Pose2& pose, PlanDiagnostics& diagnostics) {
+  recovery_state_ = {};
+  diagnostics.blocked_ahead = note_recovery_start(pose.position());
+  // The place the robot failed to pass: just ahead of its front, where it was heading.
+  const double ahead = options_.robot.footprint.half_length() + kBlockedAhead;
+  diagnostics.blocked_point = pose.position() + Vec2{std::cos(pose.yaw), std::sin(pose.yaw)} * ahead;
+}
+
+bool DdpSystemPlanner::note_recovery_start(Vec2 position) {
+  const double r = config_.recovery.repeat_radius;
+  int near = 0;
+  for (int i = 0; i < recovery_spot_count_ && r > 0.0; ++i)
+    if (distance(recovery_spots_[static_cast<std::size_t>(i)], position) <= r) ++near;
+  const bool repeated = r > 0.0 && near >= config_.recovery.repeat_visits;
+  recovery_spots_[static_cast<std::size_t>(recovery_spot_next_)] = position;
+  recovery_spot_next_ = (recovery_spot_next_ + 1) % kRecoverySpots;
+  recovery_spot_count_ = std::min(recovery_spot_count_ + 1, kRecoverySpots);
+  return repeated;
+}
+
 bool DdpSystemPlanner::start_reverse(const DistanceField& field, const Start& start) {
   if (!reverse_clear(field, start)) return false;
   RecoveryState& rs = recovery_state_;
@@ -724,6 +765,7 @@ VelocityCommand DdpSystemPlanner::plan(const PlanningRequest& request, PlanDiagn
   diagnostics.best_cost = 0.0;
   diagnostics.best_cost_terms.clear();
   diagnostics.fallback = false;
+  diagnostics.blocked_ahead = false;
   diagnostics.missing_input = nullptr;
   diagnostics.chosen.clear();
   // The rollouts are resized (not cleared) when a sampling pass fills them, so their pose buffers
@@ -762,7 +804,7 @@ VelocityCommand DdpSystemPlanner::plan(const PlanningRequest& request, PlanDiagn
   if (!finite(local_goal.x) || !finite(local_goal.y)) return finish({0.0, 0.0}, diagnostics, true);
 
   const DdpMode mode = modes_.update(start.v, dt, last_command_.linear);
-  if (mode == DdpMode::recovery && last_mode_ != DdpMode::recovery) recovery_state_ = {};
+  if (mode == DdpMode::recovery && last_mode_ != DdpMode::recovery) begin_recovery(odom.pose, diagnostics);
   auto goal_for = [&](const ModeSetup& m) {
     return m.params.lookahead > 0.0 ? path_point_at(m.params.lookahead, local_goal) : local_goal;
   };

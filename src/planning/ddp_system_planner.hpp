@@ -74,6 +74,8 @@ class DdpSystemPlanner final : public Planner {
   Start predict_start(const Odometry& odom, const DistanceField& field) const;
   /// Body clearance bound at a pose with every footprint point.
   PoseClearance pose_clearance(const DistanceField& field, const Pose2& pose) const;
+  /// The same with recovery's dense outline (move_checker_): the bound its fixed moves are checked with.
+  PoseClearance move_clearance(const DistanceField& field, const Pose2& pose) const;
   using CheckpointReach = std::array<double, DdpPathMeasure::kMaxCheckpoints>;
   /// One sampling pass of a mode: controls, rollouts, collision check, critics, best-N selection and
   /// re-verification of the chosen command.
@@ -104,6 +106,10 @@ class DdpSystemPlanner final : public Planner {
   bool start_reverse(const DistanceField& field, const Start& start);
   /// One cycle of turning in place toward heading_error; false when neither sense is clear.
   bool rotate_toward(double heading_error, const DistanceField& field, const Start& start, double dt);
+  /// A recovery begins: fresh state, and the way reported blocked when it begins where others did.
+  void begin_recovery(const Pose2& pose, PlanDiagnostics& diagnostics);
+  /// Remembers where a recovery begins; true when repeat_visits earlier ones began within repeat_radius.
+  bool note_recovery_start(Vec2 position);
   void update_local_path(const PlanningRequest& request, Vec2 robot);
   Vec2 path_point_at(double arc_length, Vec2 fallback) const;
   /// How many local-path points a projection within max_arc metres searches: max_arc / spacing
@@ -118,6 +124,9 @@ class DdpSystemPlanner final : public Planner {
                    double required) const;
   bool rotation_clear(const DistanceField& field, const Start& start, int direction) const;
   bool reverse_clear(const DistanceField& field, const Start& start) const;
+  /// Clearance a fixed move must keep: recovery's margin, or the dense bound at the start less the
+  /// escape tolerance when the robot is already closer.
+  double move_required_clearance(const DistanceField& field, const Start& start) const;
   double front_clearance(const DistanceField& field, const Start& start) const;
   /// Recovery's last resort: a short creep forward, back or turning, whichever keeps the most
   /// clearance; a stop when every one would touch.
@@ -136,6 +145,10 @@ class DdpSystemPlanner final : public Planner {
   DiffDriveModel model_;
   RolloutEngine engine_;
   ModeSetup high_, low_, recovery_;
+  // Recovery's fixed moves (back up, turn in place) checked against a denser outline
+  // (recovery.dense_move_check); null = the footprint points of the modes' checkers.
+  std::unique_ptr<FootprintCollisionChecker> move_checker_;
+  const FootprintCollisionChecker& move_checker() const { return move_checker_ ? *move_checker_ : *recovery_.checker; }
   DdpModeMachine modes_;
   NormalSampler rng_;
 
@@ -161,6 +174,12 @@ class DdpSystemPlanner final : public Planner {
   std::vector<Vec2> memory_scratch_;
 
   RecoveryState recovery_state_;
+  // Where the last kRecoverySpots recoveries began (oldest overwritten): a recovery that begins
+  // near one of them has driven back into a place it already failed to pass.
+  static constexpr int kRecoverySpots = 4;
+  std::array<Vec2, kRecoverySpots> recovery_spots_{};
+  int recovery_spot_count_ = 0;
+  int recovery_spot_next_ = 0;
   VelocityCommand last_command_;
   bool rollouts_filled_ = false;
   double sample_time_ms_ = 0.0;  // measured cost of one sample (compute budget)

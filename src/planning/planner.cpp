@@ -32,6 +32,7 @@ void PlanDiagnostics::clear() {
   best_cost = 0.0;
   for (auto& term : best_cost_terms) term.second = 0.0;  // names keep their storage
   fallback = false;
+  blocked_ahead = false;
   chosen.clear();
 }
 

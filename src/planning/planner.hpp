@@ -62,6 +62,10 @@ struct PlanDiagnostics {
   double best_cost = 0.0;
   std::vector<std::pair<std::string, double>> best_cost_terms;  // per cost term of the chosen sample
   bool fallback = false;            // true when no valid sample existed and a safe fallback was sent
+  // The planner judges the way ahead impassable at blocked_point (the DDP system: its recovery
+  // began again where earlier ones began, facing it); the navigator then reroutes around it at once.
+  bool blocked_ahead = false;
+  Vec2 blocked_point;
   std::vector<TrajectorySample>* rollouts = nullptr;  // when non-null, filled with (a subset of) rollouts
   std::vector<Pose2> chosen;        // predicted trajectory of the command
 

@@ -540,6 +540,55 @@ TEST(Navigator, StuckRobotClosesTheGapAndTakesAnotherWay) {
   EXPECT_NEAR(crossing_y(nav.global_path()), 0.0, 0.11);
 }
 
+/// Stands still and, on one cycle, says the way is blocked at a point (as the DDP system's recovery does).
+class BlockedPlanner final : public Planner {
+ public:
+  const std::string& name() const override { return name_; }
+  void reset() override {}
+  VelocityCommand plan(const PlanningRequest&, PlanDiagnostics& d) override {
+    d.blocked_ahead = ++cycles == report_cycle;
+    d.blocked_point = point;
+    return {};
+  }
+  int cycles = 0, report_cycle = 5;
+  Vec2 point;
+
+ private:
+  std::string name_ = "blocked";
+};
+
+TEST(Navigator, PlannerThatReportsTheWayBlockedGetsTheGapClosedAtOnce) {
+  for (const Vec2 point : {Vec2{4.0, 0.0}, Vec2{4.0, -1.5}}) {  // in the narrow gap; on no path
+    auto planner = std::make_unique<BlockedPlanner>();
+    planner->point = point;
+    Navigator nav = make_navigator(std::move(planner), 1.0, 10);
+    const std::vector<Circle> world = wall_with_gaps(true);
+    LaserScan scan = testing::make_jackal_scan();
+    Odometry odom;
+    odom.pose = {3.0, 0.0, 0.0};
+    testing::render_scan(world, odom.pose, scan);
+    nav.reset({8.0, 0.0});
+    int stuck_cycle = -1;
+    for (int cycle = 1; cycle <= 20; ++cycle) {
+      odom.stamp += 0.05;
+      nav.compute_command(scan, odom);
+      if (nav.last_cycle().replan_reason == ReplanReason::stuck && stuck_cycle < 0) stuck_cycle = cycle;
+    }
+    ASSERT_TRUE(nav.last_cycle().global_path_found);
+    if (point.y == 0.0) {
+      // Reported in the planner's 5th cycle, acted on in the 6th, long before stuck_time (120 cycles).
+      EXPECT_EQ(stuck_cycle, 6);
+      EXPECT_EQ(nav.last_cycle().keep_outs, 1);
+      EXPECT_NEAR(crossing_y(nav.global_path()), 2.5, 0.21);
+    } else {
+      // The path does not lead there: nothing to close.
+      EXPECT_EQ(stuck_cycle, -1);
+      EXPECT_EQ(nav.last_cycle().keep_outs, 0);
+      EXPECT_NEAR(crossing_y(nav.global_path()), 0.0, 0.11);
+    }
+  }
+}
+
 TEST(Navigator, KeepOutZonesThatCutOffTheGoalAreDropped) {
   const ConfigNode yaml = ConfigNode::load_file(kNavigationYaml);
   NavigatorConfig config = NavigatorConfig::from_config(yaml);

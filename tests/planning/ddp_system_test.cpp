@@ -165,7 +165,7 @@ TEST(DdpSystemConfig, EachDeclaredKeyFillsItsMember) {
   n += expect_each_key_fills_its_member("slowdown", t.slowdown, [](const DdpSystemConfig& c) { return c.slowdown; });
   n += expect_each_key_fills_its_member("collision", t.collision, [](const DdpSystemConfig& c) { return c; });
   n += expect_each_key_fills_its_member("", t.top_level, [](const DdpSystemConfig& c) { return c; });
-  EXPECT_EQ(n, 73);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
+  EXPECT_EQ(n, 76);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
 }
 
 TEST(DdpSystemConfig, BadValueNamesFileKeyAndRange) {
@@ -409,6 +409,92 @@ TEST(DdpSystemPlanner, RecoveryTurnsTowardAPathBehindTheRobot) {
   }
   EXPECT_LT(distance(loop.state.pose().position(), loop.goal), 0.5);
   EXPECT_GT(min_clear, 0.0);
+}
+
+/// Points on the outline of a cylinder (radius r, every ~1 cm): a scan's view of a BARN obstacle.
+void add_cylinder(std::vector<Vec2>& pts, Vec2 c, double r) {
+  for (int i = 0; i < 48; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 48.0;
+    pts.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+  }
+}
+
+/// The farthest the robot backs up (along -x from its start) within `cycles` cycles, beside a row
+/// of BARN cylinders 6 cm from its right side, with one 5 cm ahead of its right front corner.
+double backed_up_beside_a_row_of_cylinders(bool dense, int cycles, double& min_clear) {
+  const PlannerOptions o = options(2.0);
+  DdpSystemConfig cfg = default_config();
+  cfg.recovery.dense_move_check = dense;
+  DdpSystemPlanner planner(cfg, o);
+  const double hl = o.robot.footprint.half_length(), hw = o.robot.footprint.half_width();
+  constexpr double r = 0.075;
+  std::vector<Vec2> pts;
+  for (double x = -2.0; x <= 1.0; x += 0.15) add_cylinder(pts, {x, -(hw + 0.06 + r)}, r);
+  add_cylinder(pts, {hl + 0.05 + r, -hw + 0.03}, r);
+  // The goal is ahead and to the left, past the cylinder: the robot cannot turn in place (a corner
+  // swings into the row after ~0.2 rad), and 10 cm of forward travel hit the cylinder ahead.
+  Loop loop(pts, {0.0, 0.0, 0.0}, {4.0, 1.0}, o.robot, 2.0);
+  double backed = 0.0;
+  min_clear = 1e9;
+  for (int i = 0; i < cycles; ++i) {
+    loop.apply(planner.plan(loop.sense(), loop.diagnostics));
+    min_clear = std::min(min_clear, body_clearance(pts, loop.state.pose(), o.robot.footprint));
+    backed = std::max(backed, -loop.state.x);
+  }
+  return backed;
+}
+
+TEST(DdpSystemPlanner, DenseMoveCheckLetsTheBackUpRunBesideARowOfCylinders) {
+  // The 16 footprint points bound the body's clearance 0-4 cm below its true 6 cm beside the row,
+  // so the back-up check (margin 2 cm) failed after a step or two (barn:209 under field); 64
+  // outline points bound it within millimetres and the back-up runs its length.
+  double coarse_clear = 0.0, dense_clear = 0.0;
+  const double coarse = backed_up_beside_a_row_of_cylinders(false, 120, coarse_clear);
+  const double dense = backed_up_beside_a_row_of_cylinders(true, 120, dense_clear);
+  EXPECT_GT(dense, 0.15);
+  EXPECT_GT(dense, coarse + 0.1);
+  EXPECT_GT(coarse_clear, 0.0);
+  EXPECT_GT(dense_clear, 0.0);
+}
+
+TEST(DdpSystemPlanner, RecoveryBegunAgainAtOneSpotReportsTheWayBlocked) {
+  // The ring of NoValidSampleGivesASafeStopThenOnlySafeMoves: no way out, so recovery hands back
+  // to low speed after max_time and begins again at the same spot, again and again.
+  std::vector<Vec2> ring;
+  for (int i = 0; i < 120; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 120.0;
+    ring.push_back({0.40 * std::cos(a), 0.40 * std::sin(a)});
+  }
+  for (const double radius : {0.0, 0.3}) {
+    const PlannerOptions o = options(1.5);
+    DdpSystemConfig cfg = default_config();
+    cfg.recovery.repeat_radius = radius;
+    cfg.recovery.repeat_visits = 2;
+    DdpSystemPlanner planner(cfg, o);
+    Loop loop(ring, {0.0, 0.0, 0.0}, {5.0, 0.0}, o.robot, 1.5);
+    int starts = 0, reports = 0, first_report = -1;
+    PlanMode last = PlanMode::high_speed;
+    for (int i = 0; i < 600; ++i) {
+      loop.apply(planner.plan(loop.sense(), loop.diagnostics));
+      const PlanMode mode = loop.diagnostics.mode;
+      if (mode == PlanMode::recovery && last != PlanMode::recovery) ++starts;
+      last = mode;
+      if (!loop.diagnostics.blocked_ahead) continue;
+      ++reports;
+      if (first_report < 0) first_report = starts;
+      // Where it failed: 0.2 m ahead of its front, along its heading.
+      const Pose2 p = loop.odom.pose;
+      const Vec2 expect = p.position() + Vec2{std::cos(p.yaw), std::sin(p.yaw)} * (o.robot.footprint.half_length() + 0.2);
+      EXPECT_NEAR(distance(loop.diagnostics.blocked_point, expect), 0.0, 1e-9);
+    }
+    ASSERT_GE(starts, 3) << "radius " << radius;
+    if (radius == 0.0) {
+      EXPECT_EQ(reports, 0);
+    } else {
+      EXPECT_EQ(first_report, 3);          // the third beginning, two earlier ones within 0.3 m
+      EXPECT_EQ(reports, starts - 2);      // once per beginning, from the third on
+    }
+  }
 }
 
 TEST(DdpSystemPlanner, CommandsAreFiniteAndWithinLimitsOverRandomScenes) {
