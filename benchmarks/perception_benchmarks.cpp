@@ -143,6 +143,28 @@ void BM_DistanceFieldBuildCap(benchmark::State& state) {
 }
 BENCHMARK(BM_DistanceFieldBuildCap)->Args({470, 100})->Args({470, 150})->Args({470, 200})->Args({470, 300})->Unit(benchmark::kMicrosecond);
 
+// update() of a stopped robot: the 2.0 m/s window, the shipped reuse_tolerance, and the same
+// points each cycle but for a sub-millimetre jitter (two inputs alternating), so the last build
+// stands and the cost is the comparison with its input.
+void BM_DistanceFieldUpdateKept(benchmark::State& state) {
+  const Fixture& f = fixture();
+  DistanceFieldConfig config = shipped_field_config();
+  config.half_extent = 4.7;
+  DistanceField field(config);
+  std::vector<Vec2> jittered = f.points;
+  for (std::size_t i = 0; i < jittered.size(); ++i) jittered[i].x += (i % 2 ? 1.0 : -1.0) * 0.4 * config.reuse_tolerance;
+  field.update(f.points, f.pose.position());
+  int rebuilt = 0;
+  bool odd = false;
+  for (auto _ : state) {
+    rebuilt += field.update(odd ? jittered : f.points, f.pose.position()) ? 1 : 0;
+    odd = !odd;
+    benchmark::ClobberMemory();
+  }
+  state.counters["rebuilt"] = rebuilt;
+}
+BENCHMARK(BM_DistanceFieldUpdateKept)->Unit(benchmark::kMicrosecond);
+
 void BM_ScanToDistanceField(benchmark::State& state) {
   const Fixture& f = fixture();
   DistanceField field(shipped_field_config());

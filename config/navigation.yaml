@@ -80,10 +80,16 @@ distance_field:
   point_capacity: 4096          # [16, 1048576]: reserved points (a Jackal scan has 720)
   # Two layers: these 0.05 m cells within near_half_extent of the robot (the first second of a
   # horizon at 2 m/s), far_resolution cells over the rest of the window. Far out a rollout is
-  # planned again many times before it is driven; a quarter of the cells there costs a quarter of
-  # the propagation (docs/PERFORMANCE.md, "The distance field in two layers"). 0: one layer.
+  # planned again many times before it is driven; 0.15 m cells there cost a ninth of the near
+  # cells' propagation (docs/PERFORMANCE.md, "The distance field in two layers", and "The far
+  # layer at 0.15 m": overestimate p99 7 cm there, against 3.5 cm at 0.1 m). 0: one layer.
   near_half_extent: 2.0         # m, [0, 50]
-  far_resolution: 0.1           # m, [0.005, 1]
+  far_resolution: 0.15          # m, [0.005, 1]
+  # A stopped robot's next scan differs from the last by range noise only (1 mm): the last build
+  # stands while the window's cells stay put and every point lies within this of the point at its
+  # index in that build's input (docs/PERFORMANCE.md, "Keeping the field of a stopped robot").
+  # 0: rebuild every cycle.
+  reuse_tolerance: 0.01         # m, [0, 1]
 
 costmap:
   # Log-MPPI's collision input (Mohamed et al.: 240 x 240 cells at 0.05 m, footprint radius 0.22 m,

@@ -222,7 +222,9 @@ struct Navigator::Impl {
   ScanStatistics perceive(const LaserScan& scan, const Pose2& pose) {
     const Vec2 position = pose.position();
     const ScanStatistics stats = scan_to_points(scan, pose, config.obstacle_range, points);
-    if (use_field) field.build(points, position);
+    // update(): the last build stands while the robot's window and every point stay put (the
+    // shipped reuse_tolerance; a stopped robot's scans differ by range noise only).
+    if (use_field) field.update(points, position);
     if (use_costmap) costmap.update(points, position);
     grid.integrate_scan(scan, pose);
     return stats;

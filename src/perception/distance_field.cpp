@@ -48,6 +48,8 @@ const ParamTable<DistanceFieldConfig>& distance_field_params() {
       // Optional: 0 (or >= half_extent) keeps one layer of `resolution` cells.
       {"near_half_extent", &C::near_half_extent, 0.0, 50.0, {}, {}, true, 0.0},
       {"far_resolution", &C::far_resolution, 0.005, 1.0, {}, {}, true, 0.1},
+      // Optional: 0 rebuilds on every update().
+      {"reuse_tolerance", &C::reuse_tolerance, 0.0, 1.0, {}, {}, true, 0.0},
   };
   return table;
 }
@@ -88,6 +90,7 @@ DistanceField::DistanceField(const DistanceFieldConfig& config) : config_(config
   cell_feature_.assign(cells, kNoFeature);
   points_.reserve(static_cast<std::size_t>(std::max(config.point_capacity, 16)));
   local_.reserve(points_.capacity());
+  if (config.reuse_tolerance > 0.0) input_.reserve(points_.capacity());
   origin_ = {-config.half_extent, -config.half_extent};
   inv_resolution_f_ = static_cast<float>(inv_resolution_);
   size_f_ = static_cast<float>(size_);
@@ -98,15 +101,48 @@ DistanceField::DistanceField(const DistanceFieldConfig& config) : config_(config
 }
 
 void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
+  valid_input_ = false;
   build_layer(points, center);
   if (!far_.empty()) far_.front().build_layer(points, center);
+}
+
+bool DistanceField::update(const std::vector<Vec2>& points, Vec2 center) {
+  if (config_.reuse_tolerance > 0.0 && can_keep(points, center)) return false;
+  build(points, center);
+  if (config_.reuse_tolerance > 0.0) {
+    input_.assign(points.begin(), points.end());
+    valid_input_ = true;
+  }
+  return true;
+}
+
+Vec2 DistanceField::origin_around(Vec2 center) const {
+  const double h = config_.resolution;
+  const double half = 0.5 * size_ * h;
+  return {std::floor((center.x - half) / h) * h, std::floor((center.y - half) / h) * h};
+}
+
+bool DistanceField::can_keep(const std::vector<Vec2>& points, Vec2 center) const {
+  if (!valid_input_ || points.size() != input_.size()) return false;
+  // The same cells: a moved grid would discretise the same points differently.
+  const Vec2 o = origin_around(center);
+  if (!(o.x == origin_.x && o.y == origin_.y)) return false;
+  if (!far_.empty()) {
+    const Vec2 fo = far_.front().origin_around(center);
+    if (!(fo.x == far_.front().origin_.x && fo.y == far_.front().origin_.y)) return false;
+  }
+  const double tol = config_.reuse_tolerance;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    // Written so that NaN anywhere fails it (and rebuilds).
+    if (!(std::abs(points[i].x - input_[i].x) <= tol && std::abs(points[i].y - input_[i].y) <= tol)) return false;
+  }
+  return true;
 }
 
 void DistanceField::build_layer(const std::vector<Vec2>& points, Vec2 center) {
   center_ = center;
   const double h = config_.resolution;
-  const double half = 0.5 * size_ * h;
-  origin_ = {std::floor((center.x - half) / h) * h, std::floor((center.y - half) / h) * h};
+  origin_ = origin_around(center);
   origin_xf_ = static_cast<float>(origin_.x);
   origin_yf_ = static_cast<float>(origin_.y);
   const detail::GridFrame g{size_, size_, h, origin_};

@@ -30,8 +30,13 @@ struct DistanceFieldConfig {
   // times before it is driven, and a quarter of the cells there quarters the propagation.
   double near_half_extent{};  // m
   double far_resolution{};    // m per cell of the far layer
+  // update() keeps the last build while the window's cells stay where they are and every input
+  // point lies within this many metres (per axis) of the point at its index in the last build's
+  // input (optional key; 0: every update() rebuilds). A robot standing still sees the same scan
+  // again but for the range noise (1 mm); rebuilding for that noise is most of a stopped cycle.
+  double reuse_tolerance{};  // m
   /// Reads a `distance_field` section (resolution, half_extent, max_distance, point_capacity,
-  /// near_half_extent and far_resolution (optional)).
+  /// near_half_extent, far_resolution and reuse_tolerance (optional)).
   static DistanceFieldConfig from_config(const ConfigNode& section);
 };
 
@@ -45,6 +50,14 @@ class DistanceField {
   /// Rebuilds the field from obstacle points (same frame as later queries), centred at `center`.
   /// Allocation-free after construction.
   void build(const std::vector<Vec2>& points, Vec2 center);
+  /// build() unless the last build may stand (config().reuse_tolerance > 0, the last build came
+  /// from update(), every layer's grid would keep its origin around `center`, and `points` has as
+  /// many entries as that build's input, each within reuse_tolerance per axis of the entry at its
+  /// index). A kept field answers exactly as the last build; against a build from `points` its
+  /// clearances are those of obstacle points at most reuse_tolerance * sqrt(2) from the current
+  /// ones, so each lies within that of the fresh field's truth (plus max_overestimate() above).
+  /// Returns whether it rebuilt. Allocation-free after the first build at a point count.
+  bool update(const std::vector<Vec2>& points, Vec2 center);
 
   // Every lookup below answers from the near layer where its grid holds the query point and from
   // the far layer (when there is one) elsewhere: each layer is a plain field of its own cells, so
@@ -137,6 +150,10 @@ class DistanceField {
   const DistanceField& outer() const { return far_.empty() ? *this : far_.front(); }
   // build() for this layer alone.
   void build_layer(const std::vector<Vec2>& points, Vec2 center);
+  // The grid corner a build around `center` gives this layer (snapped to its resolution).
+  Vec2 origin_around(Vec2 center) const;
+  // Whether update() may keep the last build for these points around `center`.
+  bool can_keep(const std::vector<Vec2>& points, Vec2 center) const;
   // Writes every cell's feature (local_[nearest_index_]) into cell_feature_, infinities where none.
   void fill_cell_features();
 #if defined(__AVX2__)
@@ -160,6 +177,9 @@ class DistanceField {
   // load (one 64-bit gather a lane) where the index needed a second dependent one.
   std::vector<detail::LocalFeature> cell_feature_;
   detail::ActiveTiles tiles_;          // where the propagation runs: within max_distance of a point
+  // The last update()'s input when it rebuilt (valid_input_ false after a plain build()).
+  std::vector<Vec2> input_;
+  bool valid_input_ = false;
   // The far layer: none, or one one-layer field of far_resolution cells over the whole window (a
   // vector so that copying a field copies it).
   std::vector<DistanceField> far_;

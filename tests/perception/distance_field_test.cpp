@@ -373,28 +373,31 @@ TEST(DistanceField, TwoLayersFloatLookupsTakeTheLayerThatHoldsThePoint) {
 }
 
 // Accuracy of the two layers near scanned cylinders (the test above, CylinderSurfaces..., for
-// one layer): near the robot as a 0.05 m field, farther as a 0.1 m one.
+// one layer): near the robot as a 0.05 m field, farther as a field of the far layer's cells (0.1 m,
+// and the shipped 0.15 m: the overestimate grows with the cell, about linearly).
 TEST(DistanceField, TwoLayersStayConservativeAndAccurateNearObstacles) {
-  DistanceField field({0.05, 4.7, 3.0, 4096, 2.0, 0.1});
-  std::mt19937 rng(9);
-  const std::vector<Vec2> pts = scanned_cylinders(rng, {0.0, 0.0}, 4.5);
-  field.build(pts, {0.0, 0.0});
-  std::uniform_real_distribution<double> u(-4.6, 4.6);
-  std::vector<double> near_errors, far_errors;
-  for (int i = 0; i < 40000; ++i) {
-    const Vec2 q{u(rng), u(rng)};
-    const double truth = brute_force(pts, q, 3.0), got = field.clearance(q);
-    ASSERT_GE(got, truth - 1e-12);  // the distance to a real point
-    ASSERT_LE(got, truth + field.max_overestimate() + 1e-12);
-    if (truth < 1.0) (field.holds(q) ? near_errors : far_errors).push_back(got - truth);
+  for (const auto& [far_resolution, far_bound] : {std::pair{0.1, 0.05}, std::pair{0.15, 0.08}}) {
+    DistanceField field({0.05, 4.7, 3.0, 4096, 2.0, far_resolution});
+    std::mt19937 rng(9);
+    const std::vector<Vec2> pts = scanned_cylinders(rng, {0.0, 0.0}, 4.5);
+    field.build(pts, {0.0, 0.0});
+    std::uniform_real_distribution<double> u(-4.5, 4.5);
+    std::vector<double> near_errors, far_errors;
+    for (int i = 0; i < 40000; ++i) {
+      const Vec2 q{u(rng), u(rng)};
+      const double truth = brute_force(pts, q, 3.0), got = field.clearance(q);
+      ASSERT_GE(got, truth - 1e-12);  // the distance to a real point
+      ASSERT_LE(got, truth + field.max_overestimate() + 1e-12);
+      if (truth < 1.0) (field.holds(q) ? near_errors : far_errors).push_back(got - truth);
+    }
+    std::sort(near_errors.begin(), near_errors.end());
+    std::sort(far_errors.begin(), far_errors.end());
+    const double p99_near = near_errors[near_errors.size() * 99 / 100], p99_far = far_errors[far_errors.size() * 99 / 100];
+    std::printf("two layers (far %.2f m), clearance < 1 m: near p99 %.5f m (%zu), far p99 %.5f m (%zu)\n", far_resolution, p99_near,
+                near_errors.size(), p99_far, far_errors.size());
+    EXPECT_LT(p99_near, 0.02);
+    EXPECT_LT(p99_far, far_bound);
   }
-  std::sort(near_errors.begin(), near_errors.end());
-  std::sort(far_errors.begin(), far_errors.end());
-  const double p99_near = near_errors[near_errors.size() * 99 / 100], p99_far = far_errors[far_errors.size() * 99 / 100];
-  std::printf("two layers, clearance < 1 m: near p99 %.5f m (%zu), far p99 %.5f m (%zu)\n", p99_near, near_errors.size(),
-              p99_far, far_errors.size());
-  EXPECT_LT(p99_near, 0.02);
-  EXPECT_LT(p99_far, 0.05);
 }
 
 }  // namespace
@@ -452,6 +455,119 @@ TEST(DistanceField, CellFeatureTableLookupsEqualTheIndexLookupsBitForBit) {
   EXPECT_GT(compared, 48000);
   EXPECT_GT(capped, 1000);         // empty cells, outside points and the empty scenes
   EXPECT_GT(near_obstacle, 5000);  // and the features' distances themselves
+}
+
+}  // namespace
+}  // namespace ddpnav
+
+namespace ddpnav {
+namespace {
+
+// Every lookup of `a` and `b` at queries around `centre` (inside and beyond both layers), double
+// and float, scalar and in lanes, compared bit for bit; returns how many queries lie within 1 m
+// of an obstacle (so that a caller can tell the scene was not empty).
+int expect_same_answers(const DistanceField& a, const DistanceField& b, Vec2 centre, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-5.5, 5.5);
+  const int n = 803;  // 100 blocks of 8 and a tail of 3
+  std::vector<float> xs(n), ys(n), la(n), lb(n);
+  int near = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 q{centre.x + u(rng), centre.y + u(rng)};
+    EXPECT_EQ(a.clearance(q), b.clearance(q)) << i;
+    EXPECT_EQ(a.clearance_refined(q), b.clearance_refined(q)) << i;
+    Vec2 pa{0.0, 0.0}, pb{0.0, 0.0};
+    EXPECT_EQ(a.nearest_obstacle(q, pa), b.nearest_obstacle(q, pb)) << i;
+    EXPECT_EQ(pa, pb) << i;
+    xs[static_cast<std::size_t>(i)] = static_cast<float>(q.x);
+    ys[static_cast<std::size_t>(i)] = static_cast<float>(q.y);
+    near += b.clearance(q) < 1.0;
+  }
+  a.clearances(xs.data(), ys.data(), n, la.data());
+  b.clearances(xs.data(), ys.data(), n, lb.data());
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    EXPECT_EQ(float_bits(la[i]), float_bits(lb[i])) << i;
+    EXPECT_EQ(float_bits(a.clearance(xs[i], ys[i])), float_bits(b.clearance(xs[i], ys[i]))) << i;
+  }
+  return near;
+}
+
+// update() keeps the last build only while every layer keeps its cells and every point stays
+// within reuse_tolerance (per axis) of the point at its index; a kept field answers as that build
+// did, bit for bit, so its clearances are those of points at most tolerance * sqrt(2) from the
+// current ones: each within that of the truth for the current points (plus the cell overestimate
+// above). Whenever it rebuilds, it answers as a field built from nothing on the same input. One
+// layer and two; random scenes of scanned cylinders, jittered, moved, shortened, and with NaN.
+TEST(DistanceField, UpdateKeepsTheLastBuildOnlyWithinTheTolerance) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> c(-40.0, 40.0), unit(0.0, 1.0);
+  int kept = 0, rebuilt = 0, near = 0;
+  for (const DistanceFieldConfig& config :
+       {DistanceFieldConfig{0.05, 4.7, 3.0, 4096, 2.0, 0.15, 0.01}, DistanceFieldConfig{0.05, 2.7, 3.0, 4096, 0.0, 0.1, 0.01}}) {
+    const double tol = config.reuse_tolerance;
+    DistanceField field(config);
+    for (int scene = 0; scene < 12; ++scene) {
+      Vec2 centre{c(rng), c(rng)};
+      const std::vector<Vec2> built = scanned_cylinders(rng, centre, scene % 2 ? 2.5 : 4.5);
+      ASSERT_TRUE(field.update(built, centre));  // a new scene (or the first)
+      ++rebuilt;
+      DistanceField reference(config);
+      reference.build(built, centre);
+      near += expect_same_answers(field, reference, centre, rng);
+      // Each point moved by up to 0.9 tolerance per axis: kept, answering as the last build.
+      std::vector<Vec2> jittered = built;
+      for (Vec2& p : jittered) p = p + Vec2{(2.0 * unit(rng) - 1.0) * 0.9 * tol, (2.0 * unit(rng) - 1.0) * 0.9 * tol};
+      ASSERT_FALSE(field.update(jittered, centre));
+      ++kept;
+      expect_same_answers(field, reference, centre, rng);
+      for (int i = 0; i < 2000; ++i) {
+        const double r = field.covered_half_extent() - 0.35;  // inside the (snapped) grid: outside it answers the cap
+        const Vec2 q{centre.x + r * (2.0 * unit(rng) - 1.0), centre.y + r * (2.0 * unit(rng) - 1.0)};
+        const double truth = brute_force(jittered, q, config.max_distance), got = field.clearance(q);
+        ASSERT_GE(got, truth - tol * std::numbers::sqrt2 - 1e-12) << scene << " " << i;
+        ASSERT_LE(got, truth + tol * std::numbers::sqrt2 + field.max_overestimate() + 1e-12) << scene << " " << i;
+      }
+      // The centre moved, but not out of any layer's cell: kept. Moved a near cell: rebuilt.
+      DistanceField probe(config);
+      const Vec2 nudged = centre + Vec2{1e-4, -1e-4};
+      probe.build(built, nudged);
+      const bool same_cells = probe.origin() == field.origin() && (probe.far_layer() == nullptr || probe.far_layer()->origin() == field.far_layer()->origin());
+      ASSERT_EQ(field.update(jittered, nudged), !same_cells);
+      (same_cells ? kept : rebuilt) += 1;
+      if (!same_cells) {
+        centre = nudged;
+        reference.build(jittered, centre);
+      }
+      expect_same_answers(field, reference, centre, rng);
+      centre = centre + Vec2{config.resolution, 0.0};
+      std::vector<Vec2> moved = jittered;
+      ASSERT_TRUE(field.update(moved, centre));
+      ++rebuilt;
+      reference.build(moved, centre);
+      expect_same_answers(field, reference, centre, rng);
+      // One point beyond the tolerance (in y), one point fewer, a NaN (twice): rebuilt each time.
+      moved[static_cast<std::size_t>(scene) * 7].y += 1.1 * tol;
+      std::vector<Vec2> fewer(moved.begin(), moved.end() - 1), with_nan = fewer;
+      with_nan[3].x = std::numeric_limits<double>::quiet_NaN();
+      for (const std::vector<Vec2>* input : {&moved, &fewer, &with_nan, &with_nan}) {
+        ASSERT_TRUE(field.update(*input, centre)) << scene;
+        ++rebuilt;
+        reference.build(*input, centre);
+        expect_same_answers(field, reference, centre, rng);
+      }
+      // After a plain build() the next update() rebuilds, whatever it is given.
+      field.build(fewer, centre);
+      ASSERT_TRUE(field.update(fewer, centre));
+      ++rebuilt;
+    }
+  }
+  EXPECT_GT(kept, 24);
+  EXPECT_GT(near, 2000);
+  // Without a tolerance every update() rebuilds.
+  DistanceFieldConfig none = test_config();
+  DistanceField field(none);
+  std::vector<Vec2> pts = scanned_cylinders(rng, {0.0, 0.0}, 3.0);
+  ASSERT_TRUE(field.update(pts, {0.0, 0.0}));
+  ASSERT_TRUE(field.update(pts, {0.0, 0.0}));
 }
 
 }  // namespace
