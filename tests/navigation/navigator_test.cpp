@@ -72,15 +72,15 @@ TEST(NavigatorConfig, ShippedFileIsReadCompletely) {
   EXPECT_TRUE(yaml.unused_keys().empty()) << yaml.unused_keys().front();
   EXPECT_EQ(nav.occupancy_grid().width_cells(), 240);
   // The field covers the rollout reach, 2.1 s x 1.5 m/s + 0.5 m = 3.65 m (not its configured 6 m
-  // upper bound): in two layers, 80 cells of 0.05 m a side within 2 m, 73 of 0.1 m over the rest
-  // (146 of 0.05 m in one layer would hold 1.8 times their cells).
+  // upper bound): in two layers, 80 cells of 0.05 m a side within 2 m, 49 of 0.15 m over the rest
+  // (3.675 m: whole far cells; 146 of 0.05 m in one layer would hold 2.4 times their cells).
   EXPECT_EQ(c.replan_every_cycles, 10);
   EXPECT_DOUBLE_EQ(c.local_reach_time, 2.1);
   EXPECT_DOUBLE_EQ(c.local_reach_margin, 0.5);
   EXPECT_EQ(nav.distance_field().cells_per_side(), 80);
   ASSERT_NE(nav.distance_field().far_layer(), nullptr);
-  EXPECT_EQ(nav.distance_field().far_layer()->cells_per_side(), 73);
-  EXPECT_NEAR(nav.distance_field().covered_half_extent(), 3.65, 1e-9);
+  EXPECT_EQ(nav.distance_field().far_layer()->cells_per_side(), 49);
+  EXPECT_NEAR(nav.distance_field().covered_half_extent(), 3.675, 1e-9);
   EXPECT_FALSE(nav.builds_costmap());  // a seek planner: no costmap
 }
 
@@ -352,7 +352,8 @@ TEST(Navigator, BuildsTheDistanceFieldOnlyForPlannersThatReadItAndSizesItToTheir
   // window follows the planner's rollout reach: a 1 s baseline at 1.5 m/s gets (1.0 + 0.05 delay
   // + 0.05 slack) x 1.5 + 0.5 = 2.15 m, 86 cells a side, and so do the -DDP variants, whose
   // shipped horizon is the baseline's 1 s (docs/DDP.md); the DDP system, which reports no reach,
-  // gets local_reach_time's 3.65 m, in two layers (80 cells of 0.05 m within 2 m, 73 of 0.1 m).
+  // gets local_reach_time's 3.65 m, in two layers (80 cells of 0.05 m within 2 m, 49 of 0.15 m
+  // covering 3.675 m).
   const ConfigStore store(std::string(DDPNAV_SOURCE_DIR) + "/config");
   const ConfigNode yaml = store.get("navigation");
   const RobotSpec robot = RobotSpec::from_config(store.get("robot"));
@@ -365,7 +366,7 @@ TEST(Navigator, BuildsTheDistanceFieldOnlyForPlannersThatReadItAndSizesItToTheir
     int cells;  // of the product the planner reads (the distance field's near layer)
     double half;  // m: the half side it covers
   };
-  for (const Case& c : {Case{"dwa", true, 86, 2.15}, Case{"mppi-ddp", true, 86, 2.15}, Case{"ddp", true, 80, 3.65},
+  for (const Case& c : {Case{"dwa", true, 86, 2.15}, Case{"mppi-ddp", true, 86, 2.15}, Case{"ddp", true, 80, 3.675},
                         Case{"log-mppi", false, 86, 2.15}, Case{"log-mppi-ddp", false, 86, 2.15}}) {
     PlannerOptions options;
     options.max_speed = 1.5;
