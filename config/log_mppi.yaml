@@ -45,6 +45,15 @@ collision:
   # from 10.4 / 12.5 % to 0.8 / 4.6 % at 1.5 / 2.0 m/s (success 87.1 -> 92.1 / 85.4 -> 85.8 %);
   # Log-MPPI (centre only) is unchanged.
   escape_time: 0.1             # s, [0, 10]
+  # Stuck in colliding cells: the plant's lag put the body 2-7 cm from an obstacle, where a
+  # footprint point already lies on its cell, and no sample clears within escape_time, so every
+  # sample is rejected and the planner stops for ever (Log-MPPI-DDP's `field` timeouts, docs/DDP.md).
+  # Each such cycle doubles the window, up to this, and then a forgiven state must keep an exact
+  # clearance to the scan points (the costmap has no depth, the points do) of stuck_escape_clearance,
+  # or, when the robot is already closer, the least it has had since it got stuck. Back to
+  # escape_time once the start is clear. 0 = off; otherwise >= escape_time. Our choice.
+  stuck_escape_time: 0.0       # s, [0, 10]
+  stuck_escape_clearance: 0.02 # m, [0, 1]: the MPPI family's collision margin (mppi.yaml, dwa.yaml)
   # Late collisions guide instead of veto (issue 11; ddp.yaml's hard_horizon does the same): a
   # sample whose first collision comes after hard_horizon + v / braking_deceleration (v its speed
   # at its last clear state) stays valid, scored as braking to a stop there. Our choice: the

@@ -160,7 +160,7 @@ VelocityCommand MppiPlanner::plan(const PlanningRequest& request, PlanDiagnostic
   if (source_ == CollisionSource::distance_field)
     engine_.check_collisions(checker_, *request.distance_field, start_, mean_batch_);
   else
-    engine_.check_costmap(*request.costmap, checker_, costmap_point_threshold_, start_, mean_batch_, costmap_escape_time_);
+    check_costmap(request, mean_batch_);
   if (!mean_batch_.valid(0)) {
     mean_v_ = batch_.v_cmd.row(best).transpose();
     mean_w_ = batch_.w_cmd.row(best).transpose();

@@ -256,9 +256,22 @@ void RolloutEngine::apply_column(const FootprintCollisionChecker& checker, const
   b.valid_count_ = alive;
 }
 
+double CostmapEscapeDepth::clearance(double x, double y, double c, double s) const {
+  const double hl = footprint.half_length(), hw = footprint.half_width();
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < count; ++i) {
+    const double dx = points[i].x - x, dy = points[i].y - y;
+    const double ex = std::abs(c * dx + s * dy) - hl, ey = std::abs(-s * dx + c * dy) - hw;  // body frame
+    const double d = (ex > 0.0 || ey > 0.0) ? std::hypot(std::max(ex, 0.0), std::max(ey, 0.0)) : std::max(ex, ey);
+    best = std::min(best, d);
+  }
+  return best;
+}
+
 CollisionStatistics RolloutEngine::check_costmap(const RollingCostmap& costmap, const FootprintCollisionChecker& checker,
                                                  std::uint8_t point_cost_threshold, const RolloutStart& start,
-                                                 RolloutBatch& b, double escape_time) const {
+                                                 RolloutBatch& b, double escape_time,
+                                                 const CostmapEscapeDepth* depth) const {
   CollisionStatistics stats;
   const int n = b.samples();
   const auto& pts = checker.points();
@@ -287,7 +300,9 @@ CollisionStatistics RolloutEngine::check_costmap(const RollingCostmap& costmap, 
   // A robot that already stands in a colliding cell (pushed there, or a new return next to it) may
   // drive out: hits are ignored until a sample's first clear state, as long as that comes within
   // escape_time and the centre never enters a lethal (obstacle) cell, which would be driving
-  // through the obstacle rather than out of its inflation.
+  // through the obstacle rather than out of its inflation; with `depth`, no forgiven state comes
+  // closer to the scan points than the start (a longer window must not let a turn swing a corner
+  // in, or a creep along the wall end in contact).
   int queries = 0;
   const int k0 = std::min<int>(schedule_.step(0).collision_points, static_cast<int>(pts.size()));
   const bool start_hit = hits(start.x, start.y, std::cos(start.yaw), std::sin(start.yaw), k0, queries);
@@ -309,7 +324,9 @@ CollisionStatistics RolloutEngine::check_costmap(const RollingCostmap& costmap, 
       if (!hit) {
         escaping[s] = 0.0f;
       } else if (escaping[s] == 0.0f || schedule_.step(t).end_time() > escape_time ||
-                 costmap.cost({b.x(s, t), b.y(s, t)}) >= RollingCostmap::kLethal) {
+                 costmap.cost({b.x(s, t), b.y(s, t)}) >= RollingCostmap::kLethal ||
+                 (depth != nullptr && depth->clearance(b.x(s, t), b.y(s, t), b.cos_yaw(s, t), b.sin_yaw(s, t)) <
+                                          depth->start_clearance - depth->tolerance)) {
         b.first_invalid[s] = t;
         b.min_clearance[s] = 0.0f;
         --alive;

@@ -54,6 +54,21 @@ struct CollisionStatistics {
   double required_clearance = 0.0; // what every segment had to keep
 };
 
+/// A costmap of 5 cm cells says only "this footprint point lies on an obstacle's cell", not how
+/// deep: a body 2-7 cm from an obstacle already hits, and every way out may hit for longer than the
+/// escape window. The exact clearance of the rectangle to the scan points near the start gives the
+/// depth, so an escaping state may keep hitting as long as it gets no closer than the start.
+struct CostmapEscapeDepth {
+  const Vec2* points = nullptr;  // scan points that a state within the escape window can reach
+  int count = 0;
+  RectangleFootprint footprint;
+  double start_clearance = 0.0;  // m: exact body clearance at the start (negative: overlap)
+  double tolerance = 0.0;        // m: how much closer an escaping state may come
+  /// Exact clearance (m) of the rectangle at (x, y) with heading (c, s) to the points: distance
+  /// outside, minus the depth of the deepest point inside.
+  double clearance(double x, double y, double c, double s) const;
+};
+
 class RolloutEngine {
  public:
   /// `model` must outlive the engine; its MotionModel::propagate integrates the batch (vectorised
@@ -79,9 +94,11 @@ class RolloutEngine {
   /// `point_cost_threshold`. clearance holds 1 for free steps and 0 for colliding ones. When the
   /// start itself collides, a sample's hits before its first clear state are forgiven (escape) if
   /// that state comes within `escape_time` seconds.
+  /// With `depth` (a robot stuck in colliding cells, see CostmapEscapeDepth), an escaping state
+  /// must also keep the start's exact body clearance to depth's points, less its tolerance.
   CollisionStatistics check_costmap(const RollingCostmap& costmap, const FootprintCollisionChecker& checker,
                                     std::uint8_t point_cost_threshold, const RolloutStart& start, RolloutBatch& batch,
-                                    double escape_time = 0.5) const;
+                                    double escape_time = 0.5, const CostmapEscapeDepth* depth = nullptr) const;
 
   /// Intervals as floats, indexed by step.
   const Eigen::ArrayXf& intervals() const { return intervals_; }

@@ -8,6 +8,15 @@
 namespace ddpnav {
 namespace {
 
+// The stuck escape (collision.stuck_escape_time): our choices. The window grows from at least one
+// control period. A forgiven state may come 0.1 mm closer than the least clearance the robot has
+// had since it got stuck: float rollout states, not a margin (5 mm per cycle let the robot creep
+// 0.5 mm a cycle into barn:99's obstacle and touch it after 24 s, a ratchet). The depth rule reads
+// at most this many scan points (a 720-beam scan within reach of a 1 s window has a few hundred).
+constexpr double kMinStuckEscapeStep = 0.05;     // s
+constexpr double kEscapeDepthTolerance = 1e-4;  // m
+constexpr std::size_t kEscapePointCapacity = 2048;
+
 double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
 int schedule_points(const ConfigNode& section, const RobotSpec& robot) {
@@ -100,7 +109,18 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
   if (source_ == CollisionSource::costmap) {
     costmap_point_threshold_ = static_cast<std::uint8_t>(yaml.child("collision").get_int("point_cost_threshold", 1, 254));
     costmap_escape_time_ = yaml.child("collision").get_double("escape_time", 0.0, 10.0);
+    if (yaml.child("collision").has("stuck_escape_time")) {
+      stuck_escape_time_ = yaml.child("collision").get_double("stuck_escape_time", 0.0, 10.0);
+      if (stuck_escape_time_ > 0.0 && stuck_escape_time_ < costmap_escape_time_)
+        throw ConfigError(yaml.file() + ": key '" + yaml.child("collision").qualified("stuck_escape_time") +
+                          "' must be 0 (off) or at least escape_time (" + std::to_string(costmap_escape_time_) + " s)");
+      stuck_escape_clearance_ = yaml.child("collision").get_double("stuck_escape_clearance", 0.0, 1.0);
+      escape_depth_.footprint = options_.robot.footprint;
+      escape_depth_.tolerance = kEscapeDepthTolerance;
+      escape_points_.reserve(kEscapePointCapacity);
+    }
   }
+  escape_time_now_ = costmap_escape_time_;
   built_limits_ = limits_;
   max_diagnostic_rollouts_ = yaml.child("diagnostics").get_int("max_rollouts", 0, 100000);
   dynamics_ = identifier_.estimate();
@@ -117,6 +137,9 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
 
 void SamplingPlanner::reset() {
   previous_command_ = {};
+  escape_time_now_ = costmap_escape_time_;
+  escape_reference_ = std::numeric_limits<double>::infinity();
+  use_escape_depth_ = false;
   identifier_.reset();
   rng_.seed(options_.seed);
 }
@@ -207,10 +230,12 @@ bool SamplingPlanner::begin_cycle(const PlanningRequest& request, PlanDiagnostic
 void SamplingPlanner::evaluate(const PlanningRequest& request, int samples) {
   batch_.set_samples(samples);
   engine_.propagate(start_, batch_);
+  if (source_ == CollisionSource::costmap) prepare_escape_depth(request);
   if (source_ == CollisionSource::distance_field)
     collision_stats_ = engine_.check_collisions(checker_, *request.distance_field, start_, batch_);
   else
-    collision_stats_ = engine_.check_costmap(*request.costmap, checker_, costmap_point_threshold_, start_, batch_, costmap_escape_time_);
+    collision_stats_ = check_costmap(request, batch_);
+  if (source_ == CollisionSource::costmap) adapt_escape_time();
   admit_late_collisions();
   after_collision_check();
   costs_.evaluate(context_);
@@ -295,6 +320,51 @@ void SamplingPlanner::admit_late_collisions() {
     const double v = std::abs(b.v(s, f - 1));
     if (schedule().step(f - 1).end_time() >= hard_horizon_ + v / braking_deceleration_) freeze_after(s, f);
   }
+}
+
+CollisionStatistics SamplingPlanner::check_costmap(const PlanningRequest& request, RolloutBatch& batch) const {
+  return engine_.check_costmap(*request.costmap, checker_, costmap_point_threshold_, start_, batch, escape_time_now_,
+                               use_escape_depth_ ? &escape_depth_ : nullptr);
+}
+
+void SamplingPlanner::prepare_escape_depth(const PlanningRequest& request) {
+  // Called before the pass while stuck: the points a state of the window can reach (the body's
+  // circumscribed radius beyond the farthest the window can drive), nearest kept when there are
+  // more than the reserved room (a scan's ~720 beams rarely give that many this close).
+  use_escape_depth_ = stuck_escape_time_ > 0.0 && escape_time_now_ > costmap_escape_time_ &&
+                      request.obstacle_points != nullptr;
+  if (!use_escape_depth_) return;
+  const double reach = escape_depth_.footprint.circumscribed_radius() +
+                       std::max(limits_.max_linear_velocity, 0.0) * escape_time_now_ + 0.05;
+  escape_points_.clear();
+  for (const Vec2& p : *request.obstacle_points) {
+    if (escape_points_.size() >= kEscapePointCapacity) break;
+    const double dx = p.x - start_.x, dy = p.y - start_.y;
+    if (dx * dx + dy * dy <= reach * reach) escape_points_.push_back(p);
+  }
+  escape_depth_.points = escape_points_.data();
+  escape_depth_.count = static_cast<int>(escape_points_.size());
+  // Forgiven states keep stuck_escape_clearance, or, below it, the least clearance the robot has had
+  // since it got stuck (not this cycle's: each cycle's tolerance would add up). Pinned along a
+  // wall, a rectangle cannot turn away without a rear corner coming closer (3 mm on a 10 m arc), so
+  // "never closer than the start" alone leaves it pinned.
+  escape_reference_ = std::min(escape_reference_,
+                               escape_depth_.clearance(start_.x, start_.y, std::cos(start_.yaw), std::sin(start_.yaw)));
+  escape_depth_.start_clearance = std::min(escape_reference_, stuck_escape_clearance_);
+}
+
+void SamplingPlanner::adapt_escape_time() {
+  // A robot whose body already touches colliding cells (the plant lagged it closer than the model
+  // said) and from where no sample clears them within escape_time stops there for ever: every
+  // sample is rejected, so the planner only ever sends a stop. A longer window alone let averaged
+  // commands swing a corner or creep into the obstacle (tried: 2 of 3 such stops became
+  // collisions); with the depth rule a forgiven state may not come closer than the start.
+  if (stuck_escape_time_ <= 0.0) return;
+  if (collision_stats_.start_clearance > 0.0) {
+    escape_time_now_ = costmap_escape_time_;
+    escape_reference_ = std::numeric_limits<double>::infinity();
+  } else if (batch_.valid_count() == 0)
+    escape_time_now_ = std::min(stuck_escape_time_, std::max(2.0 * escape_time_now_, kMinStuckEscapeStep));
 }
 
 VelocityCommand SamplingPlanner::stop(PlanDiagnostics& diagnostics) {

@@ -4,6 +4,7 @@
 // distribution fills the control batch and how they pick the command from it.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -104,6 +105,15 @@ class SamplingPlanner : public Planner {
   /// speed at the last clear state) truncate a sample instead of rejecting it: late coarse steps
   /// must guide, not veto (as the DDP system's hard_horizon). Off when the key is absent or 0.
   void admit_late_collisions();
+  /// Costmap planners: the collision pass over `batch`, with this cycle's escape window and, while
+  /// stuck (see adapt_escape_time), the depth rule.
+  CollisionStatistics check_costmap(const PlanningRequest& request, RolloutBatch& batch) const;
+  /// Costmap planners with collision.stuck_escape_time: after a cycle whose start hits and that
+  /// left no valid sample the escape window doubles (up to stuck_escape_time) and escaping states
+  /// must keep the start's exact clearance; back to escape_time once the start is clear.
+  void adapt_escape_time();
+  /// The scan points within reach of this cycle's escape window, and the start's exact clearance.
+  void prepare_escape_depth(const PlanningRequest& request);
   /// The safe stop with fallback set.
   VelocityCommand stop(PlanDiagnostics& diagnostics);
   /// Clamps, remembers it as the previous command and returns it.
@@ -121,6 +131,13 @@ class SamplingPlanner : public Planner {
   CollisionSource source_;
   std::uint8_t costmap_point_threshold_ = RollingCostmap::kLethal;
   double costmap_escape_time_{};  // collision.escape_time (costmap planners only)
+  double stuck_escape_time_ = 0.0;  // collision.stuck_escape_time; 0 = off
+  double stuck_escape_clearance_ = 0.0;  // m, collision.stuck_escape_clearance
+  double escape_time_now_ = 0.0;    // this cycle's window: escape_time, longer while stuck
+  std::vector<Vec2> escape_points_;  // the scan points the depth rule checks (reserved)
+  CostmapEscapeDepth escape_depth_;
+  bool use_escape_depth_ = false;   // this cycle applies the depth rule
+  double escape_reference_ = std::numeric_limits<double>::infinity();  // m: least start clearance since stuck
   CostFunction costs_;
   std::unique_ptr<SamplingDistribution> distribution_;
   NormalSampler rng_;

@@ -238,6 +238,42 @@ TEST(Planners, LogMppiDdpFootprintPointsProtectTheBumper) {
   EXPECT_GT(closest[1], closest[0] + 0.02);
 }
 
+TEST(Planners, LogMppiDdpStuckEscapeDrivesOutWithoutComingCloser) {
+  // A wall along the right side 3 cm from the body: the right-hand footprint points lie on its
+  // 5 cm cells, no sample clears them within escape_time (0.1 s), and Log-MPPI-DDP stops for ever.
+  // With collision.stuck_escape_time the window grows while no sample is valid, a forgiven state
+  // must keep stuck_escape_clearance (2 cm) to the scan points, and the robot drives on along the
+  // wall, never closer than that (the robot here is the planner's own model: no delay, no noise).
+  double travelled[2];
+  for (int with = 0; with < 2; ++with) {
+    ConfigStore store = test::shipped_config();
+    store.add_override("log_mppi.latency.delay=0");
+    store.add_override(std::string("log_mppi.collision.stuck_escape_time=") + (with ? "1.0" : "0"));
+    auto planner = make_planner("log-mppi-ddp", store, test::options(1.0));
+    Scene scene;
+    scene.add_segment({-2.0, -0.245}, {3.0, -0.245}, 0.01);
+    scene.goal = {4.0, 0.0};
+    IdealRobot robot;
+    const double start = test::true_clearance(scene.points, robot.pose, test::shipped_robot().footprint);
+    double closest = start;
+    PlanDiagnostics diag;
+    for (int k = 0; k < 40; ++k) {
+      scene.odometry = robot.odometry();
+      scene.straight_path();
+      scene.build();
+      const VelocityCommand c = planner->plan(scene.request(), diag);
+      expect_within_limits(c, 1.0, "log-mppi-ddp");
+      robot.step(c);
+      closest = std::min(closest, test::true_clearance(scene.points, robot.pose, test::shipped_robot().footprint));
+    }
+    travelled[with] = robot.pose.x;
+    ASSERT_NEAR(start, 0.03, 1e-9);
+    if (with) EXPECT_GE(closest, 0.02 - 1e-3);
+  }
+  EXPECT_LT(travelled[0], 0.01) << "the scene must pin the robot without the stuck escape";
+  EXPECT_GT(travelled[1], 0.5);
+}
+
 TEST(Planners, DwaAdmissibleArcsBrakeBeforeTheObstacle) {
   // A wall 1.3 m ahead, the paper's 1.8 s DWA-DDP horizon (the shipped one is 1.0 s): every
   // forward arc meets it, but slow enough ones can stop in time (Fox et al.'s admissible

@@ -207,6 +207,62 @@ TEST(RolloutEngine, CostmapCheckLetsARobotInACollidingCellDriveOut) {
   EXPECT_LT(b.first_invalid[2], 5);
 }
 
+TEST(RolloutEngine, CostmapEscapeDepthRejectsForgivenStatesThatComeCloser) {
+  // The bumper is 1.6 cm from a wall, so footprint points lie on its cells at the start. Within a
+  // 0.5 s escape window a sample that first nudges forward and then backs out clears the cells in
+  // time and is forgiven; with the depth rule (exact clearance to the scan points) its forward
+  // states come closer than the start and it is rejected. Backing straight out passes both ways;
+  // standing still never clears and fails both ways.
+  test::Scene scene;
+  scene.add_segment({0.27, -1.0}, {0.27, 1.0}, 0.01);
+  scene.build();
+  const DiffDriveModel model(jackal_limits());
+  const RolloutEngine engine(model, FidelitySchedule::uniform(0.05, 20, 8));
+  const RectangleFootprint body{0.508, 0.430};
+  const FootprintCollisionChecker checker(body, 8, test::test_collision_config());
+  RolloutBatch b;
+  b.allocate(3, 20);
+  b.set_samples(3);
+  b.v_cmd.row(0).setConstant(-0.5f);            // backs out
+  b.v_cmd.row(1).setConstant(-0.5f);
+  b.v_cmd.row(1).head(3).setConstant(0.1f);     // nudges forward first
+  b.v_cmd.row(2).setZero();                     // stands
+  b.w_cmd.setZero();
+  const RolloutStart start{};
+  engine.propagate(start, b);
+  const auto stats = engine.check_costmap(scene.costmap, checker, RollingCostmap::kLethal, start, b, 0.5);
+  ASSERT_EQ(stats.start_clearance, 0.0) << "the start must hit for this test";
+  EXPECT_TRUE(b.valid(0));
+  EXPECT_TRUE(b.valid(1));
+  EXPECT_FALSE(b.valid(2));
+
+  CostmapEscapeDepth depth;
+  depth.points = scene.points.data();
+  depth.count = static_cast<int>(scene.points.size());
+  depth.footprint = body;
+  depth.start_clearance = depth.clearance(0.0, 0.0, 1.0, 0.0);
+  EXPECT_NEAR(depth.start_clearance, 0.27 - 0.254, 0.011);
+  engine.check_costmap(scene.costmap, checker, RollingCostmap::kLethal, start, b, 0.5, &depth);
+  EXPECT_TRUE(b.valid(0));
+  EXPECT_FALSE(b.valid(1));
+  EXPECT_EQ(b.first_invalid[1], 0);
+  EXPECT_FALSE(b.valid(2));
+}
+
+TEST(CostmapEscapeDepth, ClearanceIsTheRectanglesSignedDistance) {
+  const Vec2 pts[] = {{1.0, 0.0}, {0.0, 0.5}, {0.1, 0.05}};
+  CostmapEscapeDepth depth;
+  depth.footprint = {0.508, 0.430};
+  depth.points = pts;
+  depth.count = 2;
+  EXPECT_NEAR(depth.clearance(0.0, 0.0, 1.0, 0.0), 0.5 - 0.215, 1e-12);  // the side point is nearer
+  EXPECT_NEAR(depth.clearance(0.0, 0.0, 0.0, 1.0), 0.5 - 0.254, 1e-12);  // turned 90 degrees
+  depth.count = 3;  // a point inside the body: minus its depth to the nearest side
+  EXPECT_NEAR(depth.clearance(0.0, 0.0, 1.0, 0.0), -(0.254 - 0.1), 1e-12);
+  depth.count = 0;
+  EXPECT_TRUE(std::isinf(depth.clearance(0.0, 0.0, 1.0, 0.0)));
+}
+
 TEST(RolloutEngine, CostmapCheckSkipsFootprintPointsOnlyWhereNoneCanHit) {
   // check_costmap leaves out the footprint points of states whose centre is far from every
   // obstacle point; that must never change a verdict. Random rollouts through a random cylinder
