@@ -152,6 +152,21 @@ TEST(Registry, ConfigErrorsNameTheFileAndKey) {
   EXPECT_NEAR(dynamic_cast<const SamplingPlanner&>(*p).schedule().step(0).interval, 1.0 * std::pow(0.05, 1.4), 1e-9);
 }
 
+TEST(Registry, StuckEscapeTimeBelowEscapeTimeIsAConfigError) {
+  ConfigStore store = test::shipped_config();
+  store.add_override("log_mppi.collision.stuck_escape_time=0.05");  // escape_time is 0.1 s
+  try {
+    make_planner("log-mppi-ddp", store, test::options());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("log_mppi.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("collision.stuck_escape_time"), std::string::npos) << e.what();
+  }
+  ConfigStore off = test::shipped_config();
+  off.add_override("log_mppi.collision.stuck_escape_clearance=2");  // outside [0, 1]
+  EXPECT_THROW(make_planner("log-mppi-ddp", off, test::options()), ConfigError);
+}
+
 TEST(Planners, FreeSpaceDrivesTowardTheGoal) {
   for (const auto& name : built_planners()) {
     auto planner = make(name);
