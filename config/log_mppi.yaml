@@ -48,12 +48,20 @@ collision:
   # Stuck in colliding cells: the plant's lag put the body 2-7 cm from an obstacle, where a
   # footprint point already lies on its cell, and no sample clears within escape_time, so every
   # sample is rejected and the planner stops for ever (Log-MPPI-DDP's `field` timeouts, docs/DDP.md).
-  # Each such cycle doubles the window, up to this, and then a forgiven state must keep an exact
-  # clearance to the scan points (the costmap has no depth, the points do) of stuck_escape_clearance,
-  # or, when the robot is already closer, the least it has had since it got stuck. Back to
-  # escape_time once the start is clear. 0 = off; otherwise >= escape_time. Our choice.
-  stuck_escape_time: 0.0       # s, [0, 10]
-  stuck_escape_clearance: 0.02 # m, [0, 1]: the MPPI family's collision margin (mppi.yaml, dwa.yaml)
+  # Each such cycle doubles the window, up to this, and then a forgiven state may come no more than
+  # stuck_escape_tolerance closer to the scan points than the start, measured exactly (the costmap
+  # has no depth, the points do). Back to escape_time once the start is clear. 0 = off; otherwise
+  # >= escape_time. Our choice: a window as long as the 1 s horizon. BARN trial 0 under field,
+  # 1.5 / 2.0 m/s: success 228 -> 231 / 199 -> 204 of 240, collisions 2 -> 2 / 20 -> 21; held-out
+  # gen:1001-1060, 2 trials: field 107 -> 114 / 91 -> 95 of 120, gazebo 115 -> 117 / 101 -> 101
+  # (docs/DDP.md "Log-MPPI-DDP's stuck escape").
+  stuck_escape_time: 1.0       # s, [0, 10]
+  # Our choice: 0, the measured one. 5 mm let the robot creep in a little each cycle (barn:99,
+  # barn:236 and barn:242 at 1.5 m/s under field became collisions after 34-48 s); a floor instead
+  # (states keep 2 cm, or the least clearance since stuck) turned most stops into collisions (BARN
+  # field 2.0 m/s: 38 of 240). With 0 a robot pinned along a wall stays pinned (a rectangle cannot
+  # turn away without a rear corner coming closer), as it was without the escape.
+  stuck_escape_tolerance: 0.0  # m, [0, 0.1]
   # Late collisions guide instead of veto (issue 11; ddp.yaml's hard_horizon does the same): a
   # sample whose first collision comes after hard_horizon + v / braking_deceleration (v its speed
   # at its last clear state) stays valid, scored as braking to a stop there. Our choice: the

@@ -9,12 +9,9 @@ namespace ddpnav {
 namespace {
 
 // The stuck escape (collision.stuck_escape_time): our choices. The window grows from at least one
-// control period. A forgiven state may come 0.1 mm closer than the least clearance the robot has
-// had since it got stuck: float rollout states, not a margin (5 mm per cycle let the robot creep
-// 0.5 mm a cycle into barn:99's obstacle and touch it after 24 s, a ratchet). The depth rule reads
-// at most this many scan points (a 720-beam scan within reach of a 1 s window has a few hundred).
-constexpr double kMinStuckEscapeStep = 0.05;     // s
-constexpr double kEscapeDepthTolerance = 1e-4;  // m
+// control period. The depth rule reads at most this many scan points (a 720-beam scan within reach
+// of a 1 s window has a few hundred).
+constexpr double kMinStuckEscapeStep = 0.05;  // s
 constexpr std::size_t kEscapePointCapacity = 2048;
 
 double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
@@ -114,9 +111,8 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
       if (stuck_escape_time_ > 0.0 && stuck_escape_time_ < costmap_escape_time_)
         throw ConfigError(yaml.file() + ": key '" + yaml.child("collision").qualified("stuck_escape_time") +
                           "' must be 0 (off) or at least escape_time (" + std::to_string(costmap_escape_time_) + " s)");
-      stuck_escape_clearance_ = yaml.child("collision").get_double("stuck_escape_clearance", 0.0, 1.0);
+      escape_depth_.tolerance = yaml.child("collision").get_double("stuck_escape_tolerance", 0.0, 0.1);
       escape_depth_.footprint = options_.robot.footprint;
-      escape_depth_.tolerance = kEscapeDepthTolerance;
       escape_points_.reserve(kEscapePointCapacity);
     }
   }
@@ -138,7 +134,6 @@ SamplingPlanner::SamplingPlanner(std::string name, const ConfigNode& yaml, const
 void SamplingPlanner::reset() {
   previous_command_ = {};
   escape_time_now_ = costmap_escape_time_;
-  escape_reference_ = std::numeric_limits<double>::infinity();
   use_escape_depth_ = false;
   identifier_.reset();
   rng_.seed(options_.seed);
@@ -329,8 +324,8 @@ CollisionStatistics SamplingPlanner::check_costmap(const PlanningRequest& reques
 
 void SamplingPlanner::prepare_escape_depth(const PlanningRequest& request) {
   // Called before the pass while stuck: the points a state of the window can reach (the body's
-  // circumscribed radius beyond the farthest the window can drive), nearest kept when there are
-  // more than the reserved room (a scan's ~720 beams rarely give that many this close).
+  // circumscribed radius beyond the farthest the window can drive), in scan order up to the
+  // reserved room (a scan's ~720 beams never give that many this close).
   use_escape_depth_ = stuck_escape_time_ > 0.0 && escape_time_now_ > costmap_escape_time_ &&
                       request.obstacle_points != nullptr;
   if (!use_escape_depth_) return;
@@ -344,13 +339,7 @@ void SamplingPlanner::prepare_escape_depth(const PlanningRequest& request) {
   }
   escape_depth_.points = escape_points_.data();
   escape_depth_.count = static_cast<int>(escape_points_.size());
-  // Forgiven states keep stuck_escape_clearance, or, below it, the least clearance the robot has had
-  // since it got stuck (not this cycle's: each cycle's tolerance would add up). Pinned along a
-  // wall, a rectangle cannot turn away without a rear corner coming closer (3 mm on a 10 m arc), so
-  // "never closer than the start" alone leaves it pinned.
-  escape_reference_ = std::min(escape_reference_,
-                               escape_depth_.clearance(start_.x, start_.y, std::cos(start_.yaw), std::sin(start_.yaw)));
-  escape_depth_.start_clearance = std::min(escape_reference_, stuck_escape_clearance_);
+  escape_depth_.start_clearance = escape_depth_.clearance(start_.x, start_.y, std::cos(start_.yaw), std::sin(start_.yaw));
 }
 
 void SamplingPlanner::adapt_escape_time() {
@@ -358,12 +347,12 @@ void SamplingPlanner::adapt_escape_time() {
   // said) and from where no sample clears them within escape_time stops there for ever: every
   // sample is rejected, so the planner only ever sends a stop. A longer window alone let averaged
   // commands swing a corner or creep into the obstacle (tried: 2 of 3 such stops became
-  // collisions); with the depth rule a forgiven state may not come closer than the start.
+  // collisions); with the depth rule a forgiven state may come at most stuck_escape_tolerance
+  // closer than the start.
   if (stuck_escape_time_ <= 0.0) return;
-  if (collision_stats_.start_clearance > 0.0) {
+  if (collision_stats_.start_clearance > 0.0)
     escape_time_now_ = costmap_escape_time_;
-    escape_reference_ = std::numeric_limits<double>::infinity();
-  } else if (batch_.valid_count() == 0)
+  else if (batch_.valid_count() == 0)
     escape_time_now_ = std::min(stuck_escape_time_, std::max(2.0 * escape_time_now_, kMinStuckEscapeStep));
 }
 

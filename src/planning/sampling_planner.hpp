@@ -132,12 +132,10 @@ class SamplingPlanner : public Planner {
   std::uint8_t costmap_point_threshold_ = RollingCostmap::kLethal;
   double costmap_escape_time_{};  // collision.escape_time (costmap planners only)
   double stuck_escape_time_ = 0.0;  // collision.stuck_escape_time; 0 = off
-  double stuck_escape_clearance_ = 0.0;  // m, collision.stuck_escape_clearance
   double escape_time_now_ = 0.0;    // this cycle's window: escape_time, longer while stuck
   std::vector<Vec2> escape_points_;  // the scan points the depth rule checks (reserved)
   CostmapEscapeDepth escape_depth_;
   bool use_escape_depth_ = false;   // this cycle applies the depth rule
-  double escape_reference_ = std::numeric_limits<double>::infinity();  // m: least start clearance since stuck
   CostFunction costs_;
   std::unique_ptr<SamplingDistribution> distribution_;
   NormalSampler rng_;

@@ -163,7 +163,7 @@ TEST(Registry, StuckEscapeTimeBelowEscapeTimeIsAConfigError) {
     EXPECT_NE(std::string(e.what()).find("collision.stuck_escape_time"), std::string::npos) << e.what();
   }
   ConfigStore off = test::shipped_config();
-  off.add_override("log_mppi.collision.stuck_escape_clearance=2");  // outside [0, 1]
+  off.add_override("log_mppi.collision.stuck_escape_tolerance=0.2");  // outside [0, 0.1]
   EXPECT_THROW(make_planner("log-mppi-ddp", off, test::options()), ConfigError);
 }
 
@@ -257,13 +257,15 @@ TEST(Planners, LogMppiDdpStuckEscapeDrivesOutWithoutComingCloser) {
   // A wall along the right side 3 cm from the body: the right-hand footprint points lie on its
   // 5 cm cells, no sample clears them within escape_time (0.1 s), and Log-MPPI-DDP stops for ever.
   // With collision.stuck_escape_time the window grows while no sample is valid, a forgiven state
-  // must keep stuck_escape_clearance (2 cm) to the scan points, and the robot drives on along the
-  // wall, never closer than that (the robot here is the planner's own model: no delay, no noise).
+  // may come at most stuck_escape_tolerance (5 mm) closer to the scan points than the start, and
+  // the robot drives on along the wall without touching it (the robot here is the planner's own
+  // model: no delay, no noise).
   double travelled[2];
   for (int with = 0; with < 2; ++with) {
     ConfigStore store = test::shipped_config();
     store.add_override("log_mppi.latency.delay=0");
     store.add_override(std::string("log_mppi.collision.stuck_escape_time=") + (with ? "1.0" : "0"));
+    store.add_override("log_mppi.collision.stuck_escape_tolerance=0.005");  // the shipped 0 keeps it pinned
     auto planner = make_planner("log-mppi-ddp", store, test::options(1.0));
     Scene scene;
     scene.add_segment({-2.0, -0.245}, {3.0, -0.245}, 0.01);
@@ -283,7 +285,7 @@ TEST(Planners, LogMppiDdpStuckEscapeDrivesOutWithoutComingCloser) {
     }
     travelled[with] = robot.pose.x;
     ASSERT_NEAR(start, 0.03, 1e-9);
-    if (with) EXPECT_GE(closest, 0.02 - 1e-3);
+    if (with) EXPECT_GT(closest, 0.01);
   }
   EXPECT_LT(travelled[0], 0.01) << "the scene must pin the robot without the stuck escape";
   EXPECT_GT(travelled[1], 0.5);
