@@ -88,8 +88,12 @@ distance_field:
   # A stopped robot's next scan differs from the last by range noise only (1 mm): the last build
   # stands while the window's cells stay put and every point lies within this of the point at its
   # index in that build's input (docs/PERFORMANCE.md, "Keeping the field of a stopped robot").
-  # 0: rebuild every cycle.
+  # 0: rebuild every cycle. Only after reuse_after such cycles in a row (each still rebuilt from
+  # its own scan): in a stop the fresh range noise can let a planner that found no valid command
+  # see one again (DWA on barn:290 at 1.0 m/s after 41 cycles), and keeping the field from the
+  # first still cycle lengthened DWA's stops until the back-up (stall_time 8 s); 10 s is past it.
   reuse_tolerance: 0.01         # m, [0, 1]
+  reuse_after: 200              # control cycles, [0, 1e6]: 10 s at 20 Hz
 
 costmap:
   # Log-MPPI's collision input (Mohamed et al.: 240 x 240 cells at 0.05 m, footprint radius 0.22 m,

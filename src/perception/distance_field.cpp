@@ -50,6 +50,7 @@ const ParamTable<DistanceFieldConfig>& distance_field_params() {
       {"far_resolution", &C::far_resolution, 0.005, 1.0, {}, {}, true, 0.1},
       // Optional: 0 rebuilds on every update().
       {"reuse_tolerance", &C::reuse_tolerance, 0.0, 1.0, {}, {}, true, 0.0},
+      {"reuse_after", &C::reuse_after, 0, 1000000, {}, {}, true, 0},
   };
   return table;
 }
@@ -107,7 +108,11 @@ void DistanceField::build(const std::vector<Vec2>& points, Vec2 center) {
 }
 
 bool DistanceField::update(const std::vector<Vec2>& points, Vec2 center) {
-  if (config_.reuse_tolerance > 0.0 && can_keep(points, center)) return false;
+  if (config_.reuse_tolerance > 0.0) {
+    if (!can_keep(points, center)) still_updates_ = 0;
+    else if (still_updates_ >= config_.reuse_after) return false;
+    else ++still_updates_;
+  }
   build(points, center);
   if (config_.reuse_tolerance > 0.0) {
     input_.assign(points.begin(), points.end());

@@ -35,8 +35,12 @@ struct DistanceFieldConfig {
   // input (optional key; 0: every update() rebuilds). A robot standing still sees the same scan
   // again but for the range noise (1 mm); rebuilding for that noise is most of a stopped cycle.
   double reuse_tolerance{};  // m
+  // ... but only once that many updates in a row could each have kept the build before them (each
+  // of those rebuilds from its own scan). A short stop stays as it was (a fresh scan each cycle:
+  // its range noise can let a planner that found no way see one again); a long one keeps the field.
+  int reuse_after{};  // updates
   /// Reads a `distance_field` section (resolution, half_extent, max_distance, point_capacity,
-  /// near_half_extent, far_resolution and reuse_tolerance (optional)).
+  /// near_half_extent, far_resolution, reuse_tolerance and reuse_after (optional)).
   static DistanceFieldConfig from_config(const ConfigNode& section);
 };
 
@@ -53,7 +57,8 @@ class DistanceField {
   /// build() unless the last build may stand (config().reuse_tolerance > 0, the last build came
   /// from update(), every layer's grid would keep its origin around `center`, and `points` has as
   /// many entries as that build's input, each within reuse_tolerance per axis of the entry at its
-  /// index). A kept field answers exactly as the last build; against a build from `points` its
+  /// index) and config().reuse_after updates in a row before this one could each have kept the
+  /// build before them. A kept field answers exactly as the last build; against a build from `points` its
   /// clearances are those of obstacle points at most reuse_tolerance * sqrt(2) from the current
   /// ones, so each lies within that of the fresh field's truth (plus max_overestimate() above).
   /// Returns whether it rebuilt. Allocation-free after the first build at a point count.
@@ -180,6 +185,7 @@ class DistanceField {
   // The last update()'s input when it rebuilt (valid_input_ false after a plain build()).
   std::vector<Vec2> input_;
   bool valid_input_ = false;
+  int still_updates_ = 0;  // updates in a row that could have kept the build before them
   // The far layer: none, or one one-layer field of far_resolution cells over the whole window (a
   // vector so that copying a field copies it).
   std::vector<DistanceField> far_;

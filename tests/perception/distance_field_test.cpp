@@ -562,6 +562,29 @@ TEST(DistanceField, UpdateKeepsTheLastBuildOnlyWithinTheTolerance) {
   }
   EXPECT_GT(kept, 24);
   EXPECT_GT(near, 2000);
+  // With reuse_after 3: the first three updates that could keep the build rebuild from their own
+  // input (each answering as a fresh build of it), the fourth and later keep it; a point beyond
+  // the tolerance rebuilds and starts the count again.
+  {
+    DistanceFieldConfig config{0.05, 4.7, 3.0, 4096, 2.0, 0.15, 0.01, 3};
+    DistanceField field(config), reference(config);
+    const Vec2 centre{3.21, -6.54};
+    std::vector<Vec2> pts = scanned_cylinders(rng, centre, 4.0);
+    ASSERT_TRUE(field.update(pts, centre));
+    for (int round = 0; round < 2; ++round) {
+      for (int k = 0; k < 6; ++k) {
+        for (Vec2& p : pts) p.x += (k % 2 ? 0.002 : -0.002);  // within the tolerance of the last input
+        const bool rebuilds = k < 3;
+        ASSERT_EQ(field.update(pts, centre), rebuilds) << round << " " << k;
+        if (rebuilds) reference.build(pts, centre);
+        expect_same_answers(field, reference, centre, rng);
+      }
+      pts[5].y += 0.02;  // beyond it: rebuilt, and the count starts again
+      ASSERT_TRUE(field.update(pts, centre));
+      reference.build(pts, centre);
+      expect_same_answers(field, reference, centre, rng);
+    }
+  }
   // Without a tolerance every update() rebuilds.
   DistanceFieldConfig none = test_config();
   DistanceField field(none);
