@@ -56,6 +56,18 @@ costs:
   # that it only needs to pass within 1 m). Heading term: the paper's last-quarter mean of the
   # bearing error (as (1 - cos)/2), skipping poses nearer the goal than this:
   heading_min_distance: 1.0  # m, [0, 10]
+  # Each step a late collision cuts off (after the mode's hard_horizon) costs truncated_step_cost
+  # x a touching step in the obstacle term at max speeds up to truncated_full_cost_from, rising
+  # linearly to the full cost (as much as touching) at truncated_full_cost_at (ours). At 1.0 m/s
+  # the full cost made the high-speed mode slow in clutter: a fast sample that meets a cylinder
+  # 1-2 m ahead was charged for it while a slow one never got there, and the base stops within
+  # 0.1 m from 1 m/s. Without it at 1.0 m/s, gen:1001-1060 x 3 trials: score 0.4942 -> 0.4977
+  # (gazebo), 0.4787 -> 0.4820 (field); BARN trial 0: 0.4917 -> 0.4931, 0.4826 -> 0.4874. At 1.5
+  # and 2.0 m/s it lost on BARN under field or held-out at 2.0, so the full cost stays there
+  # (docs/DDP.md "The time lost at 1.0 m/s"). 1, or from = at = 0: the full cost at every speed.
+  truncated_step_cost: 0.0        # [0, 1]
+  truncated_full_cost_from: 1.0   # m/s, [0, 10]
+  truncated_full_cost_at: 1.5     # m/s, [0, 10]
   # Min-max normalisation over the valid samples, as in the paper's code, but the range of each term
   # is never taken below these (ours): in open space a 1 mm spread in the obstacle term must not
   # weigh as much as a 1 m spread in goal distance.

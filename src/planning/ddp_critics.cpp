@@ -46,7 +46,7 @@ double ClosestApproachCritic::score(const DdpCriticContext& c, int s, int end) c
 double ObstacleProximityCritic::score(const DdpCriticContext& c, int s, int end) const {
   const RolloutBatch& b = *c.batch;
   const double inv_influence = 1.0 / c.costs.obstacle_influence;
-  const double truncated_step_cost = 1.0 / c.costs.obstacle_floor - inv_influence;
+  const double truncated_step_cost = c.costs.truncated_step_cost * (1.0 / c.costs.obstacle_floor - inv_influence);
   double cost = truncated_step_cost * (b.steps() - end);
   for (int t = 0; t < end; ++t) {
     const double clearance = std::max(static_cast<double>(b.clearance(s, t)), c.costs.obstacle_floor);
@@ -82,7 +82,7 @@ void ObstacleProximityCritic::score4(const DdpCriticContext& c, const int* s, co
 #if defined(DDPNAV_CRITIC_LANES)
   const RolloutBatch& b = *c.batch;
   const double inv_influence = 1.0 / c.costs.obstacle_influence;
-  const double truncated_step_cost = 1.0 / c.costs.obstacle_floor - inv_influence;
+  const double truncated_step_cost = c.costs.truncated_step_cost * (1.0 / c.costs.obstacle_floor - inv_influence);
   __m256d cost = _mm256_setr_pd(truncated_step_cost * (b.steps() - end[0]), truncated_step_cost * (b.steps() - end[1]),
                                 truncated_step_cost * (b.steps() - end[2]), truncated_step_cost * (b.steps() - end[3]));
   const __m256d floor = _mm256_set1_pd(c.costs.obstacle_floor), influence = _mm256_set1_pd(c.costs.obstacle_influence);

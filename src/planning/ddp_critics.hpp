@@ -68,8 +68,8 @@ class ClosestApproachCritic final : public DdpCritic {
 };
 
 /// "obstacle": sum over the scored steps of 1/c - 1/influence for body clearances c under the
-/// influence distance (c floored at obstacle_floor); each step cut off by a late collision costs as
-/// much as touching (1/floor - 1/influence).
+/// influence distance (c floored at obstacle_floor); each step cut off by a late collision costs
+/// costs.truncated_step_cost (the fraction resolved for the run's max speed) x touching (1/floor - 1/influence).
 class ObstacleProximityCritic final : public DdpCritic {
  public:
   ObstacleProximityCritic() : DdpCritic(DdpCostTerm::obstacle) {}

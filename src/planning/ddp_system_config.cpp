@@ -1,6 +1,16 @@
 #include "planning/ddp_system_config.hpp"
 
+#include <algorithm>
+
 namespace ddpnav {
+
+double DdpCostParameters::resolved_truncated_step_cost(double v_max) const {
+  // A linear ramp over [from, at]; from >= at is a step at `at`.
+  const double lo = truncated_full_cost_from, hi = truncated_full_cost_at;
+  const double f = hi <= lo ? (v_max >= hi ? 1.0 : 0.0) : std::clamp((v_max - lo) / (hi - lo), 0.0, 1.0);
+  return truncated_step_cost + (1.0 - truncated_step_cost) * f;
+}
+
 namespace {
 
 constexpr const char* kTermNames[kDdpCostTerms] = {"goal", "obstacle", "path", "progress", "smoothness", "heading", "angular"};
@@ -40,7 +50,10 @@ DdpParamTables make_tables() {
                  {"command_horizon", &DdpSelectionParameters::command_horizon, 0.0, 60.0}};
   t.costs = {{"obstacle_influence", &DdpCostParameters::obstacle_influence, 0.01, 5.0},
              {"obstacle_floor", &DdpCostParameters::obstacle_floor, 0.001, 1.0},
-             {"heading_min_distance", &DdpCostParameters::heading_min_distance, 0.0, 10.0}};
+             {"heading_min_distance", &DdpCostParameters::heading_min_distance, 0.0, 10.0},
+             {"truncated_step_cost", &DdpCostParameters::truncated_step_cost, 0.0, 1.0},
+             {"truncated_full_cost_from", &DdpCostParameters::truncated_full_cost_from, 0.0, 10.0},
+             {"truncated_full_cost_at", &DdpCostParameters::truncated_full_cost_at, 0.0, 10.0}};
   t.mode = {{"speed_fraction", &Mode::speed_fraction, 0.05, 1.0},
             {"max_angular_velocity", &Mode::max_angular_velocity, 0.1, 20.0},
             {"max_lateral_acceleration", &Mode::max_lateral_acceleration, 0.0, 100.0},

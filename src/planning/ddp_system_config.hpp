@@ -59,6 +59,14 @@ struct DdpCostParameters {
   double obstacle_influence{};  // m: body clearance beyond which the obstacle cost is zero
   double obstacle_floor{};     // m: clearances below this count as this (bounded cost)
   double heading_min_distance{};  // m: poses nearer the goal than this carry no heading cost
+  // Cost of a step lost to a late collision, as a fraction of touching: truncated_step_cost at a max
+  // speed up to truncated_full_cost_from, rising linearly to 1 at truncated_full_cost_at (m/s).
+  // DdpSystemPlanner stores the resolved fraction for its max speed in truncated_step_cost.
+  double truncated_step_cost{1.0};
+  double truncated_full_cost_from{0.0};
+  double truncated_full_cost_at{0.0};
+  /// The fraction at a run's max speed v_max.
+  double resolved_truncated_step_cost(double v_max) const;
   DdpCostVector normalization_floor{};  // per term: min-max range never taken below this
 };
 

@@ -73,6 +73,7 @@ DdpSystemPlanner::DdpSystemPlanner(const DdpSystemConfig& config, const PlannerO
       costs_(std::max({config.high_speed.samples, config.low_speed.samples, config.recovery_mode.samples})) {
   if (!finite(options.max_speed) || options.max_speed <= 0.0)
     throw std::invalid_argument("ddp: max_speed must be finite and > 0, got " + std::to_string(options.max_speed));
+  config_.costs.truncated_step_cost = config.costs.resolved_truncated_step_cost(v_max_);
   const VelocityLimits& lim = options.robot.limits;
   auto setup = [&](ModeSetup& m, const DdpModeParameters& p) {
     m.params = p;

@@ -83,6 +83,20 @@ TEST(DdpCritics, ObstacleProximitySumsInverseClearanceAndChargesCutSteps) {
   EXPECT_EQ(critic.score(f.c, 1, 4), 0.0);
 }
 
+TEST(DdpCritics, CutStepsCostTheConfiguredFractionOfTouching) {
+  // costs.truncated_step_cost scales only the steps a late collision cut off; the scored steps
+  // keep their cost, and 0 charges nothing for them (a fast sample that meets an obstacle late is
+  // then judged on the way it did drive).
+  Fixture f;
+  const ObstacleProximityCritic critic;
+  f.c.costs.truncated_step_cost = 0.25;
+  EXPECT_NEAR(critic.score(f.c, 0, 2), 1.0 + 2 * 0.25 * 49.0, 1e-5);
+  EXPECT_NEAR(critic.score(f.c, 0, 4), 1.0 + 49.0 + 3.0, 1e-5);
+  f.c.costs.truncated_step_cost = 0.0;
+  EXPECT_NEAR(critic.score(f.c, 0, 2), 1.0, 1e-5);
+  EXPECT_EQ(critic.score(f.c, 1, 1), 0.0);
+}
+
 TEST(DdpCritics, PathDistanceIsTheMeanOverTheCheckpointsReached) {
   Fixture f;
   f.path[0].distance = {0.1, 0.3, 9.0, 9.0};
@@ -238,6 +252,7 @@ TEST(DdpCritics, FourLanesEqualOneSampleAtATimeBitForBit) {
     c.costs.obstacle_influence = 0.2 + u(rng);
     c.costs.obstacle_floor = 0.02;
     c.costs.heading_min_distance = 2.0 * u(rng);
+    c.costs.truncated_step_cost = trial % 2 == 0 ? 1.0 : u(rng);
     DdpCostFunction lanes(S), one(S);
     for (int g = 0; g + 4 <= S; g += 4) {
       int s[4], end[4];

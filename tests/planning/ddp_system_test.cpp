@@ -165,7 +165,26 @@ TEST(DdpSystemConfig, EachDeclaredKeyFillsItsMember) {
   n += expect_each_key_fills_its_member("slowdown", t.slowdown, [](const DdpSystemConfig& c) { return c.slowdown; });
   n += expect_each_key_fills_its_member("collision", t.collision, [](const DdpSystemConfig& c) { return c; });
   n += expect_each_key_fills_its_member("", t.top_level, [](const DdpSystemConfig& c) { return c; });
-  EXPECT_EQ(n, 76);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
+  EXPECT_EQ(n, 79);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
+}
+
+TEST(DdpSystemConfig, TruncatedStepCostRampsToTheFullCostWithTheMaxSpeed) {
+  // costs.truncated_step_cost applies up to truncated_full_cost_from and rises linearly to 1 (as
+  // much as touching) at truncated_full_cost_at; from >= at is a step at `at`.
+  DdpCostParameters c;
+  c.truncated_step_cost = 0.2;
+  c.truncated_full_cost_from = 1.5;
+  c.truncated_full_cost_at = 2.0;
+  EXPECT_DOUBLE_EQ(c.resolved_truncated_step_cost(1.0), 0.2);
+  EXPECT_DOUBLE_EQ(c.resolved_truncated_step_cost(1.5), 0.2);
+  EXPECT_DOUBLE_EQ(c.resolved_truncated_step_cost(1.75), 0.6);
+  EXPECT_DOUBLE_EQ(c.resolved_truncated_step_cost(2.0), 1.0);
+  EXPECT_DOUBLE_EQ(c.resolved_truncated_step_cost(3.0), 1.0);
+  c.truncated_full_cost_from = 2.0;
+  EXPECT_DOUBLE_EQ(c.resolved_truncated_step_cost(1.99), 0.2);
+  EXPECT_DOUBLE_EQ(c.resolved_truncated_step_cost(2.0), 1.0);
+  c.truncated_step_cost = 1.0;  // the paper-like rule at every speed
+  EXPECT_DOUBLE_EQ(c.resolved_truncated_step_cost(1.0), 1.0);
 }
 
 TEST(DdpSystemConfig, BadValueNamesFileKeyAndRange) {
