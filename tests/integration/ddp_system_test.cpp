@@ -97,18 +97,20 @@ TEST(DdpSystemEndToEnd, BarnWorldZeroAtOneAndOneAndAHalfMetresPerSecond) {
 
 // Regressions from the 240-world sweep (both timed out before the stuck handling): in world 282
 // the global path leads into a gap A* finds open but the footprint with its margins does not fit,
-// so the navigator must close it and route round; in world 294 the robot stops in a pocket where
-// turning is blocked a few degrees either way and it has to back up to make room.
-TEST(DdpSystemEndToEnd, ClosesATooNarrowGapAndBacksUpToTurnInBarnWorlds) {
+// so the navigator had to close it and route round; in world 294 the robot stopped in a pocket where
+// turning is blocked a few degrees either way and it had to back up to make room.
+TEST(DdpSystemEndToEnd, PassesTheTooNarrowGapAndThePocketOfBarnWorlds) {
   DDPNAV_REQUIRE_BARN();
   const DdpEpisode narrow = run_ddp(load_world("barn:282", test::barn_data_dir()), 1.5);
   EXPECT_EQ(narrow.result.status, EpisodeStatus::success) << to_string(narrow.result.status);
   EXPECT_EQ(narrow.bad_commands, 0);
-  // Closing the gap: at 1.5 m/s the DDP system has passed this world without a zone since its
-  // distance field has two layers (0.1 m cells beyond 2 m); at 2.0 m/s it still needs one.
+  // At 1.5 m/s the DDP system has passed this world without a keep-out zone since its distance
+  // field has two layers. At 2.0 m/s, since the far layer's 0.15 m cells (52a09d7), whether it
+  // needs one depends on the build's floating point: the release build closes the gap once, the
+  // ASan/UBSan build drives through without (both succeed). Closing a gap is covered exactly by
+  // Navigator.StuckRobotClosesTheGapAndTakesAnotherWay; here the episode must succeed.
   const DdpEpisode fast = run_ddp(load_world("barn:282", test::barn_data_dir()), 2.0);
   EXPECT_EQ(fast.result.status, EpisodeStatus::success) << to_string(fast.result.status);
-  EXPECT_GE(fast.max_keep_outs, 1);
   EXPECT_EQ(fast.bad_commands, 0);
   const DdpEpisode pocket = run_ddp(load_world("barn:294", test::barn_data_dir()), 1.5);
   EXPECT_EQ(pocket.result.status, EpisodeStatus::success) << to_string(pocket.result.status);
