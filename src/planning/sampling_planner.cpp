@@ -230,8 +230,10 @@ void SamplingPlanner::evaluate(const PlanningRequest& request, int samples) {
     collision_stats_ = engine_.check_collisions(checker_, *request.distance_field, start_, batch_);
   else
     collision_stats_ = check_costmap(request, batch_);
-  if (source_ == CollisionSource::costmap) adapt_escape_time();
+  // Late collisions first: a sample truncated after the hard horizon is one the robot can drive,
+  // so it must keep the stuck-escape window from growing.
   admit_late_collisions();
+  if (source_ == CollisionSource::costmap) adapt_escape_time();
   after_collision_check();
   costs_.evaluate(context_);
 }
