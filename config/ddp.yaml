@@ -192,6 +192,18 @@ recovery:
   # (barn:209 under field); 64 points read within 2 mm.
   dense_move_check: false
 
+# Ours (issue 11): a turn in place outside recovery. The high- and low-speed modes cannot turn in
+# place (a sample must travel min_length), so a robot whose path swings behind it (A* switching
+# ways round a block, barn:242) drove on, braked and waited for recovery (back-up, then turn).
+# In high or low speed, when the path point recovery.path_lookahead ahead lies more than
+# heading_error off the heading and the measured |v| <= max_speed, the robot turns toward it in
+# place at recovery.rotate_speed (each cycle checked as recovery's turns: 0.6 rad clear) until within
+# recovery.aligned_heading; a turn that lasts max_time ends and waits until the robot is aligned again.
+turn_in_place:
+  heading_error: 0.0         # rad, 0 = off, [0, 3.14]
+  max_speed: 0.3             # m/s, [0, 2]
+  max_time: 3.0              # s, [0.1, 30]
+
 # Speed limit from the body clearance: full speed above full_speed_clearance, ramping down to
 # min_speed_fraction of the mode's max speed at min_speed_clearance (ours; the paper's code slows
 # through its low-speed mode only), but never below min_speed (or the mode's speed if lower).

@@ -91,6 +91,9 @@ DdpParamTables make_tables() {
                 {"repeat_radius", &Recovery::repeat_radius, 0.0, 5.0},
                 {"repeat_visits", &Recovery::repeat_visits, 1, 3},
                 {"dense_move_check", &Recovery::dense_move_check}};
+  t.turn = {{"heading_error", &DdpTurnParameters::heading_error, 0.0, 3.14},
+            {"max_speed", &DdpTurnParameters::max_speed, 0.0, 2.0},
+            {"max_time", &DdpTurnParameters::max_time, 0.1, 30.0}};
   t.slowdown = {{"min_speed_clearance", &DdpSlowdownParameters::min_speed_clearance, 0.0, 5.0},
                 {"full_speed_clearance", &DdpSlowdownParameters::full_speed_clearance, 0.0, 10.0},
                 {"min_speed_fraction", &DdpSlowdownParameters::min_speed_fraction, 0.0, 1.0},
@@ -135,6 +138,7 @@ DdpSystemConfig DdpSystemConfig::from_config(const ConfigNode& y) {
 
   read_params(y.child("transitions"), t.transitions, c.transitions);
   read_params(y.child("recovery"), t.recovery, c.recovery);
+  read_params(y.child("turn_in_place"), t.turn, c.turn);
 
   const ConfigNode sd = y.child("slowdown");
   read_params(sd, t.slowdown, c.slowdown);

@@ -99,6 +99,17 @@ struct DdpRecoveryParameters {
   bool dense_move_check{};        // back-ups and turns in place checked with a dense outline (64 points), not the footprint's
 };
 
+/// A turn in place outside recovery (ours, issue 11): in high or low speed, when the path point
+/// recovery.path_lookahead ahead lies more than heading_error off the heading and the robot is slower
+/// than max_speed, it turns toward it in place (recovery.rotate_speed, checked as recovery's turns)
+/// until within recovery.aligned_heading, for at most max_time; the sampled modes cannot turn in
+/// place (a sample must travel min_length), so without it the robot went low speed -> brake -> recovery.
+struct DdpTurnParameters {
+  double heading_error{};  // rad: 0 = off
+  double max_speed{};      // m/s: measured |v| at or below which a turn may begin
+  double max_time{};       // s: the longest turn; one that times out waits until the robot is aligned again
+};
+
 /// Speed limit from the body clearance: full speed above `full_speed_clearance`, a linear ramp down
 /// to `min_speed_fraction` at `min_speed_clearance`, never below `min_speed` (or the mode's max speed
 /// if that is lower).
@@ -118,6 +129,7 @@ struct DdpSystemConfig {
   DdpModeParameters high_speed, low_speed, recovery_mode;
   DdpTransitionParameters transitions;
   DdpRecoveryParameters recovery;
+  DdpTurnParameters turn;
   DdpSlowdownParameters slowdown;
   // The command of this cycle takes effect only after the actuation delay, while the previous one
   // still drives the robot: rollouts start from the state predicted over that delay.
@@ -133,7 +145,7 @@ struct DdpSystemConfig {
 /// The declarations that read ddp.yaml (key, member, range per parameter): the one source of these
 /// values. The structs above have no defaults (a default-constructed one is all zeros); the values
 /// come from the YAML through these tables only. Sections: sampling, selection, costs, modes.<mode>
-/// (recovery adds min_linear_velocity), transitions, recovery, slowdown, collision (+ the top level).
+/// (recovery adds min_linear_velocity), transitions, recovery, turn_in_place, slowdown, collision (+ the top level).
 struct DdpParamTables {
   ParamTable<DdpSamplingParameters> sampling;
   ParamTable<DdpSelectionParameters> selection;
@@ -141,6 +153,7 @@ struct DdpParamTables {
   ParamTable<DdpModeParameters> mode, recovery_mode;
   ParamTable<DdpTransitionParameters> transitions;
   ParamTable<DdpRecoveryParameters> recovery;
+  ParamTable<DdpTurnParameters> turn;
   ParamTable<DdpSlowdownParameters> slowdown;
   ParamTable<DdpSystemConfig> collision, top_level;
 };

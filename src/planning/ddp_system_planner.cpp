@@ -38,6 +38,9 @@ constexpr int kMoveCheckPoints = 64;
 // m beyond the front of the body: where a recovery that keeps beginning at one spot failed to pass
 // (our choice: about the keep-out radius the navigator closes around it).
 constexpr double kBlockedAhead = 0.2;
+// rad: a turn in place (turn_in_place) keeps its sense while the error is within this of pi, where
+// its sign is not telling (our choice).
+constexpr double kTurnSenseHold = 0.5;
 constexpr int kMinBudgetSamples = 32;     // a compute budget never cuts sampling below this
 constexpr double kPathSearchSlack = 1.0;  // m beyond a checkpoint's travel bound searched on the path
 
@@ -134,6 +137,7 @@ void DdpSystemPlanner::reset() {
   modes_.reset();
   rng_.seed(options_.seed);
   recovery_state_ = {};
+  turn_state_ = {};
   recovery_spot_count_ = recovery_spot_next_ = 0;
   last_command_ = {};
   have_stamp_ = false;
@@ -607,6 +611,7 @@ DdpSystemPlanner::SampleOutcome DdpSystemPlanner::sample_and_select(const ModeSe
 
 void DdpSystemPlanner::begin_recovery(const Pose2& pose, PlanDiagnostics& diagnostics) {
   recovery_state_ = {};
+  turn_state_ = {};
   diagnostics.blocked_ahead = note_recovery_start(pose.position());
   // The place the robot failed to pass: just ahead of its front, where it was heading.
   const double ahead = options_.robot.footprint.half_length() + kBlockedAhead;
@@ -662,6 +667,40 @@ bool DdpSystemPlanner::rotate_toward(double heading_error, const DistanceField& 
     rs.best_error = std::abs(heading_error);
     ++rs.flips;
   }
+  return true;
+}
+
+bool DdpSystemPlanner::turn_in_place(const Start& start, Vec2 goal, const DistanceField& field, double dt,
+                                     VelocityCommand& command) {
+  const DdpTurnParameters& tp = config_.turn;
+  const auto& rp = config_.recovery;
+  TurnState& ts = turn_state_;
+  if (tp.heading_error <= 0.0) return false;
+  const Vec2 target = path_point_at(rp.path_lookahead, goal);
+  const double error = wrap_angle(std::atan2(target.y - start.y, target.x - start.x) - start.yaw);
+  const double abs_error = std::abs(error);
+  if (abs_error < rp.aligned_heading) ts.armed = true;
+  if (!ts.active) {
+    if (!ts.armed || abs_error <= tp.heading_error || std::abs(start.v) > tp.max_speed) return false;
+    ts = {true, true, error >= 0.0 ? 1 : -1, 0.0};
+  } else if (abs_error < rp.aligned_heading || ts.elapsed >= tp.max_time) {
+    ts.active = false;
+    ts.armed = abs_error < rp.aligned_heading;  // a turn that timed out waits for the robot to align
+    return false;
+  }
+  // The sense follows the error's sign, except near pi, where that sign flips back and forth and the
+  // sense chosen holds; when it is blocked the other one is tried, and with both blocked the sampled
+  // modes (and recovery's back-up) take over.
+  if (abs_error < std::numbers::pi - kTurnSenseHold) ts.direction = error >= 0.0 ? 1 : -1;
+  if (!rotation_clear(field, start, ts.direction)) {
+    ts.direction = -ts.direction;
+    if (!rotation_clear(field, start, ts.direction)) {
+      ts.active = ts.armed = false;
+      return false;
+    }
+  }
+  ts.elapsed += dt;
+  command = {0.0, ts.direction * rp.rotate_speed};
   return true;
 }
 
@@ -806,9 +845,23 @@ VelocityCommand DdpSystemPlanner::plan(const PlanningRequest& request, PlanDiagn
 
   const DdpMode mode = modes_.update(start.v, dt, last_command_.linear);
   if (mode == DdpMode::recovery && last_mode_ != DdpMode::recovery) begin_recovery(odom.pose, diagnostics);
+  return plan_in_mode(mode, start, local_goal, field, dt, diagnostics);
+}
+
+VelocityCommand DdpSystemPlanner::plan_in_mode(DdpMode mode, const Start& start, Vec2 local_goal,
+                                               const DistanceField& field, double dt, PlanDiagnostics& diagnostics) {
   auto goal_for = [&](const ModeSetup& m) {
     return m.params.lookahead > 0.0 ? path_point_at(m.params.lookahead, local_goal) : local_goal;
   };
+
+  if (mode == DdpMode::high_speed || mode == DdpMode::low_speed) {
+    VelocityCommand turn;
+    if (turn_in_place(start, local_goal, field, dt, turn)) {
+      modes_.force(mode);  // the mode's speed timers restart: a robot turning in place is not stuck
+      fill_chosen_constant(start, turn, diagnostics);
+      return finish(turn, diagnostics, false);
+    }
+  }
 
   switch (mode) {
     case DdpMode::high_speed: {

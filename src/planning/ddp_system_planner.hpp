@@ -70,6 +70,14 @@ class DdpSystemPlanner final : public Planner {
     Vec2 reverse_start;
   };
 
+  /// A turn in place outside recovery (turn_in_place): its state between cycles.
+  struct TurnState {
+    bool active = false;
+    bool armed = true;        // false after a turn timed out, until the robot is aligned again
+    int direction = 0;        // +1 left, -1 right
+    double elapsed = 0.0;     // s turning in this stint
+  };
+
   /// The state the new command will act from: the odometry advanced over the actuation delay.
   Start predict_start(const Odometry& odom, const DistanceField& field) const;
   /// Body clearance bound at a pose with every footprint point.
@@ -106,6 +114,12 @@ class DdpSystemPlanner final : public Planner {
   bool start_reverse(const DistanceField& field, const Start& start);
   /// One cycle of turning in place toward heading_error; false when neither sense is clear.
   bool rotate_toward(double heading_error, const DistanceField& field, const Start& start, double dt);
+  /// This cycle's command in `mode` (the mode machine already updated).
+  VelocityCommand plan_in_mode(DdpMode mode, const Start& start, Vec2 local_goal, const DistanceField& field, double dt,
+                               PlanDiagnostics& diagnostics);
+  /// High or low speed: true (and `command`, a turn in place) while the path lies far off the heading
+  /// of a slow robot and turning is clear (turn_in_place).
+  bool turn_in_place(const Start& start, Vec2 goal, const DistanceField& field, double dt, VelocityCommand& command);
   /// A recovery begins: fresh state, and the way reported blocked when it begins where others did.
   void begin_recovery(const Pose2& pose, PlanDiagnostics& diagnostics);
   /// Remembers where a recovery begins; true when repeat_visits earlier ones began within repeat_radius.
@@ -174,6 +188,7 @@ class DdpSystemPlanner final : public Planner {
   std::vector<Vec2> memory_scratch_;
 
   RecoveryState recovery_state_;
+  TurnState turn_state_;
   // Where the last kRecoverySpots recoveries began (oldest overwritten): a recovery that begins
   // near one of them has driven back into a place it already failed to pass.
   static constexpr int kRecoverySpots = 4;

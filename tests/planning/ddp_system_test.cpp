@@ -162,10 +162,11 @@ TEST(DdpSystemConfig, EachDeclaredKeyFillsItsMember) {
                                         [](const DdpSystemConfig& c) { return c.recovery_mode; });
   n += expect_each_key_fills_its_member("transitions", t.transitions, [](const DdpSystemConfig& c) { return c.transitions; });
   n += expect_each_key_fills_its_member("recovery", t.recovery, [](const DdpSystemConfig& c) { return c.recovery; });
+  n += expect_each_key_fills_its_member("turn_in_place", t.turn, [](const DdpSystemConfig& c) { return c.turn; });
   n += expect_each_key_fills_its_member("slowdown", t.slowdown, [](const DdpSystemConfig& c) { return c.slowdown; });
   n += expect_each_key_fills_its_member("collision", t.collision, [](const DdpSystemConfig& c) { return c; });
   n += expect_each_key_fills_its_member("", t.top_level, [](const DdpSystemConfig& c) { return c; });
-  EXPECT_EQ(n, 79);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
+  EXPECT_EQ(n, 82);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
 }
 
 TEST(DdpSystemConfig, TruncatedStepCostRampsToTheFullCostWithTheMaxSpeed) {
@@ -428,6 +429,76 @@ TEST(DdpSystemPlanner, RecoveryTurnsTowardAPathBehindTheRobot) {
   }
   EXPECT_LT(distance(loop.state.pose().position(), loop.goal), 0.5);
   EXPECT_GT(min_clear, 0.0);
+}
+
+/// Cycles until the robot, stopped in a corridor 0.9 m wide facing +x with the goal 4 m behind it,
+/// is 1 m on its way back (or `cycles`), with turn_in_place.heading_error = `turn` (0 = off).
+int cycles_to_turn_back_in_a_corridor(double turn, int cycles, double& min_clear, bool& first_turned_in_place) {
+  const PlannerOptions o = options(1.0);
+  DdpSystemConfig cfg = default_config();
+  cfg.turn.heading_error = turn;
+  DdpSystemPlanner planner(cfg, o);
+  // The body's corners sweep a 0.333 m circle: it can turn in place with 0.12 m to spare, but no
+  // arc of the sampled modes fits a U-turn between the walls.
+  std::vector<Vec2> pts;
+  for (double x = -6.0; x <= 3.0; x += 0.05) {
+    pts.push_back({x, 0.45});
+    pts.push_back({x, -0.45});
+  }
+  Loop loop(pts, {0.0, 0.0, 0.0}, {-4.0, 0.0}, o.robot, 1.0);
+  min_clear = 1e9;
+  int i = 0;
+  for (; i < cycles && loop.state.x > -1.0; ++i) {
+    const VelocityCommand c = planner.plan(loop.sense(), loop.diagnostics);
+    if (i == 0) first_turned_in_place = c.linear == 0.0 && std::abs(c.angular) > 1.0 &&
+                                        loop.diagnostics.mode == PlanMode::high_speed;
+    loop.apply(c);
+    min_clear = std::min(min_clear, body_clearance(pts, loop.state.pose(), o.robot.footprint));
+  }
+  return i;
+}
+
+TEST(DdpSystemPlanner, TurnsInPlaceWhenThePathLiesBehindASlowRobot) {
+  // Without the turn the sampled modes cannot turn round (a sample must travel min_length): low
+  // speed, brake, then recovery turns (the tail of slow episodes at 1.0 m/s, barn:242).
+  double off_clear = 0.0, on_clear = 0.0;
+  bool off_turned = true, on_turned = false;
+  const int off = cycles_to_turn_back_in_a_corridor(0.0, 400, off_clear, off_turned);
+  const int on = cycles_to_turn_back_in_a_corridor(1.5, 400, on_clear, on_turned);
+  std::printf("1 m back down the corridor after %d cycles without the turn in place, %d with it\n", off, on);
+  EXPECT_FALSE(off_turned);
+  EXPECT_TRUE(on_turned);
+  EXPECT_LT(on, 400);
+  EXPECT_LT(on + 10, off);  // half a second sooner at least (82 against 62 cycles when written)
+  EXPECT_GT(off_clear, 0.0);
+  EXPECT_GT(on_clear, 0.0);
+}
+
+TEST(DdpSystemPlanner, TurnInPlaceNeverSwingsACornerIntoAWall) {
+  // The box of RecoveryCreepsOutWhenPinnedOnEverySide, the goal behind the robot: a turn in place
+  // would swing a corner into a side wall, so it is never begun.
+  const PlannerOptions o = options(1.0);
+  DdpSystemConfig cfg = default_config();
+  cfg.turn.heading_error = 1.5;
+  DdpSystemPlanner planner(cfg, o);
+  const double hl = o.robot.footprint.half_length(), side = o.robot.footprint.half_width() + 0.045;
+  std::vector<Vec2> pts;
+  for (double x = -hl - 0.2; x <= hl + 0.09 + 1e-9; x += 0.02) {
+    pts.push_back({x, side});
+    pts.push_back({x, -side});
+  }
+  for (double y = -side; y <= side + 1e-9; y += 0.02) {
+    pts.push_back({hl + 0.09, y});
+    pts.push_back({-hl - 0.2, y});
+  }
+  Loop loop(pts, {0.0, 0.0, 0.0}, {-5.0, 0.0}, o.robot, 1.0);
+  for (int i = 0; i < 300; ++i) {
+    const VelocityCommand c = planner.plan(loop.sense(), loop.diagnostics);
+    const bool sampled_mode = loop.diagnostics.mode == PlanMode::high_speed || loop.diagnostics.mode == PlanMode::low_speed;
+    EXPECT_FALSE(sampled_mode && c.linear == 0.0 && c.angular != 0.0) << "cycle " << i;
+    loop.apply(c);
+    ASSERT_GT(body_clearance(pts, loop.state.pose(), o.robot.footprint), 0.0) << "cycle " << i;
+  }
 }
 
 /// Points on the outline of a cylinder (radius r, every ~1 cm): a scan's view of a BARN obstacle.
