@@ -178,13 +178,15 @@ recovery:
   # backing up are checked against them (ours).
   memory_radius: 1.5         # m, [0.5, 5]
   memory_fov_half_angle: 2.2 # rad (laser half FOV 2.356), [0, 3.14159]
-  # Ours (issue 11), off by default (docs/DDP.md "What is left": no gain on gen:1001-1060 under
-  # field): a recovery that begins within repeat_radius of where repeat_visits of the last four
-  # began has driven back into a place it failed to pass; the planner reports the way blocked
+  # Ours (issue 11): a recovery that begins within repeat_radius of where repeat_visits of the last
+  # four began has driven back into a place it failed to pass; the planner reports the way blocked
   # there (PlanDiagnostics::blocked_ahead, 0.2 m ahead of its front) and the navigator, if the
   # global path still leads there, closes it with a keep-out zone at once instead of after its
-  # stuck_time. radius 0 = off.
-  repeat_radius: 0.0         # m, [0, 5]
+  # stuck_time. radius 0 = off. 0.3 lost on gen:1001-1060 under field (it fired where the robot
+  # crept along a wall, gen:1046); 0.1 fires only where recovery begins again at the same pose
+  # (barn:275) and ties or gains on both world sets under gazebo, field and ideal (docs/DDP.md,
+  # thirteenth session; the gains are within the noise).
+  repeat_radius: 0.1         # m, [0, 5]
   repeat_visits: 2           # [1, 3]
   # Ours (issue 11), off by default (it lowered the score on gen:1001-1060 under field, docs/DDP.md):
   # back-ups and turns in place checked with 64 outline points instead of robot.yaml's 16. Beside a

@@ -555,7 +555,7 @@ TEST(DdpSystemPlanner, RecoveryBegunAgainAtOneSpotReportsTheWayBlocked) {
     const double a = 2.0 * std::numbers::pi * i / 120.0;
     ring.push_back({0.40 * std::cos(a), 0.40 * std::sin(a)});
   }
-  for (const double radius : {0.0, 0.3}) {
+  for (const double radius : {0.0, 0.1, 0.3}) {
     const PlannerOptions o = options(1.5);
     DdpSystemConfig cfg = default_config();
     cfg.recovery.repeat_radius = radius;
