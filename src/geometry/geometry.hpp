@@ -33,7 +33,12 @@ inline double distance(Vec2 a, Vec2 b) { return (a - b).norm(); }
 /// Wraps an angle to [-pi, pi).
 inline double wrap_angle(double a) {
   constexpr double two_pi = 2.0 * std::numbers::pi;
-  a = std::fmod(a + std::numbers::pi, two_pi);
+  // Angles already in range skip the library call: fmod(b, 2 pi) is exact, so it is b itself for
+  // b in [0, 2 pi) (-0 included) and the result is the same bits (the heading critics call this
+  // once per sample, and fmod was 0.6 % of BM_MppiNav2Size).
+  const double b = a + std::numbers::pi;
+  if (b >= 0.0 && b < two_pi) return b - std::numbers::pi;
+  a = std::fmod(b, two_pi);
   if (a < 0.0) a += two_pi;
   return a - std::numbers::pi;
 }

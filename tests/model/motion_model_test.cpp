@@ -174,4 +174,31 @@ TEST(CosSin, EqualsEigensCosAndSinBitForBit) {
   EXPECT_GT(compared, 400000);
 }
 
+
+// wrap_angle's in-range shortcut against the formula it short-cuts, bit for bit.
+TEST(Geometry, WrapAngleEqualsTheFmodFormula) {
+  const auto reference = [](double a) {
+    constexpr double two_pi = 2.0 * std::numbers::pi;
+    a = std::fmod(a + std::numbers::pi, two_pi);
+    if (a < 0.0) a += two_pi;
+    return a - std::numbers::pi;
+  };
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> near(-4.0, 4.0), far(-1e4, 1e4);
+  std::vector<double> inputs{0.0, -0.0, std::numbers::pi, -std::numbers::pi, std::nextafter(std::numbers::pi, 0.0),
+                             std::nextafter(-std::numbers::pi, 0.0), std::nextafter(std::numbers::pi, 4.0),
+                             std::nextafter(-std::numbers::pi, -4.0), 2.0 * std::numbers::pi, 1e-300, -1e-300,
+                             std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN(), 1e300, -1e300};
+  for (int i = 0; i < 200000; ++i) inputs.push_back(i % 4 == 3 ? far(rng) : near(rng));
+  for (const double a : inputs) {
+    const double got = wrap_angle(a), want = reference(a);
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got)) << a;
+      continue;
+    }
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want)) << a;
+  }
+}
+
 }  // namespace ddpnav
