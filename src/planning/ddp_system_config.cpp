@@ -86,6 +86,7 @@ DdpParamTables make_tables() {
                 {"reverse_speed", &Recovery::reverse_speed, 0.01, 2.0},
                 {"reverse_time", &Recovery::reverse_time, 0.05, 10.0},
                 {"reverse_distance", &Recovery::reverse_distance, 0.01, 5.0},
+                {"short_reverse_distance", &Recovery::short_reverse_distance, 0.0, 5.0},
                 {"memory_radius", &Recovery::memory_radius, 0.5, 5.0},
                 {"memory_fov_half_angle", &Recovery::memory_fov_half_angle, 0.0, 3.14159},
                 {"repeat_radius", &Recovery::repeat_radius, 0.0, 5.0},

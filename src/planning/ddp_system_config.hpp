@@ -92,6 +92,7 @@ struct DdpRecoveryParameters {
   double reverse_speed{};         // m/s (magnitude)
   double reverse_time{};          // s, longest back-up
   double reverse_distance{};      // m, longest back-up
+  double short_reverse_distance{}; // m: a back-up blocked short of reverse_distance runs as far as checked clear, if at least this (0 = off)
   double memory_radius{};         // m: scan points remembered around the robot (blind rear)
   double memory_fov_half_angle{}; // rad: remembered points inside this laser bearing are dropped
   double repeat_radius{};         // m: recovery begun this near repeat_visits earlier beginnings reports the way blocked (0 = off)

@@ -300,14 +300,22 @@ bool DdpSystemPlanner::rotation_clear(const DistanceField& field, const Start& s
   return poses_clear(field, move_checker(), poses, kPoses + 1, move_required_clearance(field, start));
 }
 
-bool DdpSystemPlanner::reverse_clear(const DistanceField& field, const Start& start) const {
-  const int count = static_cast<int>(std::ceil(config_.recovery.reverse_distance / kReverseStep)) + 1;
+bool DdpSystemPlanner::reverse_clear(const DistanceField& field, const Start& start, double length) const {
+  const int count = static_cast<int>(std::ceil(length / kReverseStep)) + 1;
   constexpr int kMax = 64;
   Pose2 poses[kMax];
   const int n = std::min(count, kMax);
   const double c = std::cos(start.yaw), s = std::sin(start.yaw);
   for (int i = 0; i < n; ++i) poses[i] = {start.x - c * kReverseStep * i, start.y - s * kReverseStep * i, start.yaw};
   return poses_clear(field, move_checker(), poses, n, move_required_clearance(field, start));
+}
+
+double DdpSystemPlanner::clear_reverse_length(const DistanceField& field, const Start& start) const {
+  const double full = config_.recovery.reverse_distance;
+  if (reverse_clear(field, start, full)) return full;
+  for (int k = static_cast<int>(std::ceil(full / kReverseStep - 1e-9)) - 1; k >= 1; --k)
+    if (reverse_clear(field, start, kReverseStep * k)) return kReverseStep * k;
+  return 0.0;
 }
 
 double DdpSystemPlanner::move_required_clearance(const DistanceField& field, const Start& start) const {
@@ -630,9 +638,20 @@ bool DdpSystemPlanner::note_recovery_start(Vec2 position) {
   return repeated;
 }
 
-bool DdpSystemPlanner::start_reverse(const DistanceField& field, const Start& start) {
-  if (!reverse_clear(field, start)) return false;
+bool DdpSystemPlanner::start_reverse(const DistanceField& field, const Start& start, bool allow_short) {
+  // The full back-up, or (allow_short, with short_reverse_distance > 0) the longest clear one if at
+  // least that long: a robot whose turn keeps flipping with the full back-up blocked otherwise only
+  // wiggles (barn:242 under ideal).
+  const auto& rp = config_.recovery;
+  double length = rp.reverse_distance;
+  if (!allow_short || rp.short_reverse_distance <= 0.0) {
+    if (!reverse_clear(field, start, length)) return false;
+  } else {
+    length = clear_reverse_length(field, start);
+    if (length <= 0.0 || length < rp.short_reverse_distance - 1e-9) return false;
+  }
   RecoveryState& rs = recovery_state_;
+  rs.reverse_length = length;
   rs.reversing = true;
   rs.reverse_time = 0.0;
   rs.reverse_start = {start.x, start.y};
@@ -712,8 +731,12 @@ VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, co
 
   if (rs.reversing) {
     rs.reverse_time += dt;
-    const bool done = rs.reverse_time >= rp.reverse_time ||
-                      distance(rs.reverse_start, {start.x, start.y}) >= rp.reverse_distance || !reverse_clear(field, start);
+    const double travelled = distance(rs.reverse_start, {start.x, start.y});
+    // A full back-up checks the full length ahead each cycle (as always); a short one the rest of its length.
+    const double check = rs.reverse_length >= rp.reverse_distance ? rp.reverse_distance
+                                                                  : std::max(rs.reverse_length - travelled, kReverseStep);
+    const bool done = rs.reverse_time >= rp.reverse_time || travelled >= rs.reverse_length ||
+                      !reverse_clear(field, start, check);
     if (!done) return {-rp.reverse_speed, 0.0};
     rs.reversing = false;
     rs.rotate_time = 0.0;
@@ -727,7 +750,7 @@ VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, co
   if (std::abs(heading_error) > rp.aligned_heading) {
     // Turning both ways without closing the error (each way blocked after a few degrees, so the
     // sense keeps flipping): room to turn must be made by backing up first.
-    if (rs.flips >= kMaxRotationFlips && start_reverse(field, start)) {
+    if (rs.flips >= kMaxRotationFlips && start_reverse(field, start, true)) {
       rs.flips = 0;
       rs.direction = 0;
       return {-rp.reverse_speed, 0.0};
@@ -747,6 +770,11 @@ VelocityCommand DdpSystemPlanner::run_recovery(const Start& start, Vec2 goal, co
   }
   rs.successes = 0;
   if (start_reverse(field, start)) return {-rp.reverse_speed, 0.0};
+  if (rs.flips >= kMaxRotationFlips && start_reverse(field, start, true)) {
+    rs.flips = 0;
+    rs.direction = 0;
+    return {-rp.reverse_speed, 0.0};
+  }
   if (rotate_toward(heading_error, field, start, dt)) return {0.0, rs.direction * rp.rotate_speed};
   diagnostics.fallback = true;
   return escape_command(field, start);

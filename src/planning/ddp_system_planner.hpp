@@ -68,6 +68,7 @@ class DdpSystemPlanner final : public Planner {
     bool reversing = false;
     double reverse_time = 0.0;
     Vec2 reverse_start;
+    double reverse_length = 0.0;  // m this back-up may run (reverse_distance, or less when short_reverse_distance cut it)
   };
 
   /// A turn in place outside recovery (turn_in_place): its state between cycles.
@@ -111,7 +112,7 @@ class DdpSystemPlanner final : public Planner {
   VelocityCommand run_recovery(const Start& start, Vec2 goal, const DistanceField& field, double dt,
                                PlanDiagnostics& diagnostics);
   /// Starts a back-up when the way back is clear.
-  bool start_reverse(const DistanceField& field, const Start& start);
+  bool start_reverse(const DistanceField& field, const Start& start, bool allow_short = false);
   /// One cycle of turning in place toward heading_error; false when neither sense is clear.
   bool rotate_toward(double heading_error, const DistanceField& field, const Start& start, double dt);
   /// This cycle's command in `mode` (the mode machine already updated).
@@ -137,7 +138,9 @@ class DdpSystemPlanner final : public Planner {
   bool poses_clear(const DistanceField& field, const FootprintCollisionChecker& checker, const Pose2* poses, int count,
                    double required) const;
   bool rotation_clear(const DistanceField& field, const Start& start, int direction) const;
-  bool reverse_clear(const DistanceField& field, const Start& start) const;
+  bool reverse_clear(const DistanceField& field, const Start& start, double length) const;
+  /// The longest back-up from start checked clear, in kReverseStep steps up to reverse_distance (0 when none).
+  double clear_reverse_length(const DistanceField& field, const Start& start) const;
   /// Clearance a fixed move must keep: recovery's margin, or the dense bound at the start less the
   /// escape tolerance when the robot is already closer.
   double move_required_clearance(const DistanceField& field, const Start& start) const;

@@ -166,7 +166,7 @@ TEST(DdpSystemConfig, EachDeclaredKeyFillsItsMember) {
   n += expect_each_key_fills_its_member("slowdown", t.slowdown, [](const DdpSystemConfig& c) { return c.slowdown; });
   n += expect_each_key_fills_its_member("collision", t.collision, [](const DdpSystemConfig& c) { return c; });
   n += expect_each_key_fills_its_member("", t.top_level, [](const DdpSystemConfig& c) { return c; });
-  EXPECT_EQ(n, 82);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
+  EXPECT_EQ(n, 83);  // every number and flag of ddp.yaml outside schedule, latency and the per-term lists
 }
 
 TEST(DdpSystemConfig, TruncatedStepCostRampsToTheFullCostWithTheMaxSpeed) {
@@ -410,6 +410,58 @@ TEST(DdpSystemPlanner, RecoveryCreepsOutWhenPinnedOnEverySide) {
     moved = std::max(moved, distance(loop.state.pose().position(), {0.0, 0.0}));
   }
   EXPECT_GT(moved, 0.03);  // it used to stand still until the episode timed out
+}
+
+/// Pinned in a box 4.5 cm wider than the body on each side, with a wall 9 cm ahead, one `behind` m
+/// behind, the goal behind it and the start `yaw` rad off the box's axis: recovery turns, the turn
+/// swings a corner into a side wall after a few degrees each way, and the 0.3 m back-up is
+/// blocked. Returns the farthest the robot gets back along -x in `cycles` cycles.
+double backed_up_in_a_box(double short_reverse, double behind, double yaw, int cycles, double& min_clear,
+                          int& reverse_cycles, double side_extra = 0.045, double front = 0.09) {
+  const PlannerOptions o = options(1.0);
+  DdpSystemConfig cfg = default_config();
+  cfg.recovery.short_reverse_distance = short_reverse;
+  DdpSystemPlanner planner(cfg, o);
+  const double hl = o.robot.footprint.half_length(), side = o.robot.footprint.half_width() + side_extra;
+  std::vector<Vec2> pts;
+  for (double x = -hl - behind; x <= hl + front + 1e-9; x += 0.02) {
+    pts.push_back({x, side});
+    pts.push_back({x, -side});
+  }
+  for (double y = -side; y <= side + 1e-9; y += 0.02) {
+    pts.push_back({hl + front, y});
+    pts.push_back({-hl - behind, y});
+  }
+  Loop loop(pts, {0.0, 0.0, yaw}, {-5.0, 0.3}, o.robot, 1.0);
+  double backed = 0.0;
+  min_clear = 1e9;
+  reverse_cycles = 0;
+  for (int i = 0; i < cycles; ++i) {
+    const VelocityCommand c = planner.plan(loop.sense(), loop.diagnostics);
+    if (loop.diagnostics.mode == PlanMode::recovery && c.linear < -0.1) ++reverse_cycles;
+    loop.apply(c);
+    min_clear = std::min(min_clear, body_clearance(pts, loop.state.pose(), o.robot.footprint));
+    backed = std::max(backed, -loop.state.x);
+  }
+  return backed;
+}
+
+TEST(DdpSystemPlanner, ShortBackUpFreesARobotWhoseTurnOnlyWiggles) {
+  // Side walls that let the body turn about 0.6 rad, a wall 0.25 m behind (the 0.3 m back-up is
+  // blocked) and the goal behind: the turn is clear only a few degrees at a time, alternately each
+  // way. Without the short back-up the robot wiggles and creeps ~7 cm; with it, it backs up as far
+  // as the check allows (the barn:242 trap under ideal).
+  const PlannerOptions o = options(1.0);
+  const double hl = o.robot.footprint.half_length(), hw = o.robot.footprint.half_width();
+  const double side_extra = hl * std::sin(0.6) + hw * std::cos(0.6) - hw;
+  double off_clear = 0.0, on_clear = 0.0;
+  int off_reverse = 0, on_reverse = 0;
+  const double off = backed_up_in_a_box(0.0, 0.25, 0.0, 300, off_clear, off_reverse, side_extra, 0.09);
+  const double on = backed_up_in_a_box(0.05, 0.25, 0.0, 300, on_clear, on_reverse, side_extra, 0.09);
+  EXPECT_LT(off, 0.1);
+  EXPECT_GT(on, 0.13);
+  EXPECT_GT(off_clear, 0.0);
+  EXPECT_GT(on_clear, 0.0);
 }
 
 TEST(DdpSystemPlanner, RecoveryTurnsTowardAPathBehindTheRobot) {
