@@ -174,10 +174,12 @@ recovery:
   reverse_speed: 0.2         # m/s, paper code 0.1 .. 0.5; [0.01, 2]
   reverse_time: 1.0          # s, [0.05, 10]
   reverse_distance: 0.3      # m, [0.01, 5]
-  # Ours (issue 11), 0 = off: a back-up whose full reverse_distance is blocked runs as far as it is
-  # checked clear (in 5 cm steps) if that is at least this far; else, pinned with the full back-up
-  # blocked and no valid sample, recovery only wiggles its turn (barn:242 under ideal, docs/DDP.md).
-  short_reverse_distance: 0.0  # m, [0, 5]
+  # Ours (issue 11), 0 = off: when recovery's turn keeps flipping (clear only a few degrees each
+  # way) and the full reverse_distance back-up is blocked, it backs up as far as checked clear (in
+  # 5 cm steps) if that is at least this far; else the robot only wiggled (barn:242 under ideal with
+  # turn_in_place on: a timeout). 0.05 ties or gains on gen:1001-1060 x 3 and BARN trial 0 under
+  # gazebo, field and ideal (docs/DDP.md, thirteenth session; within the noise).
+  short_reverse_distance: 0.05  # m, [0, 5]
   # The laser sees 270 degrees; points that fall behind it are remembered so that rotating and
   # backing up are checked against them (ours).
   memory_radius: 1.5         # m, [0.5, 5]
