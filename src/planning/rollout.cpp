@@ -256,16 +256,57 @@ void RolloutEngine::apply_column(const FootprintCollisionChecker& checker, const
   b.valid_count_ = alive;
 }
 
+namespace {
+// A point's excess over the half-length and half-width in the body frame (positive: outside that
+// pair of sides). One compiled instance for clearance() and comes_closer_than() (noipa: never
+// inlined or cloned), so both see the same bits whatever the compiler contracts into FMAs; the
+// start's clearance and a state's must compare exactly when the state is the start.
+[[gnu::noipa]] void body_frame_excess(Vec2 p, double x, double y, double c, double s, double hl, double hw, double& ex,
+                                      double& ey) {
+  const double dx = p.x - x, dy = p.y - y;
+  ex = std::abs(c * dx + s * dy) - hl;
+  ey = std::abs(-s * dx + c * dy) - hw;
+}
+}  // namespace
+
 double CostmapEscapeDepth::clearance(double x, double y, double c, double s) const {
   const double hl = footprint.half_length(), hw = footprint.half_width();
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < count; ++i) {
-    const double dx = points[i].x - x, dy = points[i].y - y;
-    const double ex = std::abs(c * dx + s * dy) - hl, ey = std::abs(-s * dx + c * dy) - hw;  // body frame
+    double ex, ey;
+    body_frame_excess(points[i], x, y, c, s, hl, hw, ex, ey);
     const double d = (ex > 0.0 || ey > 0.0) ? std::hypot(std::max(ex, 0.0), std::max(ey, 0.0)) : std::max(ex, ey);
     best = std::min(best, d);
   }
   return best;
+}
+
+bool CostmapEscapeDepth::comes_closer_than(double x, double y, double c, double s, double limit) const {
+  // The minimum is below `limit` exactly when one point's distance is. Outside the body a point's
+  // distance is hypot(mx, my) >= 0, so it can only come closer than a positive limit, and one whose
+  // squared distance exceeds limit^2 by more than the roundings of the square and of hypot (well
+  // under 1e-12 relative) is farther for hypot too: those skip the library call.
+  const double hl = footprint.half_length(), hw = footprint.half_width();
+  const double far2 = limit > 0.0 ? limit * limit * (1.0 + 1e-12) : 0.0;
+  // A point beyond the circumscribed circle by more than the limit is farther than the limit from
+  // the rectangle too; the 1e-9 m keeps that true of the computed distances (errors ~1e-15 m).
+  const double ring = footprint.circumscribed_radius() + std::max(limit, 0.0) + 1e-9;
+  const double ring2 = std::isfinite(ring) ? ring * ring : std::numeric_limits<double>::infinity();
+  for (int i = 0; i < count; ++i) {
+    const double px = points[i].x - x, py = points[i].y - y;
+    if (px * px + py * py > ring2) continue;
+    double ex, ey;
+    body_frame_excess(points[i], x, y, c, s, hl, hw, ex, ey);
+    if (ex > 0.0 || ey > 0.0) {
+      if (limit <= 0.0) continue;
+      const double mx = std::max(ex, 0.0), my = std::max(ey, 0.0);
+      if (mx * mx + my * my > far2) continue;
+      if (std::hypot(mx, my) < limit) return true;
+    } else if (std::max(ex, ey) < limit) {
+      return true;
+    }
+  }
+  return false;
 }
 
 CollisionStatistics RolloutEngine::check_costmap(const RollingCostmap& costmap, const FootprintCollisionChecker& checker,
@@ -325,8 +366,8 @@ CollisionStatistics RolloutEngine::check_costmap(const RollingCostmap& costmap, 
         escaping[s] = 0.0f;
       } else if (escaping[s] == 0.0f || schedule_.step(t).end_time() > escape_time ||
                  costmap.cost({b.x(s, t), b.y(s, t)}) >= RollingCostmap::kLethal ||
-                 (depth != nullptr && depth->clearance(b.x(s, t), b.y(s, t), b.cos_yaw(s, t), b.sin_yaw(s, t)) <
-                                          depth->start_clearance - depth->tolerance)) {
+                 (depth != nullptr && depth->comes_closer_than(b.x(s, t), b.y(s, t), b.cos_yaw(s, t), b.sin_yaw(s, t),
+                                                               depth->start_clearance - depth->tolerance))) {
         b.first_invalid[s] = t;
         b.min_clearance[s] = 0.0f;
         --alive;

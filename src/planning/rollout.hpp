@@ -67,6 +67,10 @@ struct CostmapEscapeDepth {
   /// Exact clearance (m) of the rectangle at (x, y) with heading (c, s) to the points: distance
   /// outside, minus the depth of the deepest point inside.
   double clearance(double x, double y, double c, double s) const;
+  /// clearance(x, y, c, s) < limit, decided exactly as that comparison but stopping at the first
+  /// point that comes closer, and without std::hypot for points that are clearly farther (it was
+  /// most of a stuck cycle's cost: 1.0 s of window x every sample x every scan point nearby).
+  bool comes_closer_than(double x, double y, double c, double s, double limit) const;
 };
 
 class RolloutEngine {

@@ -263,6 +263,36 @@ TEST(CostmapEscapeDepth, ClearanceIsTheRectanglesSignedDistance) {
   EXPECT_TRUE(std::isinf(depth.clearance(0.0, 0.0, 1.0, 0.0)));
 }
 
+TEST(CostmapEscapeDepth, ComesCloserThanDecidesAsTheClearanceComparison) {
+  // The early-exit test the stuck escape uses must give clearance() < limit for every pose and
+  // limit, including limits at the clearance itself and one ulp either side (where the skipped
+  // hypot would matter) and limits of either sign.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> coord(-0.8, 0.8), angle(-3.2, 3.2), offset(-0.3, 0.3);
+  std::vector<Vec2> pts(60);
+  CostmapEscapeDepth depth;
+  depth.footprint = {0.508, 0.430};
+  int closer = 0, compared = 0;
+  for (int round = 0; round < 2000; ++round) {
+    for (auto& p : pts) p = {coord(rng), coord(rng)};
+    depth.points = pts.data();
+    depth.count = static_cast<int>(round % 61);
+    const double yaw = angle(rng), x = 0.3 * coord(rng), y = 0.3 * coord(rng);
+    const double c = std::cos(yaw), sn = std::sin(yaw);
+    const double exact = depth.clearance(x, y, c, sn);
+    const double base = std::isfinite(exact) ? exact : 0.1;
+    for (const double limit : {base, std::nextafter(base, 1.0), std::nextafter(base, -1.0), base + offset(rng),
+                               -base, 0.0, -0.0, 1e-300, 5.0}) {
+      const bool want = exact < limit;
+      ASSERT_EQ(depth.comes_closer_than(x, y, c, sn, limit), want) << round << " " << limit;
+      closer += want;
+      ++compared;
+    }
+  }
+  EXPECT_GT(closer, compared / 5);  // both answers are well represented
+  EXPECT_LT(closer, compared - compared / 5);
+}
+
 TEST(RolloutEngine, CostmapCheckSkipsFootprintPointsOnlyWhereNoneCanHit) {
   // check_costmap leaves out the footprint points of states whose centre is far from every
   // obstacle point; that must never change a verdict. Random rollouts through a random cylinder
