@@ -386,13 +386,10 @@ TEST(DdpSystemPlanner, NoValidSampleGivesASafeStopThenOnlySafeMoves) {
   EXPECT_TRUE(saw_recovery);
 }
 
-TEST(DdpSystemPlanner, RecoveryCreepsOutWhenPinnedOnEverySide) {
-  const PlannerOptions o = options(1.0);
-  DdpSystemPlanner planner(default_config(), o);
-  // A box 4.5 cm wider than the body on each side: turning in place swings a corner into a side
-  // wall, a wall 9 cm ahead leaves no sample its minimum length, one 20 cm behind blocks the
-  // 0.3 m back-up. Only a short creep back is clear; the goal is ahead, past the front wall.
-  const double hl = o.robot.footprint.half_length(), side = o.robot.footprint.half_width() + 0.045;
+// The points of a box 4.5 cm wider than the body on each side, its front wall 9 cm ahead of the
+// body and its back wall 20 cm behind: a turn in place swings a corner into a side wall.
+std::vector<Vec2> pinning_box(const RectangleFootprint& body) {
+  const double hl = body.half_length(), side = body.half_width() + 0.045;
   std::vector<Vec2> pts;
   for (double x = -hl - 0.2; x <= hl + 0.09 + 1e-9; x += 0.02) {
     pts.push_back({x, side});
@@ -402,6 +399,16 @@ TEST(DdpSystemPlanner, RecoveryCreepsOutWhenPinnedOnEverySide) {
     pts.push_back({hl + 0.09, y});
     pts.push_back({-hl - 0.2, y});
   }
+  return pts;
+}
+
+TEST(DdpSystemPlanner, RecoveryCreepsOutWhenPinnedOnEverySide) {
+  const PlannerOptions o = options(1.0);
+  DdpSystemPlanner planner(default_config(), o);
+  // A box 4.5 cm wider than the body on each side: turning in place swings a corner into a side
+  // wall, a wall 9 cm ahead leaves no sample its minimum length, one 20 cm behind blocks the
+  // 0.3 m back-up. Only a short creep back is clear; the goal is ahead, past the front wall.
+  const std::vector<Vec2> pts = pinning_box(o.robot.footprint);
   Loop loop(pts, {0.0, 0.0, 0.0}, {5.0, 0.0}, o.robot, 1.0);
   double moved = 0.0;
   for (int i = 0; i < 300; ++i) {
@@ -533,16 +540,7 @@ TEST(DdpSystemPlanner, TurnInPlaceNeverSwingsACornerIntoAWall) {
   DdpSystemConfig cfg = default_config();
   cfg.turn.heading_error = 1.5;
   DdpSystemPlanner planner(cfg, o);
-  const double hl = o.robot.footprint.half_length(), side = o.robot.footprint.half_width() + 0.045;
-  std::vector<Vec2> pts;
-  for (double x = -hl - 0.2; x <= hl + 0.09 + 1e-9; x += 0.02) {
-    pts.push_back({x, side});
-    pts.push_back({x, -side});
-  }
-  for (double y = -side; y <= side + 1e-9; y += 0.02) {
-    pts.push_back({hl + 0.09, y});
-    pts.push_back({-hl - 0.2, y});
-  }
+  const std::vector<Vec2> pts = pinning_box(o.robot.footprint);
   Loop loop(pts, {0.0, 0.0, 0.0}, {-5.0, 0.0}, o.robot, 1.0);
   for (int i = 0; i < 300; ++i) {
     const VelocityCommand c = planner.plan(loop.sense(), loop.diagnostics);
