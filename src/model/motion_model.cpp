@@ -4,96 +4,6 @@
 #include <cmath>
 
 namespace ddpnav {
-
-#if defined(__AVX2__) && defined(__FMA__) && EIGEN_VERSION_AT_LEAST(3, 4, 0) && !EIGEN_VERSION_AT_LEAST(3, 4, 90)
-#define DDPNAV_FUSED_SINCOS 1
-namespace {
-using Eigen::internal::Packet8f;
-using Eigen::internal::Packet8i;
-
-// Eigen 3.4's psincos_float<ComputeSine> (Eigen/src/Core/arch/Default/GenericPacketMathFunctions.h,
-// the FMA branch) for sine and cosine at once: the reduction and both polynomials do not depend
-// on which one is asked for; only the sign and the polynomial selected do. The same packet
-// operations in the same order, so the same bits (tests/model/motion_model_test.cpp). Returns
-// false, computing nothing, when a lane needs Eigen's huge-argument reduction (|x| from the
-// cosine's threshold, the lower of the two) or is not finite there.
-inline bool psincos8(const Packet8f& _x, Packet8f& sine, Packet8f& cosine) {
-  using namespace Eigen::internal;
-  const Packet8f cst_2oPI = pset1<Packet8f>(0.636619746685028076171875f);
-  const Packet8f cst_rounding_magic = pset1<Packet8f>(12582912);
-  const Packet8i csti_1 = pset1<Packet8i>(1);
-  const Packet8f cst_sign_mask = pset1frombits<Packet8f>(0x80000000u);
-  // The cosine's threshold (the sine's is 117435.992f): below both, neither takes the huge path.
-  if (predux_any(pcmp_le(pset1<Packet8f>(71476.0625f), pabs(_x)))) return false;
-  Packet8f x = pabs(_x);
-  Packet8f y = pmul(x, cst_2oPI);
-  Packet8f y_round = padd(y, cst_rounding_magic);
-  EIGEN_OPTIMIZATION_BARRIER(y_round)
-  Packet8i y_int = preinterpret<Packet8i>(y_round);
-  y = psub(y_round, cst_rounding_magic);
-  x = pmadd(y, pset1<Packet8f>(-1.57079601287841796875f), x);
-  x = pmadd(y, pset1<Packet8f>(-3.1391647326017846353352069854736328125e-07f), x);
-  x = pmadd(y, pset1<Packet8f>(-5.390302529957764765544681040410068817436695098876953125e-15f), x);
-  Packet8f sin_sign = pxor(_x, preinterpret<Packet8f>(plogical_shift_left<30>(y_int)));
-  sin_sign = pand(sin_sign, cst_sign_mask);
-  Packet8f cos_sign = preinterpret<Packet8f>(plogical_shift_left<30>(padd(y_int, csti_1)));
-  cos_sign = pand(cos_sign, cst_sign_mask);
-  const Packet8f poly_mask = preinterpret<Packet8f>(pcmp_eq(pand(y_int, csti_1), pzero(y_int)));
-  const Packet8f x2 = pmul(x, x);
-  Packet8f y1 = pset1<Packet8f>(2.4372266125283204019069671630859375e-05f);
-  y1 = pmadd(y1, x2, pset1<Packet8f>(-0.00138865201734006404876708984375f));
-  y1 = pmadd(y1, x2, pset1<Packet8f>(0.041666619479656219482421875f));
-  y1 = pmadd(y1, x2, pset1<Packet8f>(-0.5f));
-  y1 = pmadd(y1, x2, pset1<Packet8f>(1.f));
-  Packet8f y2 = pset1<Packet8f>(-0.0001959234114083702898469196984621021329076029360294342041015625f);
-  y2 = pmadd(y2, x2, pset1<Packet8f>(0.0083326873655616851693794799871284340042620897293090820312500000f));
-  y2 = pmadd(y2, x2, pset1<Packet8f>(-0.1666666203982298255503735617821803316473960876464843750000000000f));
-  y2 = pmul(y2, x2);
-  y2 = pmadd(y2, x, x);
-  sine = pxor(pselect(poly_mask, y2, y1), sin_sign);
-  cosine = pxor(pselect(poly_mask, y1, y2), cos_sign);
-  return true;
-}
-}  // namespace
-#endif
-
-void cos_sin(const float* yaw, int n, float* c, float* s) {
-  using Map = Eigen::Map<Eigen::ArrayXf>;
-  using ConstMap = Eigen::Map<const Eigen::ArrayXf>;
-  if (n <= 0) return;
-#if defined(DDPNAV_FUSED_SINCOS)
-  // Eigen's assignment loop: libm up to the destination's first 32-byte boundary, packets of 8,
-  // libm for the rest (AssignEvaluator.h, LinearVectorizedTraversal). Both destinations must
-  // split alike to share the packets; the ends go through Eigen itself.
-  constexpr int kAlign = Eigen::Aligned32;  // unpacket_traits<Packet8f>::alignment
-  const Eigen::Index start = Eigen::internal::first_aligned<kAlign>(c, Eigen::Index{n});
-  if (start == Eigen::internal::first_aligned<kAlign>(s, Eigen::Index{n})) {
-    const Eigen::Index end = start + (n - start) / 8 * 8;
-    if (start > 0) {
-      Map(c, start) = ConstMap(yaw, start).cos();
-      Map(s, start) = ConstMap(yaw, start).sin();
-    }
-    for (Eigen::Index i = start; i < end; i += 8) {
-      const Packet8f x = Eigen::internal::ploadu<Packet8f>(yaw + i);
-      Packet8f sine, cosine;
-      if (!psincos8(x, sine, cosine)) {
-        cosine = Eigen::internal::pcos(x);
-        sine = Eigen::internal::psin(x);
-      }
-      Eigen::internal::pstore(c + i, cosine);
-      Eigen::internal::pstore(s + i, sine);
-    }
-    if (end < n) {
-      Map(c + end, n - end) = ConstMap(yaw + end, n - end).cos();
-      Map(s + end, n - end) = ConstMap(yaw + end, n - end).sin();
-    }
-    return;
-  }
-#endif
-  Map(c, n) = ConstMap(yaw, n).cos();
-  Map(s, n) = ConstMap(yaw, n).sin();
-}
-
 namespace {
 
 // First-order tracking under a rate limit: move toward the target by at most max_step.
@@ -109,7 +19,8 @@ void advance_position(MotionBatch& b, int t, int n, float dt, const PX& x_prev, 
   auto v = b.v.col(t).head(n);
   auto c = b.cos_yaw.col(t).head(n);
   auto s = b.sin_yaw.col(t).head(n);
-  cos_sin(yaw.data(), n, c.data(), s.data());
+  c = yaw.cos();
+  s = yaw.sin();
   b.x.col(t).head(n) = x_prev + v * c * dt;
   b.y.col(t).head(n) = y_prev + v * s * dt;
 }

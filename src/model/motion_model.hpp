@@ -22,14 +22,6 @@ struct MotionState {
 };
 
 /// A control target: for differential drive (v, w) targets; for the bicycle (v, steering) targets.
-/// c[i] = cos(yaw[i]) and s[i] = sin(yaw[i]) for i < n, bit for bit what Eigen's
-/// `c = yaw.cos(); s = yaw.sin();` give on these arrays (its 8-lane psincos_float where its
-/// assignment loop takes packets, libm's cosf / sinf at the unaligned ends), with the argument
-/// reduction and both polynomials computed once for the pair instead of once for each (AVX2 and
-/// FMA builds; elsewhere, and for packets with a lane beyond Eigen's reduction range, it is
-/// Eigen's own expressions).
-void cos_sin(const float* yaw, int n, float* c, float* s);
-
 struct MotionControl {
   double v = 0.0;
   double w_or_steering = 0.0;

@@ -131,50 +131,6 @@ TEST(BicycleModel, SteeringRateAndAccelerationLimits) {
 }
 
 }  // namespace
-
-// cos_sin shares the argument reduction and the polynomials of Eigen's 8-lane sine and cosine; it
-// must give Eigen's bits for every input and every split of an array into libm ends and packets
-// (the split follows the destination's alignment, so both run on destinations at the same offset).
-TEST(CosSin, EqualsEigensCosAndSinBitForBit) {
-  std::mt19937 rng(11);
-  const float specials[] = {0.0f, -0.0f, 1e-40f, -1e-40f, 0.7853982f, 1.5707964f, 3.1415927f, -3.1415927f,
-                            71476.06f, 71476.0625f, -71476.0625f, 117435.99f, 1e6f, -1e9f,
-                            std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
-                            std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::max()};
-  std::uniform_real_distribution<float> small(-10.0f, 10.0f), wide(-2e5f, 2e5f);
-  constexpr int kMax = 300;
-  // 32-byte aligned storage (Eigen's own allocation), offsets 0..7 floats into it.
-  Eigen::ArrayXf yaw_buf(kMax + 8), c_buf(kMax + 8), s_buf(kMax + 8), ce_buf(kMax + 8), se_buf(kMax + 8);
-  std::int64_t compared = 0;
-  for (int round = 0; round < 3000; ++round) {
-    const int n = static_cast<int>(rng() % kMax);
-    const int yaw_off = static_cast<int>(rng() % 8), out_off = static_cast<int>(rng() % 8);
-    const int kind = round % 4;
-    for (int i = 0; i < n; ++i) {
-      float v = kind == 3 ? wide(rng) : small(rng);
-      if (kind == 2 && rng() % 16 == 0) v = specials[rng() % std::size(specials)];
-      yaw_buf[yaw_off + i] = v;
-    }
-    const float* yaw = yaw_buf.data() + yaw_off;
-    float* c = c_buf.data() + out_off;
-    float* s = s_buf.data() + out_off;
-    // Sine and cosine destinations at different offsets too (then cos_sin leaves both to Eigen).
-    const int s_shift = round % 7 == 0 ? 1 : 0;
-    cos_sin(yaw, n, c, s + s_shift);
-    float* ce = ce_buf.data() + out_off;
-    float* se = se_buf.data() + out_off + s_shift;
-    Eigen::Map<Eigen::ArrayXf>(ce, n) = Eigen::Map<const Eigen::ArrayXf>(yaw, n).cos();
-    Eigen::Map<Eigen::ArrayXf>(se, n) = Eigen::Map<const Eigen::ArrayXf>(yaw, n).sin();
-    for (int i = 0; i < n; ++i) {
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(c[i]), std::bit_cast<std::uint32_t>(ce[i])) << "cos, round " << round << " i " << i << " yaw " << yaw[i];
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(s[s_shift + i]), std::bit_cast<std::uint32_t>(se[i])) << "sin, round " << round << " i " << i << " yaw " << yaw[i];
-    }
-    compared += n;
-  }
-  EXPECT_GT(compared, 400000);
-}
-
-
 // wrap_angle's in-range shortcut against the formula it short-cuts, bit for bit.
 TEST(Geometry, WrapAngleEqualsTheFmodFormula) {
   const auto reference = [](double a) {
